@@ -49,22 +49,29 @@ struct PixelTracer {
   ShadingData sd;
   SceneConstants sc;
   std::vector<ShadowRay> shadow;
-  std::vector<std::pair<Ray, PathState>> stack;
+  struct TreeRay {
+    Ray ray;
+    PathState path;
+    MediumStack medium;
+  };
+  std::vector<TreeRay> stack;
   uint counters[NUM_COUNTERS] = {};
   RayRecorder* record = nullptr;  // this row's rays, if recording
   bool one_sample = true;         // 1 spp: camera_shadow is recorded only then (one camera ray per pixel)
 
   float3 trace(Ray camera, PathState start) {
     float3 c = make_float3(0, 0, 0);
-    stack.assign(1, {camera, start});
+    stack.assign(1, {camera, start, air_medium()});
     for (bool camera_hit = true; !stack.empty(); camera_hit = false) {
-      auto [ray, path] = stack.back();
+      auto [ray, path, medium] = stack.back();
       stack.pop_back();
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
       Hit hit = rtc.intersect_closest(ray);
       Ray child_rays[2];
       PathState child_paths[2];
-      c += shade_surface_point(g, sd, sc, ray, hit, path, shadow.data(), child_rays, child_paths, counters);
+      MediumStack child_media[2] = {air_medium(), air_medium()};
+      c += shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths, child_media,
+                               counters);
       for (size_t j = 0; j < sc.shadow_slots; ++j) {
         if (record && camera_hit && one_sample) record->camera_shadow.push_back(shadow[j].ray);
         if (shadow[j].ray.dir.w < 0.0f) continue;
@@ -73,7 +80,7 @@ struct PixelTracer {
         c += to_float3(shadow[j].radiance) * shadow_transmittance(rtc, scene, shadow[j].ray);
       }
       for (int k = 1; k >= 0; --k)
-        if (child_rays[k].dir.w >= 0.0f) stack.push_back({child_rays[k], child_paths[k]});
+        if (child_rays[k].dir.w >= 0.0f) stack.push_back({child_rays[k], child_paths[k], child_media[k]});
     }
     return c;
   }

@@ -29,8 +29,10 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
+// A wave's rays and their states; media (the medium stacks) only in variants with FEATURE_REFRACTION (else a
+// null buffer, which the kernels never touch).
 struct RayQueue {
-  cl::Buffer rays, paths;
+  cl::Buffer rays, paths, media;
 };
 
 class Wavefront {
@@ -97,7 +99,7 @@ class Wavefront {
     for (size_t first = 0; first < points.size(); first += chunk_) {
       uint count = uint(std::min(chunk_, points.size() - first));
       RayQueue& q = queue_at(0);
-      args("generate_point_rays", camera_, uint(first), count, pts, q.rays, q.paths);
+      args("generate_point_rays", camera_, uint(first), count, pts, q.rays, q.paths, q.media);
       launch("generate_camera_rays", "generate_point_rays", count);
       trace_wave(0, count);
       stats_.batches++;
@@ -128,6 +130,7 @@ class Wavefront {
   void build_kernels() {
     auto t0 = std::chrono::steady_clock::now();
     stats_.features = options_.generic_kernels ? FEATURE_ALL : features_;
+    media_ = (stats_.features & FEATURE_REFRACTION) != 0;
     ProgramLoader loader(cl_.context, cl_.device, options_.kernel_cache,
                          (options_.generic_kernels ? "" : feature_build_option(stats_.features)) + " " +
                              options_.extra_build_options);
@@ -168,9 +171,12 @@ class Wavefront {
     stats_.upload_ms = geometry_.upload_ms + ms_since(t0);
   }
 
+  // Device bytes of one ray's state in a queue: its ray, path state and, in variants that keep one, medium stack.
+  size_t ray_state_bytes() const { return sizeof(Ray) + sizeof(PathState) + (media_ ? sizeof(MediumStack) : 0); }
+
   // Device bytes per ray of a chunk: its scratch plus one wave queue for each level the tree may reach.
   size_t bytes_per_chunk_ray(size_t levels) const {
-    size_t queue = (secondary_ ? 2 : 1) * (sizeof(Ray) + sizeof(PathState));
+    size_t queue = (secondary_ ? 2 : 1) * ray_state_bytes();
     size_t scratch = sizeof(Hit) + sizeof(float4) + shadow_slots() * sizeof(ShadowRay) + (secondary_ ? queue : 0);
     return scratch + levels * queue;
   }
@@ -198,6 +204,7 @@ class Wavefront {
     size_t slots = secondary_ ? 2 * chunk_ : 1;  // no child slots without secondary rays
     child_rays_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(Ray));
     child_paths_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(PathState));
+    if (media_) child_media_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(MediumStack));
     tile_counts_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, ((slots + kScanTile - 1) / kScanTile) * sizeof(uint));
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
     total_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, sizeof(uint));
@@ -212,7 +219,8 @@ class Wavefront {
       cl_.doing = "allocating the queue of wave " + std::to_string(queues_.size());
       size_t capacity = secondary_ ? 2 * chunk_ : chunk_;
       queues_.push_back({cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(Ray)),
-                         cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(PathState))});
+                         cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(PathState)),
+                         media_ ? cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(MediumStack)) : cl::Buffer()});
     }
     return queues_[wave];
   }
@@ -238,7 +246,7 @@ class Wavefront {
 
   void generate_camera_rays(uint first, uint count) {
     RayQueue& q = queue_at(0);
-    args("generate_camera_rays", camera_, first, count, q.rays, q.paths);
+    args("generate_camera_rays", camera_, first, count, q.rays, q.paths, q.media);
     launch("generate_camera_rays", "generate_camera_rays", size_t(count) * spp_);
   }
 
@@ -248,9 +256,10 @@ class Wavefront {
   }
 
   void shade_surface(RayQueue& q, uint first, uint count) {
-    cl::Kernel& k = args("shade_surface", first, count, q.rays, q.paths, hits_, sc_, local_radiance_, shadow_rays_,
-                         child_rays_, child_paths_, counters_, materials_, lights_, attributes_, textures_, texels_);
-    set_geometry_args(k, 16);
+    cl::Kernel& k = args("shade_surface", first, count, q.rays, q.paths, q.media, hits_, sc_, local_radiance_, shadow_rays_,
+                         child_rays_, child_paths_, child_media_, counters_, materials_, lights_, attributes_, textures_,
+                         texels_);
+    set_geometry_args(k, 18);
     launch("shade_surface", "shade_surface", count);
   }
 
@@ -271,7 +280,7 @@ class Wavefront {
     launch("compact_rays", "count_tiles", slots, size_t(tiles) * kGroupSize);
     args("scan_tile_counts", tiles, tile_counts_, total_);
     launch("compact_rays", "scan_tile_counts", 1, kGroupSize);
-    args("scatter_rays", slots, child_rays_, child_paths_, tile_counts_, out.rays, out.paths);
+    args("scatter_rays", slots, child_rays_, child_paths_, child_media_, tile_counts_, out.rays, out.paths, out.media);
     launch("compact_rays", "scatter_rays", slots, size_t(tiles) * kGroupSize);
     cl_.doing = "reading back the next wave's ray count";
     uint total = 0;
@@ -324,12 +333,13 @@ class Wavefront {
   Camera camera_{};
   uint features_ = 0;  // what the scene needs (scene_features.h)
   bool secondary_ = false;
+  bool media_ = false;  // the kernel variant keeps medium stacks (FEATURE_REFRACTION)
   size_t chunk_ = 0;  // rays per chunk, a multiple of spp_
   uint spp_ = 1;
   std::vector<Light> lights_host_;
   cl::Buffer materials_, lights_, attributes_, textures_, texels_;
   std::vector<RayQueue> queues_;
-  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, tile_counts_, counters_, total_, frame_;
+  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, child_media_, tile_counts_, counters_, total_, frame_;
 };
 
 }  // namespace

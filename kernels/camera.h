@@ -32,7 +32,7 @@ INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {
   return camera_ray(cam, (float)x + ((float)(s % n) + jx) * inv, (float)y + ((float)(s / n) + jy) * inv);
 }
 
-/* The path state of a camera sample: weight 1 / spp (the box filter), depth 0, in air. */
+/* The path state of a camera sample: weight 1 / spp (the box filter), depth 0 (in air: ray_tree.h air_medium). */
 INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s) {
   PathState p;
   float w = 1.0f / (float)camera_spp(cam);
@@ -40,11 +40,7 @@ INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s) {
   p.pixel = pixel;
   p.depth = 0;
   p.kind = RAY_CAMERA;
-  p.num_media = 0;
-  for (int k = 0; k < MEDIUM_STACK_SIZE; ++k) p.media[k] = NO_INDEX;
-  p.passes = 0;
   p.sample = s;
-  p.pad1 = p.pad2 = 0;
   return p;
 }
 

@@ -2,7 +2,8 @@
  * next depth's ray queue, by a prefix sum on the device. The host reads back only the total.
  *   count_tiles:      live slots per tile of SCAN_TILE slots
  *   scan_tile_counts: one work-group turns the tile counts into exclusive offsets and writes the total
- *   scatter_rays:     each live slot goes to its tile's offset plus its rank within the tile
+ *   scatter_rays:     each live slot goes to its tile's offset plus its rank within the tile (its ray, path state
+ *                     and, with FEATURE_REFRACTION, its medium stack)
  * Every kernel runs with work-groups of SCAN_GROUP items (the host's fixed work-group size). */
 #include "types.h"
 
@@ -59,7 +60,8 @@ __kernel void scan_tile_counts(uint num_tiles, __global uint* tile_counts, __glo
 }
 
 __kernel void scatter_rays(uint n, __global const Ray* slots, __global const PathState* slot_paths,
-                           __global const uint* tile_offsets, __global Ray* out_rays, __global PathState* out_paths) {
+                           __global const MediumStack* slot_media, __global const uint* tile_offsets,
+                           __global Ray* out_rays, __global PathState* out_paths, __global MediumStack* out_media) {
   __local uint s[SCAN_GROUP];
   uint lid = get_local_id(0), tile = get_group_id(0);
   uint begin = tile * SCAN_TILE + lid * SCAN_PER_ITEM;
@@ -69,6 +71,7 @@ __kernel void scatter_rays(uint n, __global const Ray* slots, __global const Pat
     if (slots[k].dir.w < 0.0f) continue;
     out_rays[dst] = slots[k];
     out_paths[dst] = slot_paths[k];
+    if (FEATURE(FEATURE_REFRACTION)) out_media[dst] = slot_media[k];
     ++dst;
   }
 }

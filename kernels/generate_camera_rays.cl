@@ -1,10 +1,11 @@
 /* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count): cam.spp per pixel,
  * consecutive in the depth-0 ray queue (so a pixel's items stay contiguous, as accumulate needs), each with
- * weight 1 / spp, in air. */
+ * weight 1 / spp, in air (media: with FEATURE_REFRACTION only). */
 #include "camera.h"
+#include "ray_tree.h"
 
 __kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, __global Ray* rays,
-                                   __global PathState* paths) {
+                                   __global PathState* paths, __global MediumStack* media) {
   uint i = get_global_id(0);
   uint spp = camera_spp(cam);
   if (i >= count * spp) return;
@@ -12,15 +13,17 @@ __kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, __g
   uint x = pixel % cam.width, y = pixel / cam.width;
   rays[i] = camera_sample_ray(cam, x, y, s);
   paths[i] = camera_sample_path(cam, pixel, s);
+  if (FEATURE(FEATURE_REFRACTION)) media[i] = air_medium();
 }
 
 /* generate_point_rays: the camera rays through image points points[first, first + count) (xy; adaptive
  * supersampling, host/adaptive.h), unit weight; item i's "pixel" is its point's index, first + i. */
 __kernel void generate_point_rays(Camera cam, uint first, uint count, __global const float4* points, __global Ray* rays,
-                                  __global PathState* paths) {
+                                  __global PathState* paths, __global MediumStack* media) {
   uint i = get_global_id(0);
   if (i >= count) return;
   float4 p = points[first + i];
   rays[i] = camera_ray(cam, p.x, p.y);
   paths[i] = camera_sample_path(cam, first + i, 0u);
+  if (FEATURE(FEATURE_REFRACTION)) media[i] = air_medium();
 }

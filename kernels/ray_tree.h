@@ -1,7 +1,7 @@
 /* ray_tree.h: the Whitted ray tree: which child rays a hit spawns (mirror reflection, refraction), with
  * what weight, through which media.
  *
- * Media. A ray carries the dielectrics it is inside (PathState.media). The medium a ray travels in is the
+ * Media. A ray carries the dielectrics it is inside (its MediumStack, types.h). The medium a ray travels in is the
  * one of highest priority there (the latest entered among equals), or air (ior 1, no absorption). Crossing
  * the surface of a material of lower priority than the current medium is no interface at all: the ray
  * passes straight on (nested dielectrics, Schmidt & Budge 2002). So a glass holding water is modelled as a
@@ -25,21 +25,30 @@
 
 INLINE int is_dielectric(GLOBAL const Material* m) { return m->kt.x > 0.0f || m->kt.y > 0.0f || m->kt.z > 0.0f; }
 
+/* The medium stack of a ray in air, as every camera ray starts. */
+INLINE MediumStack air_medium(void) {
+  MediumStack m;
+  for (int k = 0; k < MEDIUM_STACK_SIZE; ++k) m.media[k] = NO_INDEX;
+  m.count = 0;
+  m.passes = 0;
+  return m;
+}
+
 /* The index in p.media of the current medium, or -1 for air. */
-INLINE int current_medium(GLOBAL const Material* materials, PathState p) {
+INLINE int current_medium(GLOBAL const Material* materials, MediumStack p) {
   int best = -1;
-  for (uint i = 0; i < p.num_media; ++i)
+  for (uint i = 0; i < p.count; ++i)
     if (best < 0 || materials[p.media[i]].priority >= materials[p.media[best]].priority) best = (int)i;
   return best;
 }
 
-INLINE float medium_ior(GLOBAL const Material* materials, PathState p) {
+INLINE float medium_ior(GLOBAL const Material* materials, MediumStack p) {
   int c = current_medium(materials, p);
   return c < 0 ? 1.0f : materials[p.media[c]].ior;
 }
 
 /* The share of a ray's weight that survives `dist` through its current medium. */
-INLINE float3 medium_transmittance(GLOBAL const Material* materials, PathState p, float dist) {
+INLINE float3 medium_transmittance(GLOBAL const Material* materials, MediumStack p, float dist) {
   if (!FEATURE(FEATURE_REFRACTION)) return make_float3(1.0f, 1.0f, 1.0f);
   int c = current_medium(materials, p);
   if (c < 0 || !(dist > 0.0f)) return make_float3(1.0f, 1.0f, 1.0f);
@@ -48,16 +57,16 @@ INLINE float3 medium_transmittance(GLOBAL const Material* materials, PathState p
   return exp(-a * fmin(dist, 1e30f));
 }
 
-INLINE PathState push_medium(PathState p, uint material) {
-  if (p.num_media < MEDIUM_STACK_SIZE) p.media[p.num_media++] = material;
+INLINE MediumStack push_medium(MediumStack p, uint material) {
+  if (p.count < MEDIUM_STACK_SIZE) p.media[p.count++] = material;
   return p;
 }
 
-INLINE PathState pop_medium(PathState p, uint material) {
-  for (int i = (int)p.num_media - 1; i >= 0; --i) {
+INLINE MediumStack pop_medium(MediumStack p, uint material) {
+  for (int i = (int)p.count - 1; i >= 0; --i) {
     if (p.media[i] != material) continue;
-    for (uint j = (uint)i; j + 1 < p.num_media; ++j) p.media[j] = p.media[j + 1];
-    p.num_media--;
+    for (uint j = (uint)i; j + 1 < p.count; ++j) p.media[j] = p.media[j + 1];
+    p.media[--p.count] = NO_INDEX;
     break;
   }
   return p;
@@ -68,10 +77,10 @@ INLINE PathState pop_medium(PathState p, uint material) {
 typedef struct Interface {
   int pass;
   float n1, n2;
-  PathState beyond;
+  MediumStack beyond;
 } Interface;
 
-INLINE Interface dielectric_interface(GLOBAL const Material* materials, PathState p, uint material, int entering) {
+INLINE Interface dielectric_interface(GLOBAL const Material* materials, MediumStack p, uint material, int entering) {
   Interface f;
   int c = current_medium(materials, p);
   uint prio = materials[material].priority;
@@ -96,9 +105,10 @@ INLINE void kill_ray(GLOBAL Ray* r) {
   r->dir = make_float4(0.0f, 0.0f, 1.0f, -1.0f);
 }
 
-/* Writes child ray `r` with state `s` if its weight and depth allow; counts what it cuts. */
-INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, uint kind, GLOBAL Ray* r,
-                       GLOBAL PathState* out, GLOBAL uint* counters) {
+/* Writes child ray `r` with state `s` and media `m` (kept only with FEATURE_REFRACTION) if its weight and depth
+ * allow; counts what it cuts. */
+INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, MediumStack m, uint kind, GLOBAL Ray* r,
+                       GLOBAL PathState* out, GLOBAL MediumStack* out_medium, GLOBAL uint* counters) {
   if (s.depth > sc.max_depth) {
     COUNT(counters, COUNTER_CUT_BY_DEPTH);
     return;
@@ -111,43 +121,47 @@ INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, u
   r->org = make_float4(org.x, org.y, org.z, 0.0f);
   r->dir = make_float4(dir.x, dir.y, dir.z, RT_INFINITY);
   *out = s;
+  if (FEATURE(FEATURE_REFRACTION)) {
+    m.passes = 0; /* a real interaction */
+    *out_medium = m;
+  }
   COUNT(counters, kind == RAY_REFLECTION ? COUNTER_REFLECTION : COUNTER_REFRACTION);
 }
 
 INLINE PathState child_state(PathState p, float3 weight) {
   p.weight = make_float4(weight.x, weight.y, weight.z, 0.0f);
   p.depth += 1;
-  p.passes = 0;
   return p;
 }
 
 /* The ray continuing straight through a surface that is no interface (nested dielectrics). */
-INLINE void emit_pass_through(float3 p, float3 ng, float3 d, Interface f, float3 weight, GLOBAL Ray* r,
-                              GLOBAL PathState* out, GLOBAL uint* counters) {
-  PathState s = f.beyond;
-  if (s.passes + 1 > MAX_PASSES) return;
-  s.passes += 1;
+INLINE void emit_pass_through(float3 p, float3 ng, float3 d, Interface f, PathState s, float3 weight, GLOBAL Ray* r,
+                              GLOBAL PathState* out, GLOBAL MediumStack* out_medium, GLOBAL uint* counters) {
+  MediumStack m = f.beyond;
+  if (m.passes + 1 > MAX_PASSES) return;
+  m.passes += 1;
   s.weight = make_float4(weight.x, weight.y, weight.z, 0.0f);
   float3 o = offset_ray(p, -ng);
   r->org = make_float4(o.x, o.y, o.z, 0.0f);
   r->dir = make_float4(d.x, d.y, d.z, RT_INFINITY);
   *out = s;
+  *out_medium = m;
   COUNT(counters, COUNTER_REFRACTION);
 }
 
 /* Reflection and refraction children of a hit on material m at p (ng: geometric normal facing the incoming
- * unit direction d; n: shading normal on the same side), for a ray with state `path` and arriving weight. */
+ * unit direction d; n: shading normal on the same side), for a ray with state `path` in `medium` and arriving weight. */
 INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, GLOBAL const Material* m, uint material,
                            float3 od, float3 p, float3 ng, float3 n, float3 d, int front, PathState path,
-                           float3 weight, GLOBAL Ray* child_rays, GLOBAL PathState* child_paths,
-                           GLOBAL uint* counters) {
+                           MediumStack medium, float3 weight, GLOBAL Ray* child_rays, GLOBAL PathState* child_paths,
+                           GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
   float cos_i = fmin(1.0f, fmax(0.0f, -dot(d, n)));
   float3 kr = to_float3(m->kr), kt = to_float3(m->kt);
   float3 wr = kr, wt = make_float3(0.0f, 0.0f, 0.0f);
-  PathState beyond = path;
+  MediumStack beyond = medium;
   float n1 = 1.0f, n2 = 1.0f, cos_t = -1.0f;
   if (FEATURE(FEATURE_REFRACTION) && is_dielectric(m)) {
-    Interface f = dielectric_interface(materials, path, material, front);
+    Interface f = dielectric_interface(materials, medium, material, front);
     n1 = f.n1, n2 = f.n2, beyond = f.beyond;
     cos_t = refracted_cos(cos_i, n1, n2);
     int tir = cos_t < 0.0f;
@@ -165,7 +179,7 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
     float3 one = make_float3(1.0f, 1.0f, 1.0f);
     wr = kr * (m->fresnel == FRESNEL_NONE ? od : od + (one - od) * schlick_weight(cos_i));
   } else if (m->fresnel != FRESNEL_NONE) {
-    float n_out = medium_ior(materials, path);
+    float n_out = FEATURE(FEATURE_REFRACTION) ? medium_ior(materials, medium) : 1.0f;
     float ct = refracted_cos(cos_i, n_out, m->ior);
     wr = kr * (m->fresnel == FRESNEL_SCHLICK ? fresnel_schlick(cos_i, ct, n_out, m->ior) : fresnel_dielectric(cos_i, ct, n_out, m->ior));
   }
@@ -173,14 +187,14 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
   float3 r = reflect_dir(d, n);
   if (dot(r, ng) <= 0.0f) r = reflect_dir(d, ng);
   if (FEATURE(FEATURE_REFLECTION) && max3(wr) > 0.0f)
-    emit_child(sc, offset_ray(p, ng), r, child_state(path, weight * wr), RAY_REFLECTION, &child_rays[0], &child_paths[0],
-               counters);
+    emit_child(sc, offset_ray(p, ng), r, child_state(path, weight * wr), medium, RAY_REFLECTION, &child_rays[0],
+               &child_paths[0], &child_media[0], counters);
   if (FEATURE(FEATURE_REFRACTION) && max3(wt) > 0.0f) {
     float3 t = refract_dir(d, n, n1, n2, cos_t);
     if (dot(t, ng) >= 0.0f) t = refract_dir(d, ng, n1, n2, refracted_cos(fmin(1.0f, -dot(d, ng)), n1, n2));
     if (isfinite3(t) && dot(t, ng) < 0.0f)
-      emit_child(sc, offset_ray(p, -ng), t, child_state(beyond, weight * wt), RAY_REFRACTION, &child_rays[1],
-                 &child_paths[1], counters);
+      emit_child(sc, offset_ray(p, -ng), t, child_state(path, weight * wt), beyond, RAY_REFRACTION, &child_rays[1],
+                 &child_paths[1], &child_media[1], counters);
   }
 }
 

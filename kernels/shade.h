@@ -228,11 +228,11 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
 
 /* Shades one ray of the tree at its hit (or miss). Returns the radiance that needs no shadow test, writes
  * sc.shadow_slots shadow rays to shadow_out (light_samples(L) per light, dead where it cannot contribute) and up
- * to two children to child_rays/child_paths ([0] reflection, [1] refraction or pass-through; dead ones
- * have tmax < 0). Everything is already scaled by the ray's weight and the absorption on its way. */
+ * to two children to child_rays/child_paths/child_media ([0] reflection, [1] refraction or pass-through; dead ones
+ * have tmax < 0; child_media only with FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the absorption on its way. */
 INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstants sc, Ray ray, Hit hit, PathState path,
-                                  GLOBAL ShadowRay* shadow_out, GLOBAL Ray* child_rays, GLOBAL PathState* child_paths,
-                                  GLOBAL uint* counters) {
+                                  MediumStack medium, GLOBAL ShadowRay* shadow_out, GLOBAL Ray* child_rays,
+                                  GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
   int spawns = (FEATURE(FEATURE_REFLECTION) || FEATURE(FEATURE_REFRACTION)) && sc.max_depth > 0;
   if (spawns) { /* without secondary rays the child slots do not exist */
     kill_ray(&child_rays[0]);
@@ -241,7 +241,7 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   COUNT(counters, COUNTER_DEPTH_BASE + min(path.depth, (uint)MAX_TREE_DEPTH));
   float3 d = normalize(to_float3(ray.dir));
   float dist = hit.prim == PRIM_NONE ? RT_INFINITY : hit.t * length(to_float3(ray.dir));
-  float3 weight = to_float3(path.weight) * medium_transmittance(sd.materials, path, dist);
+  float3 weight = to_float3(path.weight) * medium_transmittance(sd.materials, medium, dist);
   if (hit.prim == PRIM_NONE) {
     for (uint j = 0; j < sc.shadow_slots; ++j) kill_shadow_ray(&shadow_out[j]);
     return weight * to_float3(sc.background);
@@ -249,10 +249,10 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   SurfacePoint sp = surface_point(g, sd, ray, hit);
   GLOBAL const Material* m = &sd.materials[sp.material];
   if (spawns && FEATURE(FEATURE_REFRACTION) && is_dielectric(m)) {
-    Interface f = dielectric_interface(sd.materials, path, sp.material, sp.front);
+    Interface f = dielectric_interface(sd.materials, medium, sp.material, sp.front);
     if (f.pass) {
       for (uint j = 0; j < sc.shadow_slots; ++j) kill_shadow_ray(&shadow_out[j]);
-      emit_pass_through(sp.p, sp.ng, d, f, weight, &child_rays[1], &child_paths[1], counters);
+      emit_pass_through(sp.p, sp.ng, d, f, path, weight, &child_rays[1], &child_paths[1], &child_media[1], counters);
       return make_float3(0.0f, 0.0f, 0.0f);
     }
   }
@@ -260,8 +260,8 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   float3 eye = to_float3(ray.org);
   light_shadow_rays(g, sd, sc, m, od, sp, eye, -d, weight, path, shadow_out, counters);
   if (spawns)
-    spawn_children(sd.materials, sc, m, sp.material, od, sp.p, sp.ng, sp.n, d, sp.front, path, weight, child_rays,
-                 child_paths, counters);
+    spawn_children(sd.materials, sc, m, sp.material, od, sp.p, sp.ng, sp.n, d, sp.front, path, medium, weight,
+                   child_rays, child_paths, child_media, counters);
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);
 }
 

@@ -1,17 +1,19 @@
 /* shade_surface: the local model and the ray tree at the hits of rays [first, first + count) of a queue.
  * Item i writes the radiance that needs no shadow test to local_radiance[i], its sc.shadow_slots shadow
  * rays (light_samples(L) per light, light after light) to shadow_rays[i * sc.shadow_slots + slot], and its two child slots child_rays/child_paths[2 i], [2 i + 1]
- * (reflection, refraction), dead (tmax < 0) where no child is traced. */
+ * (reflection, refraction), dead (tmax < 0) where no child is traced. The medium stacks (media, child_media)
+ * exist only in variants with FEATURE_REFRACTION: the host passes null buffers otherwise. */
 #include "shade.h"
 
 __kernel void shade_surface(uint first, uint count, __global const Ray* rays, __global const PathState* paths,
-                            __global const Hit* hits, SceneConstants sc, __global float4* local_radiance,
-                            __global ShadowRay* shadow_rays, __global Ray* child_rays, __global PathState* child_paths,
-                            __global uint* counters, SHADING_DATA_PARAMS, SCENE_GEOMETRY_PARAMS) {
+                            __global const MediumStack* media, __global const Hit* hits, SceneConstants sc,
+                            __global float4* local_radiance, __global ShadowRay* shadow_rays, __global Ray* child_rays,
+                            __global PathState* child_paths, __global MediumStack* child_media, __global uint* counters, SHADING_DATA_PARAMS, SCENE_GEOMETRY_PARAMS) {
   uint i = get_global_id(0);
   if (i >= count) return;
+  MediumStack medium = FEATURE(FEATURE_REFRACTION) ? media[first + i] : air_medium();
   float3 c = shade_surface_point(scene_geometry(SCENE_GEOMETRY_ARGS), shading_data(SHADING_DATA_ARGS), sc,
-                                 rays[first + i], hits[i], paths[first + i], &shadow_rays[i * sc.shadow_slots],
-                                 &child_rays[2 * i], &child_paths[2 * i], counters);
+                                 rays[first + i], hits[i], paths[first + i], medium, &shadow_rays[i * sc.shadow_slots],
+                                 &child_rays[2 * i], &child_paths[2 * i], &child_media[2 * i], counters);
   local_radiance[i] = (float4)(c, 0.0f);
 }

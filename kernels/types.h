@@ -55,18 +55,23 @@ typedef struct Hit {
 #define MEDIUM_STACK_SIZE 4
 
 /* What a ray of the ray tree carries besides its geometry: the weight of its contribution to its pixel,
- * its depth, and the dielectrics it is inside (material indices, innermost last; see ray_tree.h). */
+ * its depth, its kind and the camera sample it descends from. */
 typedef struct PathState {
   float4 weight;  /* rgb throughput; w unused */
   uint pixel;     /* index into the frame buffer: y * width + x */
   uint depth;     /* 0 for camera rays; children of a depth-d ray have depth d + 1 */
   uint kind;      /* RAY_CAMERA, RAY_REFLECTION or RAY_REFRACTION */
-  uint num_media; /* entries used in media[] */
-  uint media[MEDIUM_STACK_SIZE];
-  uint passes;    /* surfaces crossed without interaction (nested dielectrics) since the last real hit */
   uint sample;    /* the camera sample of its pixel it descends from (the random-number key, kernels/random.h) */
-  uint pad1, pad2;
 } PathState;
+
+/* The dielectrics a ray is inside (material indices, innermost last; see ray_tree.h) and the surfaces it has
+ * crossed without interaction (nested dielectrics) since its last real hit. Only kernel variants with
+ * FEATURE_REFRACTION keep it: in a queue of its own beside the path states, so other scenes' rays are lean. */
+typedef struct MediumStack {
+  uint media[MEDIUM_STACK_SIZE];
+  uint count;  /* entries used in media[] */
+  uint passes;
+} MediumStack;
 
 /* Ray counters kept by the stages (the --stats figures). */
 #define COUNTER_SHADOW 0
@@ -227,9 +232,9 @@ typedef struct SceneConstants {
 /* The layout checked on both sides: sizes, and the offsets of fields that follow float4s. The host checks it
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
-  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
+  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
       SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
-      OFFSET(PathState, pixel) OFFSET(PathState, media) OFFSET(PathState, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
+      OFFSET(PathState, pixel) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
       OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows)
@@ -239,7 +244,8 @@ typedef struct SceneConstants {
 #define RT_CHECK_LAYOUT(T, size) static_assert(sizeof(T) == (size) && alignof(T) <= 16, #T " layout")
 RT_CHECK_LAYOUT(Ray, 32);
 RT_CHECK_LAYOUT(Hit, 16);
-RT_CHECK_LAYOUT(PathState, 64);
+RT_CHECK_LAYOUT(PathState, 32);
+RT_CHECK_LAYOUT(MediumStack, 24);
 RT_CHECK_LAYOUT(ShadowRay, 48);
 RT_CHECK_LAYOUT(Bvh2Node, 32);
 RT_CHECK_LAYOUT(Triangle, 64);
@@ -254,7 +260,8 @@ RT_CHECK_LAYOUT(SceneConstants, 64);
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");
 static_assert(offsetof(Camera, width) == 64, "Camera fields");
-static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, sample) == 52, "PathState fields");
+static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, sample) == 28, "PathState fields");
+static_assert(offsetof(MediumStack, count) == 16, "MediumStack fields");
 static_assert(offsetof(ShadowRay, radiance) == 32, "ShadowRay fields");
 static_assert(offsetof(SceneConstants, num_lights) == 32, "SceneConstants fields");
 #endif

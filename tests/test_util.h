@@ -86,7 +86,6 @@ inline PathState camera_path_state() {
   PathState s{};
   s.weight = make_float4(1, 1, 1, 0);
   s.kind = RAY_CAMERA;
-  for (uint& m : s.media) m = NO_INDEX;
   return s;
 }
 

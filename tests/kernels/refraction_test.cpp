@@ -82,6 +82,7 @@ struct TreeStep {
   Hit hit;
   Ray child[2];
   PathState path[2];
+  MediumStack medium[2];
 };
 
 struct HostTracer {
@@ -97,14 +98,14 @@ struct HostTracer {
     return SceneGeometry{bvh.nodes.data(), bvh.prim_refs.data(), scene.triangles.data(), scene.spheres.data(),
                          scene.planes.data(), uint(bvh.nodes.size()), uint(scene.planes.size())};
   }
-  TreeStep step(Ray ray, PathState path) {
+  TreeStep step(Ray ray, PathState path, MediumStack medium = air_medium()) {
     TreeStep s;
     s.hit = intersect_bvh2(geometry(), ray, 0);
     ShadowRay shadow[1];
     SceneConstants sc = scene_constants(scene);
     sc.max_depth = 16;
-    shade_surface_point(geometry(), ShadingData{scene.materials.data(), scene.lights.data(), nullptr, nullptr, nullptr}, sc, ray, s.hit, path, shadow, s.child,
-                        s.path, counters);
+    shade_surface_point(geometry(), ShadingData{scene.materials.data(), scene.lights.data(), nullptr, nullptr, nullptr}, sc, ray, s.hit, path, medium, shadow,
+                        s.child, s.path, s.medium, counters);
     return s;
   }
 };
@@ -127,10 +128,10 @@ TEST(RayTree, GlassSlabParallelExitLateralShiftAndAbsorption) {
   Ray ray{make_float4(-d.x * 3, -d.y * 3, 0, 0), make_float4(d.x, d.y, d.z, INFINITY)};
   TreeStep top = tr.step(ray, test::camera_path_state());
   ASSERT_GE(top.child[1].dir.w, 0.0f);
-  EXPECT_EQ(top.path[1].num_media, 1u);
-  TreeStep bottom = tr.step(top.child[1], top.path[1]);
+  EXPECT_EQ(top.medium[1].count, 1u);
+  TreeStep bottom = tr.step(top.child[1], top.path[1], top.medium[1]);
   ASSERT_GE(bottom.child[1].dir.w, 0.0f);
-  EXPECT_EQ(bottom.path[1].num_media, 0u);
+  EXPECT_EQ(bottom.medium[1].count, 0u);
   float3 out = f3(bottom.child[1].dir);
   EXPECT_NEAR(out.x, d.x, 1e-6f);
   EXPECT_NEAR(out.y, d.y, 1e-6f);
@@ -155,7 +156,7 @@ TEST(RayTree, RayAlongASphereDiameterPassesUndeviated) {
   Ray ray{make_float4(1 - 5 * d.x, 2 - 5 * d.y, 3 - 5 * d.z, 0), make_float4(d.x, d.y, d.z, INFINITY)};
   TreeStep in = tr.step(ray, test::camera_path_state());
   ASSERT_GE(in.child[1].dir.w, 0.0f);
-  TreeStep out = tr.step(in.child[1], in.path[1]);
+  TreeStep out = tr.step(in.child[1], in.path[1], in.medium[1]);
   ASSERT_GE(out.child[1].dir.w, 0.0f);
   for (const Ray& r : {in.child[1], out.child[1]}) EXPECT_NEAR(dot(f3(r.dir), d), 1.0f, 1e-6f);
   EXPECT_NEAR(out.hit.t, 3.0f, 1e-4f);  // the diameter
@@ -165,16 +166,14 @@ TEST(RayTree, TotalInternalReflectionInsideGlassSendsEverythingBack) {
   HostTracer tr;
   test::add_plane(tr.scene, {0, 1, 0}, 0.0f, test::add_material(tr.scene, glass(1.5f), "glass"));
   tr.build();
-  PathState inside = test::camera_path_state();
-  inside.num_media = 1;
-  inside.media[0] = 0;
+  MediumStack inside = push_medium(air_medium(), 0);
   double a = rad(50.0);  // beyond 41.8 degrees, from inside going up
   Ray ray{make_float4(0, -1, 0, 0), make_float4(float(std::sin(a)), float(std::cos(a)), 0, INFINITY)};
-  TreeStep s = tr.step(ray, inside);
+  TreeStep s = tr.step(ray, test::camera_path_state(), inside);
   EXPECT_LT(s.child[1].dir.w, 0.0f);  // no refraction
   ASSERT_GE(s.child[0].dir.w, 0.0f);
   EXPECT_NEAR(s.path[0].weight.x, 1.0f, 1e-6f);
-  EXPECT_EQ(s.path[0].num_media, 1u);  // still inside
+  EXPECT_EQ(s.medium[0].count, 1u);  // still inside
   EXPECT_EQ(tr.counters[COUNTER_TOTAL_INTERNAL], 1u);
 }
 
@@ -198,15 +197,15 @@ TEST(RayTree, NestedDielectricsFollowPriorities) {
   g.priority = 1;
   w.priority = 2;
   uint gi = test::add_material(s, g, "glass"), wi = test::add_material(s, w, "water");
-  PathState in_glass = push_medium(test::camera_path_state(), gi);
+  MediumStack in_glass = push_medium(air_medium(), gi);
   Interface enter_water = dielectric_interface(s.materials.data(), in_glass, wi, 1);
   EXPECT_FALSE(enter_water.pass);
   EXPECT_FLOAT_EQ(enter_water.n1, 1.5f);
   EXPECT_FLOAT_EQ(enter_water.n2, 1.33f);
-  PathState in_both = enter_water.beyond;
+  MediumStack in_both = enter_water.beyond;
   Interface leave_glass = dielectric_interface(s.materials.data(), in_both, gi, 0);
   EXPECT_TRUE(leave_glass.pass);  // the glass's inner wall lies inside the water
-  EXPECT_EQ(leave_glass.beyond.num_media, 1u);
+  EXPECT_EQ(leave_glass.beyond.count, 1u);
   Interface enter_glass_again = dielectric_interface(s.materials.data(), leave_glass.beyond, gi, 1);
   EXPECT_TRUE(enter_glass_again.pass);
   Interface leave_water = dielectric_interface(s.materials.data(), enter_glass_again.beyond, wi, 0);
@@ -216,7 +215,7 @@ TEST(RayTree, NestedDielectricsFollowPriorities) {
   Interface leave_glass_out = dielectric_interface(s.materials.data(), leave_water.beyond, gi, 0);
   EXPECT_FALSE(leave_glass_out.pass);
   EXPECT_FLOAT_EQ(leave_glass_out.n2, 1.0f);
-  EXPECT_EQ(leave_glass_out.beyond.num_media, 0u);
+  EXPECT_EQ(leave_glass_out.beyond.count, 0u);
 }
 
 TEST(RayTree, DepthLimitAndWeightCutoffStopChildren) {

@@ -130,9 +130,10 @@ TEST(Shade, LightsSumOneShadowRayEach) {
   ShadowRay shadow[2];
   Ray child_rays[2];
   PathState child_paths[2];
+  MediumStack child_media[2];
   uint counters[NUM_COUNTERS] = {};
   float3 local = shade_surface_point(g, ShadingData{s.materials.data(), s.lights.data(), nullptr, nullptr, nullptr}, sc, ray, hit, test::camera_path_state(),
-                                     shadow, child_rays, child_paths, counters);
+                                     air_medium(), shadow, child_rays, child_paths, child_media, counters);
   EXPECT_LT(child_rays[0].dir.w, 0.0f);  // a matte surface spawns no children
   EXPECT_LT(child_rays[1].dir.w, 0.0f);
   EXPECT_NEAR(local.x, 0.01f + 0.4f * 0.5f * 0.5f, 1e-6f);

@@ -36,8 +36,10 @@ struct TriangleScene {
     ShadowRay shadow[1];
     Ray cr[2];
     PathState cp[2];
+    MediumStack cm[2];
     uint counters[NUM_COUNTERS] = {};
-    shade_surface_point(g(), sd(), scene_constants(s), ray, hit, test::camera_path_state(), shadow, cr, cp, counters);
+    shade_surface_point(g(), sd(), scene_constants(s), ray, hit, test::camera_path_state(), air_medium(), shadow, cr, cp, cm,
+                        counters);
     return shadow[0].ray.dir.w < 0 ? 0.0f : shadow[0].radiance.x;
   }
 };
