@@ -9,9 +9,6 @@ add_executable(raytree_robustness robustness_report.cpp ${CMAKE_SOURCE_DIR}/test
 target_link_libraries(raytree_robustness PRIVATE raytree_core)
 
 # Specialized against generic kernels (README.md, "Benchmarks").
-add_executable(raytree_variants variants_bench.cpp)
-target_link_libraries(raytree_variants PRIVATE raytree_core)
-target_compile_definitions(raytree_variants PRIVATE RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")
 # The gallery's contact sheet (bench/gallery.sh).
 add_executable(raytree_contact_sheet contact_sheet.cpp)
 target_link_libraries(raytree_contact_sheet PRIVATE PkgConfig::OIIO)

@@ -2,6 +2,7 @@
 // on OpenCL, Embree 1-wide and, for primary and shadow rays, Embree 16-wide -> compare hits -> time the
 // builds -> time whole renders on both backends. Times are medians of BenchOptions::runs after a warm-up.
 #include "bench.h"
+#include "bench_variants.h"
 
 #include "atomic_file.h"
 
@@ -271,6 +272,7 @@ struct SceneResult {
   KindResult kinds[NUM_RECORDED_KINDS];
   BuildResult build;
   RenderTimes opencl, embree;
+  VariantResult variants;
 };
 
 RenderOptions render_options(const BenchOptions& o) {
@@ -352,6 +354,8 @@ SceneResult bench_scene(const Scene& scene, const std::string& name, const Bench
     render_embree(scene, ro, &st);
     return st;
   });
+  log << "bench: " << name << ": kernel variants\n";
+  res.variants = bench_variants(scene, ro, o.runs, res.opencl.ms);
   return res;
 }
 
@@ -413,6 +417,7 @@ json scene_json(const SceneResult& s) {
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k) j[keys[k]] = kind_json(s.kinds[k]);
   j["build"] = build_json(s.build);
   j["render"] = render_json(s);
+  j["variants"] = variants_json(s.variants);
   return j;
 }
 
@@ -576,6 +581,9 @@ json run_bench(const BenchOptions& o, std::ostream& out, std::ostream& log) {
   print_replay_table(out, results, o.runs);
   print_build_table(out, results);
   print_render_table(out, results, o.runs);
+  std::vector<std::pair<std::string, VariantResult>> variants;
+  for (const SceneResult& s : results) variants.emplace_back(s.name, s.variants);
+  print_variants_table(out, variants, o.runs);
   if (!o.json_path.empty()) write_bench_json(o.json_path, doc);
   return doc;
 }

@@ -1,6 +1,7 @@
 // bench_test.cpp: the `raytree bench` machinery (host/bench.h) on a small scene, and the ray recorder it
 // replays (render.h: RayRecorder). No timing is asserted: only that every figure is there, that the two
 // sides agree on every primary ray, and that the recording holds each ray of the render once.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -44,7 +45,7 @@ TEST(Bench, WhittedAt32x32HasEveryFigure) {
   for (const char* k : {"device", "driver", "commit"}) EXPECT_FALSE(doc[k].get<std::string>().empty()) << k;
   ASSERT_TRUE(doc["scenes"].contains("whitted.json")) << doc.dump(2);
   const json& s = doc["scenes"]["whitted.json"];
-  EXPECT_EQ(keys_of(s), (std::set<std::string>{"primary", "shadow", "reflection", "refraction", "build", "render"}));
+  EXPECT_EQ(keys_of(s), (std::set<std::string>{"primary", "shadow", "reflection", "refraction", "build", "render", "variants"}));
 
   const std::set<std::string> packet_kind = {"opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches",
                                              "embree16_mrays", "ratio_vs_embree16", "rays"};
@@ -67,6 +68,18 @@ TEST(Bench, WhittedAt32x32HasEveryFigure) {
   EXPECT_GT(s["render"]["opencl_ms"].get<double>(), 0.0);
   EXPECT_GT(s["render"]["embree_ms"].get<double>(), 0.0);
   EXPECT_NE(out.str().find("Ray replay"), std::string::npos) << out.str();
+
+  const json& v = s["variants"];
+  EXPECT_EQ(v["variant"].get<std::string>().rfind("-DRT_FEATURES=", 0), 0u) << v.dump();
+  std::vector<std::string> bits = v["features"];
+  for (const char* f : {"spheres", "planes", "reflection", "refraction"})
+    EXPECT_NE(std::find(bits.begin(), bits.end(), f), bits.end()) << f;
+  EXPECT_EQ(std::find(bits.begin(), bits.end(), "triangles"), bits.end());  // the Whitted scene has no mesh
+  for (const char* variant : {"specialized", "generic"})
+    for (const char* t : {"render_ms", "cold_build_ms", "cached_build_ms", "cached_first_launch_ms"})
+      EXPECT_GT(v[variant][t].get<double>(), 0.0) << variant << " " << t;
+  EXPECT_GT(v["speedup"].get<double>(), 0.0);
+  EXPECT_NE(out.str().find("Kernel variants"), std::string::npos) << out.str();
 }
 
 TEST(Bench, SkipsScenesThatDoNotLoad) {
