@@ -47,6 +47,7 @@ add_library(raytree_core STATIC
   host/scene_features.cpp
   host/file_bytes.cpp
   host/image_io.cpp
+  host/run_limits.cpp
   host/mesh_normals.cpp
   host/mesh_obj.cpp
   host/mesh_ply.cpp

@@ -15,6 +15,7 @@
 #include "device_scene.h"
 #include "embree_scene.h"
 #include "errors.h"
+#include "run_limits.h"
 #include "program_loader.h"
 
 namespace raytree {
@@ -61,6 +62,7 @@ bool parse_number(const char*& p, float& out) {
 }
 
 std::vector<Ray> read_text_rays(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the rays file");
   std::vector<Ray> rays;
@@ -83,6 +85,7 @@ std::vector<Ray> read_text_rays(const std::string& path) {
 }
 
 std::vector<Ray> read_binary_rays(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the rays file");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -106,15 +109,14 @@ std::vector<Ray> read_binary_rays(const std::string& path) {
 RayCaster::RayCaster(const Scene& scene, const CastOptions& o)
     : cl_(o.device), double_precision_(o.double_precision), naive_(o.naive_intersection) {
   try {
-    if (o.double_precision && !cl_.device.fp64)
-      throw RuntimeError("--precision double needs cl_khr_fp64, which " + cl_.device.name + " does not report");
+    if (o.double_precision) require_fp64(cl_.device, "--precision double");
     std::string options = std::string(o.double_precision ? "-DRT_DOUBLE " : "") + (o.naive_intersection ? "-DRT_NAIVE_INTERSECT" : "");
     ProgramLoader loader(cl_.context, cl_.device, o.kernel_cache, options);
     cl_.doing = "building kernels/cast_rays.cl";
     kernel_ = cl::Kernel(loader.load("cast_rays.cl"), "cast_rays");
     geometry_ = upload_geometry(cl_, scene, o.bvh_quality);
   } catch (const cl::Error& e) {
-    throw_cl_error(e, cl_.doing);
+    cl_.fail(e);
   }
 }
 
@@ -132,7 +134,7 @@ std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays, bool any_hit, Cas
     st.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return hits;
   } catch (const cl::Error& e) {
-    throw_cl_error(e, cl_.doing);
+    cl_.fail(e);
   }
 }
 

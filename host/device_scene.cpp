@@ -16,15 +16,31 @@ OpenClSession::OpenClSession(const std::string& selector) {
     context = cl::Context(device.device);
     queue = cl::CommandQueue(context, device.device, CL_QUEUE_PROFILING_ENABLE);
   } catch (const cl::Error& e) {
-    throw_cl_error(e, doing);
+    fail(e);
   }
 }
+
+void OpenClSession::fail(const cl::Error& e) const { throw_cl_error(e, doing + " on '" + device.name + "'"); }
 
 void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   if (bytes <= cl.device.max_alloc) return;
   char msg[320];
   std::snprintf(msg, sizeof msg, "the scene does not fit '%s': its %s need %.1f MiB in one buffer, and the device's largest allocation (CL_DEVICE_MAX_MEM_ALLOC_SIZE) is %.1f MiB",
                 cl.device.name.c_str(), what, double(bytes) / 1048576.0, double(cl.device.max_alloc) / 1048576.0);
+  throw RuntimeError(msg);
+}
+
+// The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
+static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh2& bvh, const Scene& scene) {
+  if (bytes <= cl.device.global_mem / 2) return;
+  const double mib = 1048576.0;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, primitive references %.3g, "
+                "triangles %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of global memory",
+                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh2Node)) / mib,
+                double(bvh.prim_refs.size() * sizeof(uint)) / mib, double(scene.triangles.size() * sizeof(Triangle)) / mib,
+                double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }
 
@@ -47,6 +63,10 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
+  g.bytes = bvh.nodes.size() * sizeof(Bvh2Node) + bvh.prim_refs.size() * sizeof(uint) +
+            scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
+            scene.planes.size() * sizeof(Plane);
+  check_fits(cl, g.bytes, bvh, scene);
   auto t0 = std::chrono::steady_clock::now();
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
   g.prim_refs = upload_buffer(cl, bvh.prim_refs, "BVH primitive references");
@@ -56,9 +76,6 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   cl.doing = "uploading the geometry";
   cl.queue.finish();
   g.upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  g.bytes = bvh.nodes.size() * sizeof(Bvh2Node) + bvh.prim_refs.size() * sizeof(uint) +
-            scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
-            scene.planes.size() * sizeof(Plane);
   return g;
 }
 

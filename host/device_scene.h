@@ -17,6 +17,8 @@ struct OpenClSession {
   cl::CommandQueue queue;  // in order, with profiling
   std::string doing;       // what is being done, for error messages
   explicit OpenClSession(const std::string& selector);
+  // Rethrows an OpenCL error as a RuntimeError naming the error, what was being done and the device.
+  [[noreturn]] void fail(const cl::Error& e) const;
   std::string describe() const { return device.name + " (" + device.platform_name + ", " + device.driver + ")"; }
 };
 
@@ -44,6 +46,8 @@ struct DeviceGeometry {
   void set_args(cl::Kernel& k, cl_uint first) const;
 };
 
+// Builds the BVH and uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size
+// if they exceed the device's global memory or one of them its largest allocation.
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality);
 
 }  // namespace raytree

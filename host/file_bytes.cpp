@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include "errors.h"
+#include "run_limits.h"
 
 namespace raytree {
 namespace {
@@ -19,6 +20,11 @@ std::string read_gzip_file(const std::string& path) {
   std::string data;
   for (;;) {
     size_t old = data.size(), chunk = std::max<size_t>(1u << 20, old);
+    if (old > limits().max_input_bytes) {
+      gzclose(f);
+      check_input_size(path, UINT64_MAX, "its decompressed contents");
+    }
+    chunk = size_t(std::min<uint64_t>(chunk, limits().max_input_bytes - old + 1));
     data.resize(old + chunk);
     int n = gzread(f, &data[old], unsigned(chunk));
     data.resize(old + size_t(std::max(n, 0)));
@@ -28,6 +34,7 @@ std::string read_gzip_file(const std::string& path) {
   std::string msg = gzerror(f, &err);
   gzclose(f);
   if (err != Z_OK) throw InputError(path + ": cannot decompress the gzip data: " + msg);
+  check_input_size(path, data.size(), "its decompressed contents");
   return data;
 }
 
@@ -42,6 +49,7 @@ bool ends_with_ignoring_case(const std::string& s, const std::string& suffix) {
 }
 
 std::string read_file_bytes(const std::string& path) {
+  check_input_file(path);
   if (ends_with_ignoring_case(path, ".gz")) return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");

@@ -11,6 +11,7 @@
 #include "cast.h"
 #include "errors.h"
 #include "image_io.h"
+#include "run_limits.h"
 #include "opencl.h"
 #include "render.h"
 #include "scene_features.h"
@@ -235,6 +236,13 @@ int cmd_bench(const BenchOptions& o) {
 int main(int argc, char** argv) {
   CLI::App app{"raytree: an OpenCL data-parallel Whitted ray tracer"};
   app.require_subcommand(1);
+  app.fallthrough();  // the limits below may also follow the subcommand
+  uint64_t max_pixels = limits().max_pixels;
+  double max_input_mib = double(limits().max_input_bytes) / 1048576.0;
+  app.add_option("--max-pixels", max_pixels, "the most pixels an image may have (default 8192 x 8192)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
+  app.add_option("--max-input-mib", max_input_mib, "the largest input file, and gunzipped contents, in MiB (default 4096)")
+      ->check(CLI::Range(1e-6, 1e9));
   CLI::App* devices = app.add_subcommand("devices", "list every OpenCL platform and device");
   CLI::App* render = app.add_subcommand("render", "render a scene to an image");
   RenderArgs ra;
@@ -310,6 +318,8 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  limits().max_pixels = max_pixels;
+  limits().max_input_bytes = uint64_t(max_input_mib * 1048576.0);
   try {
     if (*devices) return cmd_devices();
     if (*render) return cmd_render(ra);

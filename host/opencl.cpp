@@ -87,8 +87,20 @@ void throw_cl_error(const cl::Error& e, const std::string& context) {
                      std::to_string(e.err()) + ") while " + context);
 }
 
+// $RAYTREE_DEVICE_MEMORY_MIB in bytes, or 0 when unset. A malformed value is an error, not ignored.
+static cl_ulong memory_cap() {
+  const char* env = std::getenv("RAYTREE_DEVICE_MEMORY_MIB");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  double mib = std::strtod(env, &end);
+  if (*end != '\0' || !(mib > 0.0) || mib > 1e12)
+    throw InputError(std::string("RAYTREE_DEVICE_MEMORY_MIB='") + env + "': expected a positive number of MiB");
+  return cl_ulong(mib * 1048576.0);
+}
+
 std::vector<DeviceInfo> list_devices() {
   std::vector<DeviceInfo> out;
+  cl_ulong cap = memory_cap();
   std::vector<cl::Platform> platforms;
   try {
     cl::Platform::get(&platforms);
@@ -119,6 +131,7 @@ std::vector<DeviceInfo> list_devices() {
       info.compute_units = devices[d].getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
       info.global_mem = devices[d].getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
       info.max_alloc = devices[d].getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
+      if (cap) info.global_mem = std::min(info.global_mem, cap), info.max_alloc = std::min(info.max_alloc, cap);
       // Strings from some drivers carry a trailing NUL; strip it so they print and compare cleanly.
       for (std::string* s : {&info.platform_name, &info.name, &info.vendor, &info.version, &info.driver})
         while (!s->empty() && s->back() == '\0') s->pop_back();
@@ -157,6 +170,12 @@ DeviceInfo select_device(const std::string& sel_arg) {
   for (const DeviceInfo& info : devices)
     if (lower(info.name).find(lower(sel)) != std::string::npos) return info;
   throw RuntimeError("no OpenCL device matches '" + sel + "' (see 'raytree devices')");
+}
+
+void require_fp64(const DeviceInfo& device, const std::string& what) {
+  if (!device.fp64)
+    throw RuntimeError(what + " needs double precision (cl_khr_fp64), which '" + device.name + "' (" + device.platform_name +
+                       ") does not support");
 }
 
 }  // namespace raytree

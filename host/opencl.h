@@ -28,10 +28,15 @@ struct DeviceInfo {
   cl_ulong global_mem = 0, max_alloc = 0;
 };
 
+// Every device of every platform. $RAYTREE_DEVICE_MEMORY_MIB, if set, caps the global memory and the largest
+// allocation raytree assumes of each device (to share a device, or to test what does not fit).
 std::vector<DeviceInfo> list_devices();
 
 // SEL is "P:D" (platform:device index) or a case-insensitive substring of the device name; empty means
 // $RAYTREE_DEVICE, else the first GPU, else the first CPU device. Throws RuntimeError if none matches.
 DeviceInfo select_device(const std::string& sel);
+
+// Throws RuntimeError naming the device if it lacks cl_khr_fp64, which `what` (e.g. "--precision double") needs.
+void require_fp64(const DeviceInfo& device, const std::string& what);
 
 }  // namespace raytree

@@ -13,6 +13,7 @@
 #include "adaptive.h"
 #include "embree_scene.h"
 #include "errors.h"
+#include "run_limits.h"
 #include "progress.h"
 #include "render.h"
 
@@ -99,6 +100,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   st.bvh_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   auto [w, h] = render_size(scene, options);
+  check_image_size(w, h);
   Camera cam = render_camera(scene, options, w, h);
   uint spp = cam.spp;
   SceneConstants sc = render_constants(scene, options);

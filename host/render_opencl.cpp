@@ -11,6 +11,7 @@
 
 #include "adaptive.h"
 #include "errors.h"
+#include "run_limits.h"
 #include "scene_features.h"
 #include "device_scene.h"
 #include "program_loader.h"
@@ -44,7 +45,7 @@ class Wavefront {
     try {
       return render_all();
     } catch (const cl::Error& e) {
-      throw_cl_error(e, cl_.doing);
+      cl_.fail(e);
     }
   }
 
@@ -348,6 +349,8 @@ Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStat
   RenderStats local;
   RenderStats& s = stats ? *stats : local;
   s.backend = "opencl";
+  auto [w, h] = render_size(scene, options);
+  check_image_size(w, h);
   return Wavefront(scene, options, s).render();
 }
 

@@ -30,6 +30,7 @@
 #include <optional>
 
 #include "errors.h"
+#include "run_limits.h"
 #include "image_io.h"
 #include "scene_loaders.h"
 
@@ -106,6 +107,7 @@ Gltf read_gltf(const std::string& path) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&keep_encoded_image, nullptr);
   std::string err, warnings;  // tinygltf only warns about image files, which are checked when they are used
+  check_input_file(path);
   bool ok = is_glb(path) ? loader.LoadBinaryFromFile(&g.model, &err, &warnings, path)
                          : loader.LoadASCIIFromFile(&g.model, &err, &warnings, path);
   if (!ok) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "run_limits.h"
 #include "scene_loaders.h"
 
 namespace raytree {
@@ -419,6 +420,7 @@ class JsonSceneReader {
 }  // namespace
 
 Scene load_json_scene(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
   json doc;

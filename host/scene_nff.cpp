@@ -35,6 +35,7 @@
 #include <string_view>
 
 #include "errors.h"
+#include "run_limits.h"
 #include "scene_loaders.h"
 
 namespace raytree {
@@ -373,6 +374,7 @@ class NffReader {
 }  // namespace
 
 Scene load_nff_scene(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file");
   std::ostringstream text;

@@ -12,6 +12,7 @@ add_executable(raytree_tests
   host/bench_test.cpp
   host/cli_test.cpp
   host/default_camera_test.cpp
+  host/faults_test.cpp
   host/many_spheres_test.cpp
   host/mesh_normals_test.cpp
   host/mesh_obj_test.cpp

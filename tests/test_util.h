@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,6 +22,24 @@
 #include "scene.h"
 
 namespace raytree::test {
+
+// The raytree program run as a user runs it: its exit code and its stdout and stderr together. `env` is
+// prepended to the command line (e.g. "OCL_ICD_VENDORS=/empty").
+struct CliResult {
+  int code;
+  std::string out;
+};
+
+inline CliResult run_raytree(const std::string& args, const std::string& env = "") {
+  std::string cmd = env + (env.empty() ? "" : " ") + std::string(RAYTREE_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
 
 inline Material matte(glm::vec3 color, float ka, float kd) {
   Material m = default_material();

@@ -30,6 +30,7 @@ TEST(ProgramLoader, BuildFailureNamesTheKernelFileAndLine) {
   } catch (const RuntimeError& e) {
     std::string msg = e.what();
     EXPECT_NE(msg.find("kernels/broken.cl"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("for '" + dev.name + "'"), std::string::npos) << msg;  // names the device
     EXPECT_NE(msg.find("CL_BUILD_PROGRAM_FAILURE"), std::string::npos) << msg;
     EXPECT_NE(msg.find("broken.cl:3"), std::string::npos) << msg;  // the log points at the right line
     EXPECT_NE(msg.find("no_such_function"), std::string::npos) << msg;
