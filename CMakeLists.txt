@@ -59,6 +59,8 @@ add_library(raytree_core STATIC
   host/scene.cpp
   host/scene_gltf.cpp
   host/scene_json.cpp
+  host/scene_json_sdf.cpp
+  host/sdf_build.cpp
   host/scene_nff.cpp
   ${KERNEL_CPP})
 target_include_directories(raytree_core PUBLIC ${CMAKE_SOURCE_DIR}/host)

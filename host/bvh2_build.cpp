@@ -83,6 +83,8 @@ std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
     float r = scene.spheres[i].center_radius.w;
     prims.push_back(make_prim(PRIM_SPHERE, uint(i), c - glm::vec3(r), c + glm::vec3(r)));
   }
+  for (size_t i = 0; i < scene.sdf_objects.size(); ++i)
+    prims.push_back(make_prim(PRIM_SDF, uint(i), v3(scene.sdf_objects[i].lo), v3(scene.sdf_objects[i].hi)));
   return prims;
 }
 

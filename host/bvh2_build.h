@@ -1,5 +1,5 @@
 // bvh2_build.h: the "Bvh2" layout (kernels/types.h: Bvh2Node) built with Embree's rtcBuildBVH (SAH) over
-// every bounded primitive of a scene (triangles and spheres; infinite planes are tested beside the BVH),
+// every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are tested beside the BVH),
 // then flattened depth-first into plain arrays with the two children of a node stored side by side.
 #pragma once
 

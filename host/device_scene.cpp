@@ -36,6 +36,15 @@ void DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
   k.setArg(i++, spheres);
   k.setArg(i++, planes);
   k.setArg(i++, num_planes);
+  k.setArg(i++, sdf_objects);
+  k.setArg(i++, sdf_nodes);
+  k.setArg(i++, sdf_counters);
+}
+
+void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c) {
+  cl.doing = "reading the sphere-tracing counters";
+  cl.queue.enqueueReadBuffer(g.sdf_counters, CL_TRUE, 0, NUM_SDF_COUNTERS * sizeof(uint), c);
+  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
 }
 
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality) {
@@ -53,12 +62,17 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.triangles = upload_buffer(cl, scene.triangles, "triangles");
   g.spheres = upload_buffer(cl, scene.spheres, "spheres");
   g.planes = upload_buffer(cl, scene.planes, "planes");
+  g.sdf_objects = upload_buffer(cl, scene.sdf_objects, "SDF objects");
+  g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
+  g.sdf_counters = cl::Buffer(cl.context, CL_MEM_READ_WRITE, NUM_SDF_COUNTERS * sizeof(uint));
+  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
   cl.doing = "uploading the geometry";
   cl.queue.finish();
   g.upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   g.bytes = bvh.nodes.size() * sizeof(Bvh2Node) + bvh.prim_refs.size() * sizeof(uint) +
             scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
-            scene.planes.size() * sizeof(Plane);
+            scene.planes.size() * sizeof(Plane) + scene.sdf_objects.size() * sizeof(SdfObject) +
+            scene.sdf_nodes.size() * sizeof(SdfNode);
   return g;
 }
 

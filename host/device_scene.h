@@ -35,7 +35,8 @@ cl::Buffer upload_buffer(OpenClSession& cl, const std::vector<T>& v, const char*
 }
 
 struct DeviceGeometry {
-  cl::Buffer nodes, prim_refs, triangles, spheres, planes;
+  cl::Buffer nodes, prim_refs, triangles, spheres, planes, sdf_objects, sdf_nodes;
+  cl::Buffer sdf_counters;  // NUM_SDF_COUNTERS, zeroed at upload (kernels/types.h: COUNTER_SDF_*)
   uint num_nodes = 0, num_planes = 0;
   int bvh_depth = 0;
   double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
@@ -45,5 +46,8 @@ struct DeviceGeometry {
 };
 
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality);
+
+// Reads the geometry's sphere-tracing counters into c[NUM_SDF_COUNTERS] and zeroes them on the device.
+void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c);
 
 }  // namespace raytree

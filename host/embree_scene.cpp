@@ -8,7 +8,7 @@
 namespace raytree {
 namespace {
 
-constexpr unsigned kTriangleGeom = 0, kSphereGeom = 1;
+constexpr unsigned kTriangleGeom = 0, kSphereGeom = 1, kSdfGeom = 2;
 
 void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   const Sphere& s = static_cast<const Sphere*>(args->geometryUserPtr)[args->primID];
@@ -102,7 +102,60 @@ void triangle_occluded(const RTCOccludedFunctionNArguments* args) {
   }
 }
 
+void sdf_bounds(const RTCBoundsFunctionArguments* args) {
+  const SdfObject& o = static_cast<const EmbreeScene::SdfUser*>(args->geometryUserPtr)->objects[args->primID];
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = o.lo.x, b->lower_y = o.lo.y, b->lower_z = o.lo.z;
+  b->upper_x = o.hi.x, b->upper_y = o.hi.y, b->upper_z = o.hi.z;
+}
+
+// The kernels' sdf_march on lane i of an N-wide ray, counted as the kernels count it.
+SdfMarch sdf_lane(EmbreeScene::SdfUser* user, unsigned prim, RTCRayN* ray, unsigned N, unsigned i) {
+  float3 o = make_float3(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+  float3 d = make_float3(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
+  SdfMarch m = sdf_march(user->nodes, &user->objects[prim], o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i));
+  user->count(m);
+  return m;
+}
+
+void sdf_intersect(const RTCIntersectFunctionNArguments* args) {
+  auto* user = static_cast<EmbreeScene::SdfUser*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (!args->valid[i]) continue;
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+    SdfMarch m = sdf_lane(user, args->primID, ray, args->N, i);
+    if (!m.hit) continue;
+    RTCRayN_tfar(ray, args->N, i) = m.t;
+    RTCHitN_u(hit, args->N, i) = 0.0f;
+    RTCHitN_v(hit, args->N, i) = 0.0f;
+    RTCHitN_primID(hit, args->N, i) = args->primID;
+    RTCHitN_geomID(hit, args->N, i) = args->geomID;
+    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+  }
+}
+
+void sdf_occluded(const RTCOccludedFunctionNArguments* args) {
+  auto* user = static_cast<EmbreeScene::SdfUser*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i] && sdf_lane(user, args->primID, args->ray, args->N, i).hit) RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
+}
+
 }  // namespace
+
+void EmbreeScene::SdfUser::count(const SdfMarch& m) {
+  if (!m.marched) return;
+  counters[COUNTER_SDF_MARCHES].fetch_add(1, std::memory_order_relaxed);
+  counters[COUNTER_SDF_STEPS].fetch_add(m.steps, std::memory_order_relaxed);
+  unsigned long long seen = counters[COUNTER_SDF_MAX_STEPS].load(std::memory_order_relaxed);
+  while (m.steps > seen && !counters[COUNTER_SDF_MAX_STEPS].compare_exchange_weak(seen, m.steps, std::memory_order_relaxed)) {
+  }
+  if (m.capped) counters[COUNTER_SDF_CAPPED].fetch_add(1, std::memory_order_relaxed);
+}
+
+void EmbreeScene::sdf_counters(unsigned long long* c) const {
+  for (int k = 0; k < NUM_SDF_COUNTERS; ++k) c[k] = sdf_user_ ? sdf_user_->counters[k].load() : 0;
+}
 
 EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, bool watertight_triangles) : s_(scene) {
   scene_ = rtcNewScene(device.get());
@@ -113,6 +166,7 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, bool wa
     else attach_triangles(device);
   }
   if (!scene.spheres.empty()) attach_spheres(device);
+  if (!scene.sdf_objects.empty()) attach_sdfs(device);
   auto t0 = std::chrono::steady_clock::now();
   rtcCommitScene(scene_);
   commit_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -167,6 +221,21 @@ void EmbreeScene::attach_spheres(const EmbreeDevice& device) {
     rtcReleaseGeometry(g);
 }
 
+void EmbreeScene::attach_sdfs(const EmbreeDevice& device) {
+  sdf_user_ = std::make_unique<SdfUser>();
+  sdf_user_->objects = s_.sdf_objects.data();
+  sdf_user_->nodes = s_.sdf_nodes.data();
+  RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(g, unsigned(s_.sdf_objects.size()));
+  rtcSetGeometryUserData(g, sdf_user_.get());
+  rtcSetGeometryBoundsFunction(g, sdf_bounds, nullptr);
+  rtcSetGeometryIntersectFunction(g, sdf_intersect);
+  rtcSetGeometryOccludedFunction(g, sdf_occluded);
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(scene_, g, kSdfGeom);
+  rtcReleaseGeometry(g);
+}
+
 namespace {
 
 RTCRay to_rtc(const Ray& r) {
@@ -201,7 +270,7 @@ bool is_valid(const Ray& r) { return ray_is_valid(to_float3(r.org), to_float3(r.
 Hit miss(const Ray& r) { return Hit{r.dir.w, PRIM_NONE, 0.0f, 0.0f}; }
 
 Hit embree_hit(unsigned geom_id, unsigned prim_id, float t, float u, float v) {
-  uint kind = geom_id == kTriangleGeom ? PRIM_TRIANGLE : PRIM_SPHERE;
+  uint kind = geom_id == kTriangleGeom ? PRIM_TRIANGLE : (geom_id == kSphereGeom ? PRIM_SPHERE : PRIM_SDF);
   return Hit{t, (kind << PRIM_KIND_SHIFT) | prim_id, u, v};
 }
 

@@ -3,13 +3,17 @@
 // optimisation that gives up watertightness). Planes are tested beside it with the kernels' ray_plane.
 // Embree's own triangle test leaks for rays aimed exactly at a vertex even in robust mode (a known
 // limitation: RenderKit/embree issues 174, 181, 387); with watertight_triangles, triangles are instead a
-// user geometry that calls the kernels' watertight ray_triangle, inside Embree's BVH.
+// user geometry that calls the kernels' watertight ray_triangle, inside Embree's BVH. SDF objects are a user
+// geometry that calls the kernels' sdf_march (kernels/sdf.h) and counts its marches as the kernels do.
 // These are the Embree path's queries: closest hit and occlusion, one ray at a time or in packets of 16,
 // answering rays with NaN/inf components, zero directions or tmin > tmax as misses, like the kernels.
 #pragma once
 
+#include <atomic>
 #include <embree3/rtcore.h>
+#include <memory>
 
+#include "../kernels/sdf.h"
 #include "embree_device.h"
 #include "scene.h"
 
@@ -24,6 +28,16 @@ class EmbreeScene {
   RTCScene get() const { return scene_; }
 
   double commit_ms() const { return commit_ms_; }  // the time rtcCommitScene took (the BVH build)
+
+  // The SDF user geometry's data: the scene's SDF arrays and the sphere-tracing counters (COUNTER_SDF_*).
+  struct SdfUser {
+    const SdfObject* objects = nullptr;
+    const SdfNode* nodes = nullptr;
+    std::atomic<unsigned long long> counters[NUM_SDF_COUNTERS] = {};
+    void count(const SdfMarch& m);
+  };
+  // The sphere-tracing counters of every query so far, c[NUM_SDF_COUNTERS].
+  void sdf_counters(unsigned long long* c) const;
 
   // The closest hit, as the kernels report it (kernels/types.h: Hit). The flags tell Embree whether
   // consecutive queries are coherent (RTC_INTERSECT_CONTEXT_FLAG_COHERENT) or not (the default).
@@ -42,12 +56,14 @@ class EmbreeScene {
   void attach_triangles(const EmbreeDevice& device);
   void attach_watertight_triangles(const EmbreeDevice& device);
   void attach_spheres(const EmbreeDevice& device);
+  void attach_sdfs(const EmbreeDevice& device);
   // Whether a plane lies in (tmin, tmax); the closest one into *hit (tmax shrinks to it).
   bool intersect_planes(const Ray& ray, Hit* hit) const;
 
   const Scene& s_;
   RTCScene scene_ = nullptr;
   double commit_ms_ = 0.0;
+  std::unique_ptr<SdfUser> sdf_user_;
 };
 
 }  // namespace raytree

@@ -54,6 +54,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 void print_scene_stats(const Scene& s, double load_ms) {
   std::printf("scene: %zu triangles, %zu spheres, %zu planes, %zu lights, load %.2f ms\n", s.triangles.size(),
               s.spheres.size(), s.planes.size(), s.lights.size(), load_ms);
+  if (!s.sdf_objects.empty()) std::printf("sdf objects: %zu (%zu nodes)\n", s.sdf_objects.size(), s.sdf_nodes.size());
 }
 
 // The OpenCL device memory of the scene: the geometry (BVH nodes, primitive references, primitives), the triangle
@@ -106,6 +107,9 @@ void print_stats(const RenderStats& s, int w, int h) {
   for (size_t d = 0; d < s.rays_per_depth.size(); ++d) std::printf("rays at depth %zu: %llu\n", d, s.rays_per_depth[d]);
   std::printf("ray tree: depth limit %d, weight cutoff %g; cut by depth %llu, cut by weight %llu, total internal reflections %llu\n",
               s.max_depth, double(s.min_weight), s.cut_by_depth, s.cut_by_weight, s.total_internal);
+  if (s.sdf_marches > 0)
+    std::printf("sdf marching: mean %.1f steps, max %llu, capped %llu rays\n", double(s.sdf_steps) / double(s.sdf_marches),
+                s.sdf_max_steps, s.sdf_capped);
   for (const auto& [stage, ms] : s.stage_ms) std::printf("stage %s: %.3f ms\n", stage.c_str(), ms);
   std::printf("render: %.3f ms (%.2f Mrays/s)\n", s.render_ms, s.render_ms > 0 ? double(s.total_rays()) / (s.render_ms * 1e3) : 0.0);
 }
@@ -186,6 +190,7 @@ int cmd_info(const std::string& path, int depth) {
   std::printf("scene: %s\n", path.c_str());
   std::printf("triangles: %zu (%zu with vertex normals)\nspheres: %zu\nplanes: %zu\n", s.triangles.size(), smooth,
               s.spheres.size(), s.planes.size());
+  if (!s.sdf_objects.empty()) std::printf("sdf objects: %zu (%zu nodes)\n", s.sdf_objects.size(), s.sdf_nodes.size());
   std::printf("objects: %zu\nmaterials: %zu\ntextures: %zu\nlights: %zu\n", s.object_names.size(), s.materials.size(),
               s.textures.size(), s.lights.size());
   std::printf("camera: %dx%d, fov %g\nray tree: depth limit %u, weight cutoff %g, %s shadows\n", s.camera.width,

@@ -79,6 +79,9 @@ struct RenderStats {
   size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
   void add_stage(const std::string& name, double ms);
   void add_counters(const uint* counters);  // NUM_COUNTERS device or host counters (kernels/types.h)
+  // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.
+  unsigned long long sdf_marches = 0, sdf_steps = 0, sdf_max_steps = 0, sdf_capped = 0;
+  void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
   unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
 };
 

@@ -31,6 +31,13 @@ void RenderStats::add_counters(const uint* c) {
   for (int j = 0; j < MAX_COUNTED_LIGHTS; ++j) shadow_rays_per_light[size_t(j)] += c[COUNTER_LIGHT_BASE + j];
 }
 
+void RenderStats::add_sdf_counters(const unsigned long long* c) {
+  sdf_marches += c[COUNTER_SDF_MARCHES];
+  sdf_steps += c[COUNTER_SDF_STEPS];
+  sdf_max_steps = std::max(sdf_max_steps, c[COUNTER_SDF_MAX_STEPS]);
+  sdf_capped += c[COUNTER_SDF_CAPPED];
+}
+
 void RayRecorder::append(const RayRecorder& other) {
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k) kind[k].insert(kind[k].end(), other.kind[k].begin(), other.kind[k].end());
   camera_shadow.insert(camera_shadow.end(), other.camera_shadow.begin(), other.camera_shadow.end());

@@ -19,6 +19,19 @@
 namespace raytree {
 namespace {
 
+// The scene's primitives as the shading code reads them (no BVH: Embree traverses; marches are counted by
+// EmbreeScene).
+SceneGeometry host_geometry(const Scene& s) {
+  SceneGeometry g{};
+  g.triangles = s.triangles.data();
+  g.spheres = s.spheres.data();
+  g.planes = s.planes.data();
+  g.num_planes = uint(s.planes.size());
+  g.sdf_objects = s.sdf_objects.data();
+  g.sdf_nodes = s.sdf_nodes.data();
+  return g;
+}
+
 // kernels/shade.h's shadow_transmittance, with Embree's queries.
 float3 shadow_transmittance(const EmbreeScene& scene, const Scene& s, Ray r) {
   float3 zero = make_float3(0, 0, 0), t = make_float3(1, 1, 1);
@@ -26,9 +39,7 @@ float3 shadow_transmittance(const EmbreeScene& scene, const Scene& s, Ray r) {
   for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
     Hit h = scene.intersect_closest(r);
     if (h.prim == PRIM_NONE) return t;
-    SceneGeometry g{};
-    g.triangles = s.triangles.data(), g.spheres = s.spheres.data(), g.planes = s.planes.data();
-    const Material& m = s.materials[prim_material(g, h.prim)];
+    const Material& m = s.materials[prim_material(host_geometry(s), h.prim)];
     if (!is_dielectric(&m)) return zero;
     t = t * to_float3(m.kt);
     if (max3(t) <= 0.0f) return zero;
@@ -96,11 +107,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   uint spp = cam.spp;
   SceneConstants sc = render_constants(scene, options);
   std::vector<Light> lights = render_lights(scene, options);
-  SceneGeometry g{};
-  g.triangles = scene.triangles.data();
-  g.spheres = scene.spheres.data();
-  g.planes = scene.planes.data();
-  g.num_planes = uint(scene.planes.size());
+  SceneGeometry g = host_geometry(scene);
   TextureBuffers tex = texture_buffers(scene);
   ShadingData sd{scene.materials.data(), lights.data(), scene.triangle_attributes.data(), tex.info.data(),
                  tex.texels.data()};
@@ -160,6 +167,9 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
     st.samples_per_pixel_max = int(spp);
   }
   st.add_counters(counters);
+  unsigned long long sdf[NUM_SDF_COUNTERS];
+  rtc.sdf_counters(sdf);
+  st.add_sdf_counters(sdf);
   st.max_depth = int(sc.max_depth);
   st.min_weight = scene.ray_tree.min_weight;
   st.add_stage("trace_and_shade", st.render_ms);

@@ -121,6 +121,7 @@ class Wavefront {
       accumulate(q, off, n);
       uint children = secondary_ ? compact_rays(2 * n, queue_at(wave + 1)) : 0;
       collect_stage_times();
+      if (features_ & FEATURE_SDF) read_sdf_counters();
       if (children) trace_wave(wave + 1, children);
     }
   }
@@ -304,6 +305,15 @@ class Wavefront {
       img.rgb[3 * i + 2] = frame[i].z;
     }
     return img;
+  }
+
+  // Read per chunk, so the 32-bit device counters cannot overflow over a long render.
+  void read_sdf_counters() {
+    uint c[NUM_SDF_COUNTERS];
+    read_and_reset_sdf_counters(cl_, geometry_, c);
+    unsigned long long wide[NUM_SDF_COUNTERS];
+    for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
+    stats_.add_sdf_counters(wide);
   }
 
   void read_counters() {

@@ -67,6 +67,8 @@ struct Scene {
   std::vector<TriangleAttributes> triangle_attributes;  // referenced by Triangle::attributes
   std::vector<Sphere> spheres;
   std::vector<Plane> planes;
+  std::vector<SdfObject> sdf_objects;  // ray-marched CSG objects (host/sdf_build.h)
+  std::vector<SdfNode> sdf_nodes;      // referenced by SdfObject::first, count
   std::vector<std::string> object_names;  // indexed by the primitives' object field
   std::vector<TextureImage> textures;      // referenced by Material::texture
 };

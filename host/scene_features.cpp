@@ -38,12 +38,12 @@ Uses scan(const Scene& s, const SceneConstants& sc) {
     u.gouraud |= smooth && t.shading == SHADING_GOURAUD;
     u.phong |= smooth && t.shading == SHADING_PHONG;
   }
-  if (!s.spheres.empty() || !s.planes.empty()) u.flat = true;
+  if (!s.spheres.empty() || !s.planes.empty() || !s.sdf_objects.empty()) u.flat = true;
   return u;
 }
 
 const char* const kBitNames[] = {"triangles", "spheres", "planes", "reflection", "refraction", "surface-detail",
-                                 "spot-lights", "transparent-shadows", "area-lights"};
+                                 "spot-lights", "transparent-shadows", "area-lights", "sdf"};
 
 }  // namespace
 
@@ -53,6 +53,7 @@ uint scene_features(const Scene& s, const SceneConstants& sc) {
   if (!s.triangles.empty()) f |= FEATURE_TRIANGLES;
   if (!s.spheres.empty()) f |= FEATURE_SPHERES;
   if (!s.planes.empty()) f |= FEATURE_PLANES;
+  if (!s.sdf_objects.empty()) f |= FEATURE_SDF;
   if (u.reflection || u.refraction) f |= FEATURE_REFLECTION;  // total internal reflection needs it too
   if (u.refraction) f |= FEATURE_REFRACTION;
   if (u.textures || u.checker || u.gouraud || u.phong) f |= FEATURE_SURFACE_DETAIL;
@@ -70,7 +71,7 @@ std::string feature_build_option(uint mask) {
 
 std::vector<std::string> feature_bit_names(uint mask) {
   std::vector<std::string> names;
-  for (int b = 0; b < 9; ++b)
+  for (int b = 0; b < int(sizeof kBitNames / sizeof kBitNames[0]); ++b)
     if (mask & (1u << b)) names.push_back(kBitNames[b]);
   return names;
 }
@@ -84,6 +85,7 @@ std::vector<std::string> scene_feature_names(const Scene& s, const SceneConstant
   add(!s.triangles.empty(), "triangles");
   add(!s.spheres.empty(), "spheres");
   add(!s.planes.empty(), "planes");
+  add(!s.sdf_objects.empty(), "sdf");
   add(u.reflection, "reflection");
   add(u.refraction, "refraction");
   add(u.fresnel, "fresnel");

@@ -9,90 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "json_node.h"
+#include "scene_json_sdf.h"
 #include "scene_loaders.h"
 
 namespace raytree {
 namespace {
 
 using nlohmann::json;
-
-// A JSON value with its path, for checked reads with clear errors.
-class Node {
- public:
-  Node(const json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file_ + ": " + (path_.empty() ? "/" : path_) + ": " + what);
-  }
-  const json& raw() const { return j_; }
-  const std::string& path() const { return path_; }
-  bool has(const char* key) const { return j_.contains(key); }
-
-  Node operator[](const char* key) const {
-    if (!j_.contains(key)) fail(std::string("missing required key '") + key + "'");
-    return Node(j_.at(key), path_ + "/" + key, file_);
-  }
-  Node at(size_t i) const { return Node(j_.at(i), path_ + "/" + std::to_string(i), file_); }
-
-  const Node& object(std::initializer_list<const char*> allowed) const {
-    if (!j_.is_object()) fail("expected an object");
-    for (auto it = j_.begin(); it != j_.end(); ++it) {
-      bool ok = false;
-      for (const char* k : allowed) ok = ok || it.key() == k;
-      if (!ok) fail("unknown key '" + it.key() + "'");
-    }
-    return *this;
-  }
-  size_t array_size() const {
-    if (!j_.is_array()) fail("expected an array");
-    return j_.size();
-  }
-  float number() const {
-    if (!j_.is_number()) fail("expected a number");
-    double v = j_.get<double>();
-    if (!std::isfinite(v) || std::fabs(v) > 3.0e38) fail("must be a finite number");
-    return float(v);
-  }
-  float positive() const {
-    float v = number();
-    if (!(v > 0.0f)) fail("must be > 0");
-    return v;
-  }
-  float non_negative() const {
-    float v = number();
-    if (v < 0.0f) fail("must be >= 0");
-    return v;
-  }
-  int positive_int() const {
-    if (!j_.is_number_integer() || j_.get<long long>() <= 0 || j_.get<long long>() > 65536)
-      fail("must be an integer from 1 to 65536");
-    return int(j_.get<long long>());
-  }
-  std::string str() const {
-    if (!j_.is_string()) fail("expected a string");
-    return j_.get<std::string>();
-  }
-  glm::vec3 vec3() const {
-    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers");
-    return glm::vec3(at(0).number(), at(1).number(), at(2).number());
-  }
-  glm::vec3 colour() const {
-    glm::vec3 c = vec3();
-    if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail("colour components must be >= 0");
-    return c;
-  }
-  glm::vec3 direction() const {
-    glm::vec3 d = vec3();
-    float len = glm::length(d);
-    if (!(len > 0.0f) || !std::isfinite(len)) fail("must be a non-zero, finite direction");
-    return d / len;
-  }
-
- private:
-  const json& j_;
-  std::string path_;
-  const std::string& file_;
-};
 
 void read_camera(const Node& n, CameraSpec& cam) {
   n.object({"position", "look_at", "up", "fov", "width", "height"});
@@ -285,24 +209,6 @@ void read_ray_tree(const Node& n, RayTreeSettings& rt) {
   }
 }
 
-glm::mat4 read_transform(const Node& n) {
-  n.object({"translate", "rotate", "scale"});
-  glm::mat4 m(1.0f);
-  if (n.has("translate")) m = glm::translate(m, n["translate"].vec3());
-  if (n.has("rotate")) {
-    Node r = n["rotate"];
-    r.object({"axis", "degrees"});
-    m = glm::rotate(m, glm::radians(r["degrees"].number()), r["axis"].direction());
-  }
-  if (n.has("scale")) {
-    Node s = n["scale"];
-    glm::vec3 v = s.raw().is_array() ? s.vec3() : glm::vec3(s.number());
-    if (!(v.x != 0.0f && v.y != 0.0f && v.z != 0.0f)) s.fail("scale factors must be non-zero");
-    m = glm::scale(m, v);
-  }
-  return m;
-}
-
 class JsonSceneReader {
  public:
   JsonSceneReader(Scene& scene, const std::string& file) : scene_(scene), file_(file) {}
@@ -371,8 +277,10 @@ class JsonSceneReader {
       scene_.planes.push_back(p);
     } else if (type == "mesh") {
       read_mesh(n);
+    } else if (type == "sdf") {
+      read_sdf_object(n, scene_, object_material(n), new_object(n, n.path()));
     } else {
-      n["type"].fail("unknown object type \"" + type + "\" (expected sphere, plane or mesh)");
+      n["type"].fail("unknown object type \"" + type + "\" (expected sphere, plane, mesh or sdf)");
     }
   }
 
@@ -417,6 +325,24 @@ class JsonSceneReader {
 };
 
 }  // namespace
+
+glm::mat4 read_transform(const Node& n) {
+  n.object({"translate", "rotate", "scale"});
+  glm::mat4 m(1.0f);
+  if (n.has("translate")) m = glm::translate(m, n["translate"].vec3());
+  if (n.has("rotate")) {
+    Node r = n["rotate"];
+    r.object({"axis", "degrees"});
+    m = glm::rotate(m, glm::radians(r["degrees"].number()), r["axis"].direction());
+  }
+  if (n.has("scale")) {
+    Node s = n["scale"];
+    glm::vec3 v = s.raw().is_array() ? s.vec3() : glm::vec3(s.number());
+    if (!(v.x != 0.0f && v.y != 0.0f && v.z != 0.0f)) s.fail("scale factors must be non-zero");
+    m = glm::scale(m, v);
+  }
+  return m;
+}
 
 Scene load_json_scene(const std::string& path) {
   std::ifstream in(path);

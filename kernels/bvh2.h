@@ -5,7 +5,7 @@
 #ifndef RAYTREE_BVH2_H
 #define RAYTREE_BVH2_H
 
-#include "intersect.h"
+#include "sdf.h"
 
 #define BVH2_STACK_SIZE 64
 
@@ -17,13 +17,17 @@ typedef struct SceneGeometry {
   GLOBAL const Plane* planes;
   uint num_nodes;
   uint num_planes;
+  GLOBAL const SdfObject* sdf_objects;
+  GLOBAL const SdfNode* sdf_nodes;
+  GLOBAL uint* sdf_counters; /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
 } SceneGeometry;
 
 /* The kernel parameters that make a SceneGeometry, in the order scene_geometry() takes them. */
 #define SCENE_GEOMETRY_PARAMS                                                                                \
   GLOBAL const Bvh2Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles, \
-      GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes
-#define SCENE_GEOMETRY_ARGS nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes
+      GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes, GLOBAL const SdfObject *sdf_objects, \
+      GLOBAL const SdfNode *sdf_nodes, GLOBAL uint *sdf_counters
+#define SCENE_GEOMETRY_ARGS nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes, sdf_objects, sdf_nodes, sdf_counters
 
 INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
   SceneGeometry g;
@@ -34,6 +38,9 @@ INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
   g.spheres = spheres;
   g.planes = planes;
   g.num_planes = num_planes;
+  g.sdf_objects = sdf_objects;
+  g.sdf_nodes = sdf_nodes;
+  g.sdf_counters = sdf_counters;
   return g;
 }
 
@@ -52,6 +59,12 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, real tmin
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
     float4 s = g.spheres[index].center_radius;
     found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);
+  } else if (FEATURE(FEATURE_SDF) && kind == PRIM_SDF) {
+    SdfMarch m = sdf_march(g.sdf_nodes, &g.sdf_objects[index], real3_to_float3(o), real3_to_float3(d), (float)tmin,
+                           (float)*tmax);
+    sdf_count(g.sdf_counters, m);
+    found = m.hit;
+    t = (real)m.t;
   }
   if (found) {
     *tmax = t;

@@ -17,6 +17,8 @@
 #define RT_INFINITY INFINITY
 #define RT_STATIC_ASSERT(cond, msg)
 #define COUNT(counters, k) atomic_inc(&(counters)[k])
+#define COUNT_ADD(counters, k, n) atomic_add(&(counters)[k], (n))
+#define COUNT_MAX(counters, k, n) atomic_max(&(counters)[k], (n))
 
 /* The real-type switch: intersection and traversal compute in `real`, float unless the program is built
  * with -DRT_DOUBLE (raytree cast --precision double, on devices with cl_khr_fp64). Stored data stays float. */
@@ -26,11 +28,13 @@ typedef double real;
 typedef double3 real3;
 #define to_real3(v) convert_double3((v).xyz)
 #define make_real3(x, y, z) ((double3)((x), (y), (z)))
+#define real3_to_float3(v) convert_float3(v)
 #else
 typedef float real;
 typedef float3 real3;
 #define to_real3(v) ((v).xyz)
 #define make_real3(x, y, z) ((float3)((x), (y), (z)))
+#define real3_to_float3(v) (v)
 #endif
 
 #else /* C++ */
@@ -46,6 +50,8 @@ typedef float3 real3;
 #define RT_INFINITY INFINITY
 #define RT_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
 #define COUNT(counters, k) (++(counters)[k]) /* C++ callers pass a per-thread array */
+#define COUNT_ADD(counters, k, n) ((counters)[k] += (n))
+#define COUNT_MAX(counters, k, n) ((counters)[k] = std::max((counters)[k], (uint)(n)))
 
 typedef uint32_t uint;
 
@@ -67,6 +73,7 @@ inline float3 make_real3(float x, float y, float z) { return make_float3(x, y, z
 inline float4 make_float4(float x, float y, float z, float w) { return float4{x, y, z, w}; }
 inline float3 to_float3(float4 v) { return float3{v.x, v.y, v.z, 0.0f}; }
 inline float3 to_real3(float4 v) { return to_float3(v); }
+inline float3 real3_to_float3(float3 v) { return v; }
 
 inline float3 operator+(float3 a, float3 b) { return make_float3(a.x + b.x, a.y + b.y, a.z + b.z); }
 inline float3 operator-(float3 a, float3 b) { return make_float3(a.x - b.x, a.y - b.y, a.z - b.z); }

@@ -138,6 +138,7 @@ INLINE uint prim_material(SceneGeometry g, uint ref) {
   uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
   if (kind == PRIM_TRIANGLE) return g.triangles[index].material;
   if (kind == PRIM_SPHERE) return g.spheres[index].material;
+  if (kind == PRIM_SDF) return g.sdf_objects[index].material;
   return g.planes[index].material;
 }
 

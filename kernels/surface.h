@@ -3,7 +3,8 @@
  *
  * Shading normals: a triangle with vertex attributes and Phong or Gouraud shading interpolates its vertex
  * normals; the result is turned to the side of the geometric normal that faces the ray, so it never shades
- * the back of a surface. Spheres get (u, v) from longitude and latitude. */
+ * the back of a surface. Spheres get (u, v) from longitude and latitude. SDF objects take the normal from the
+ * distance gradient (kernels/sdf.h) and the hit moved onto the surface along it. */
 #ifndef RAYTREE_SURFACE_H
 #define RAYTREE_SURFACE_H
 
@@ -68,6 +69,20 @@ INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hi
   }
 }
 
+/* The gradient is taken over the hit epsilon, so it is smooth at the scale the march resolves. */
+INLINE void sdf_surface(SceneGeometry g, uint index, float3 o, float3 d, Hit hit, SurfacePoint* sp) {
+  GLOBAL const SdfObject* obj = &g.sdf_objects[index];
+  GLOBAL const SdfNode* n = g.sdf_nodes + obj->first;
+  float3 p = o + hit.t * d;
+  float3 ng = sdf_normal(n, obj->count, p, sdf_epsilon(obj, hit.t * length(d)));
+  if (dot(ng, ng) == 0.0f) ng = -normalize(d); /* a degenerate gradient: face the ray */
+  sp->ng = ng;
+  sp->n = ng;
+  sp->p = p - ng * sdf_eval(n, obj->count, p);
+  sp->material = obj->material;
+  sp->object = obj->object;
+}
+
 INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit hit) {
   SurfacePoint sp;
   uint kind = hit.prim >> PRIM_KIND_SHIFT, index = hit.prim & PRIM_INDEX_MASK;
@@ -90,6 +105,8 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
     }
     sp.material = s->material;
     sp.object = s->object;
+  } else if (FEATURE(FEATURE_SDF) && kind == PRIM_SDF) {
+    sdf_surface(g, index, o, d, hit, &sp);
   } else {
     GLOBAL const Plane* pl = &g.planes[index];
     sp.ng = to_float3(pl->normal_d);

@@ -22,7 +22,8 @@
 #define FEATURE_SPOT_LIGHTS (1u << 6)
 #define FEATURE_TRANSMISSIVE_SHADOWS (1u << 7)
 #define FEATURE_AREA_LIGHTS (1u << 8) /* sampled lights: quad, triangle, disc and line lights */
-#define FEATURE_ALL 0x1ffu
+#define FEATURE_SDF (1u << 9)         /* ray-marched signed-distance (CSG) objects (kernels/sdf.h) */
+#define FEATURE_ALL 0x3ffu
 #ifndef RT_FEATURES
 #define RT_FEATURES FEATURE_ALL
 #endif
@@ -32,6 +33,7 @@
 #define PRIM_TRIANGLE 0u
 #define PRIM_SPHERE 1u
 #define PRIM_PLANE 2u
+#define PRIM_SDF 3u /* an SdfObject, marched by kernels/sdf.h */
 #define PRIM_KIND_SHIFT 28
 #define PRIM_INDEX_MASK 0x0fffffffu
 #define PRIM_NONE 0xffffffffu
@@ -80,6 +82,15 @@ typedef struct PathState {
 #define COUNTER_LIGHT_BASE (COUNTER_DEPTH_BASE + MAX_TREE_DEPTH + 1) /* + j: live shadow rays toward light j */
 #define MAX_COUNTED_LIGHTS 32 /* lights from the last one on share its counter */
 #define NUM_COUNTERS (COUNTER_LIGHT_BASE + MAX_COUNTED_LIGHTS)
+
+/* Sphere-tracing counters, kept by intersection (SceneGeometry.sdf_counters, a buffer of the geometry): every
+ * march of a ray through an SDF object's bounds, its steps in all, the most steps of one march (atomic_max),
+ * and the marches that hit the step cap (SDF_MAX_STEPS, a defined miss). */
+#define COUNTER_SDF_MARCHES 0
+#define COUNTER_SDF_STEPS 1
+#define COUNTER_SDF_MAX_STEPS 2
+#define COUNTER_SDF_CAPPED 3
+#define NUM_SDF_COUNTERS 4
 
 /* A shadow ray toward one light, and the radiance it adds to its pixel if nothing blocks it. A shadow ray
  * with ray.dir.w (tmax) < 0 is dead: the light cannot contribute, and intersect_shadow skips it.
@@ -131,6 +142,43 @@ typedef struct Plane {
   uint object;
   uint pad0, pad1;
 } Plane;
+
+/* SDF expression nodes (SdfNode.op): primitives in their own frame, then the operations on two operands. */
+#define SDF_SPHERE 0u        /* params.x radius */
+#define SDF_BOX 1u           /* params.xyz half extents */
+#define SDF_ROUNDED_BOX 2u   /* params.xyz half extents (outer), w edge radius */
+#define SDF_TORUS 3u         /* around the y axis: params.x major radius, y minor radius */
+#define SDF_CYLINDER 4u      /* capped, along y: params.x radius, y half height */
+#define SDF_CAPSULE 5u       /* the segment y in [-h, h] swept by a sphere: params.x radius, y h */
+#define SDF_PLANE 6u         /* the half-space dot(params.xyz, p) <= params.w (unit normal) */
+#define SDF_UNION 8u
+#define SDF_INTERSECTION 9u
+#define SDF_DIFFERENCE 10u   /* a minus b */
+#define SDF_SMOOTH_UNION 11u /* polynomial smooth minimum with blend radius k */
+#define SDF_STACK_SIZE 16    /* the evaluator's operand stack; the host refuses trees that need more */
+#define SDF_MAX_NODES 64     /* nodes of one object's tree */
+
+/* One node of an SDF object's expression tree, in postfix order (operands before their operation). A
+ * primitive carries its whole transform, composed on the host from every node above it: its frame point is
+ * (dot(row0.xyz, p) + row0.w, dot(row1.xyz, p) + row1.w, dot(row2.xyz, p) + row2.w) for the world point p,
+ * and its distance times `scale` is a world distance. Operations combine world distances. */
+typedef struct SdfNode {
+  float4 row0, row1, row2; /* primitives: world to primitive frame (rotation and 1 / scale, then translation) */
+  float4 params;           /* primitives: sizes, see SDF_* */
+  uint op;                 /* SDF_* */
+  float scale;             /* primitives: the frame's uniform scale */
+  float k;                 /* SDF_SMOOTH_UNION: blend radius, world units */
+  uint pad;
+} SdfNode;
+
+/* An SDF object: nodes[first .. first + count), its conservative world bounds, and how it is marched. */
+typedef struct SdfObject {
+  float4 lo; /* xyz bounds; w: eps0, the hit epsilon near the ray origin (world units) */
+  float4 hi; /* xyz bounds; w: 1 / lipschitz, the share of the distance that is a safe step */
+  uint first, count;
+  uint material;
+  uint object;
+} SdfObject;
 
 /* A texture in the texel buffer: texels[offset + y * width + x], linear rgb, row 0 at the top. */
 typedef struct TextureInfo {
@@ -228,7 +276,8 @@ typedef struct SceneConstants {
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
-      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
+      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) OFFSET(SdfNode, params) \
+      OFFSET(SdfNode, op) OFFSET(SdfNode, k) OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
       OFFSET(PathState, pixel) OFFSET(PathState, media) OFFSET(PathState, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
@@ -251,6 +300,10 @@ RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
 RT_CHECK_LAYOUT(Camera, 80);
 RT_CHECK_LAYOUT(SceneConstants, 64);
+RT_CHECK_LAYOUT(SdfNode, 80);
+RT_CHECK_LAYOUT(SdfObject, 48);
+static_assert(offsetof(SdfNode, params) == 48 && offsetof(SdfNode, op) == 64 && offsetof(SdfNode, k) == 72, "SdfNode fields");
+static_assert(offsetof(SdfObject, first) == 32 && offsetof(SdfObject, object) == 44, "SdfObject fields");
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");
 static_assert(offsetof(Camera, width) == 64, "Camera fields");
