@@ -139,7 +139,14 @@ INLINE SdfMarch sdf_march(GLOBAL const SdfNode* nodes, GLOBAL const SdfObject* o
   float inv_lipschitz = obj->hi.w, side = 1.0f, omega = SDF_OMEGA, step = 0.0f, s_prev = s0, r_prev = 0.0f;
   int leaving = 0;
   for (float s = s0; m.steps < SDF_MAX_STEPS;) {
-    if (!(s <= s1)) return m; /* out of the bounds, or beyond tmax: a miss */
+    if (!(s <= s1)) { /* out of the bounds, or beyond tmax */
+      if (omega > 1.0f && s_prev + r_prev < s1) { /* by an over-relaxed step: the surface may lie between */
+        omega = 1.0f;
+        s = s_prev + r_prev;
+        continue;
+      }
+      return m; /* a miss */
+    }
     float raw = sdf_eval(n, obj->count, o + s * u) * inv_lipschitz, e = sdf_epsilon(obj, s);
     m.steps++;
     if (m.steps == 1u) {

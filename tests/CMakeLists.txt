@@ -7,6 +7,7 @@ add_executable(raytree_tests
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp
+  kernels/sdf_test.cpp
   kernels/shade_test.cpp
   kernels/surface_test.cpp
   host/bench_test.cpp
@@ -23,6 +24,8 @@ add_executable(raytree_tests
   host/scene_gltf_test.cpp
   host/scene_features_test.cpp
   host/scene_json_test.cpp
+  host/scene_json_sdf_test.cpp
+  host/sdf_render_test.cpp
   host/scene_nff_test.cpp)
 target_link_libraries(raytree_tests PRIVATE raytree_core GTest::gtest_main)
 target_compile_definitions(raytree_tests PRIVATE

@@ -106,7 +106,7 @@ TEST(Bvh2, TraversalMatchesBruteForce) {
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
     Bvh2 bvh = build_bvh2(dev, s, q);
     SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
-                    uint(bvh.nodes.size()), 0};
+                    uint(bvh.nodes.size()), 0, nullptr, nullptr, nullptr};
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
@@ -135,7 +135,7 @@ TEST(Bvh2, RaysWithNanOrInfinityAreMisses) {
   EmbreeDevice dev;
   Bvh2 bvh = build_bvh2(dev, s);
   SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
-                  uint(bvh.nodes.size()), 0};
+                  uint(bvh.nodes.size()), 0, nullptr, nullptr, nullptr};
   float nan = std::nanf("");
   EXPECT_EQ(intersect_bvh2(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
   EXPECT_EQ(intersect_bvh2(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);

@@ -95,7 +95,7 @@ struct HostTracer {
   }
   SceneGeometry geometry() const {
     return SceneGeometry{bvh.nodes.data(), bvh.prim_refs.data(), scene.triangles.data(), scene.spheres.data(),
-                         scene.planes.data(), uint(bvh.nodes.size()), uint(scene.planes.size())};
+                         scene.planes.data(), uint(bvh.nodes.size()), uint(scene.planes.size()), nullptr, nullptr, nullptr};
   }
   TreeStep step(Ray ray, PathState path) {
     TreeStep s;
