@@ -3,7 +3,7 @@
 // of the node at fault (e.g. "scene.json: /objects/3/sdf/b/sphere/radius: must be > 0").
 #include "scene_json_sdf.h"
 
-#include <cstring>
+#include <algorithm>
 
 #include "sdf_build.h"
 
@@ -23,12 +23,11 @@ const PrimitiveKind kOperations[] = {{"union", SDF_UNION}, {"intersection", SDF_
 // A transform with one scale factor: distances scale back exactly only under uniform scale.
 glm::mat4 read_uniform_transform(const Node& n) {
   glm::mat4 m = read_transform(n);
-  if (n.has("scale") && n["scale"].raw().is_array()) {
-    glm::vec3 s = n["scale"].vec3();
-    if (!(s.x == s.y && s.y == s.z)) n["scale"].fail("an SDF node's scale must be uniform (one number)");
-  }
-  if (n.has("scale") && !(n["scale"].raw().is_array() ? n["scale"].at(0).number() > 0.0f : n["scale"].number() > 0.0f))
-    n["scale"].fail("must be > 0");
+  if (!n.has("scale")) return m;
+  Node s = n["scale"];
+  glm::vec3 v = s.raw().is_array() ? s.vec3() : glm::vec3(s.number());
+  if (!(v.x == v.y && v.y == v.z)) s.fail("an SDF node's scale must be uniform (one number)");
+  if (!(v.x > 0.0f)) s.fail("must be > 0");
   return m;
 }
 
