@@ -21,7 +21,12 @@
 #include "intersect.h"
 
 #define SDF_MAX_STEPS 256
+#ifndef SDF_OMEGA
+/* Over-relaxation. A 320x240 render of scenes/sdf_csg.json (every ray kind) takes 11.6 steps per march on
+ * average at omega 1, 10.6 at 1.2, 10.2 at 1.5 and 9.8 at 1.8; camera rays alone gain nothing (their marches start
+ * at the bounds, next to compact objects). -DSDF_OMEGA=... overrides it. */
 #define SDF_OMEGA 1.5f
+#endif
 #define SDF_CONE 1e-4f
 
 INLINE float sdf_length2(float x, float y) { return sqrt(x * x + y * y); }

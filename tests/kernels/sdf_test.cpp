@@ -67,7 +67,7 @@ TEST(Sdf, SphereHitsMatchTheAnalyticSphere) {
   for (int i = 0; i < 4000; ++i) {
     glm::vec3 o(0.5f, 0.3f, 6.0f), target = c + glm::vec3(u(rng), u(rng), 0.0f);
     glm::vec3 d = glm::normalize(target - o) * 1.7f;  // t in units of a non-unit direction
-    float ta;
+    float ta = 0.0f;
     bool analytic = ray_sphere(make_float3(o.x, o.y, o.z), make_float3(d.x, d.y, d.z), 0.0f, INFINITY,
                                make_float3(c.x, c.y, c.z), r, &ta);
     SdfMarch m = sdf.march(o, d);
