@@ -175,6 +175,7 @@ uint prim_id(const Scene& scene, uint ref) {
   uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
   if (kind == PRIM_TRIANGLE) return index;
   if (kind == PRIM_SPHERE) return uint(scene.triangles.size()) + index;
+  if (kind == PRIM_SDF) return uint(scene.triangles.size() + scene.spheres.size() + scene.planes.size()) + index;
   return uint(scene.triangles.size() + scene.spheres.size()) + index;
 }
 
@@ -182,6 +183,7 @@ static uint object_of(const Scene& scene, uint ref) {
   uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
   if (kind == PRIM_TRIANGLE) return scene.triangles[index].object;
   if (kind == PRIM_SPHERE) return scene.spheres[index].object;
+  if (kind == PRIM_SDF) return scene.sdf_objects[index].object;
   return scene.planes[index].object;
 }
 

@@ -9,6 +9,7 @@
 
 #include "../../kernels/sdf.h"
 #include "../test_util.h"
+#include "cast.h"
 #include "scene_features.h"
 #include "sdf_build.h"
 
@@ -95,6 +96,30 @@ TEST(SdfRender, ShowcaseMatchesBetweenBackendsAndCountsMarchesAlike) {
   EXPECT_NEAR(double(sc.sdf_steps), double(se.sdf_steps), 0.1 * double(se.sdf_steps));
   EXPECT_LE(sc.sdf_max_steps, uint(SDF_MAX_STEPS));
   EXPECT_LE(double(sc.sdf_capped), 0.01 * double(sc.sdf_marches));
+}
+
+// `raytree cast` answers SDF hits alike on OpenCL (float and double) and Embree, numbered after the planes.
+TEST(SdfRender, CastNumbersSdfHitsAfterThePlanes) {
+  Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/sdf_csg.json");
+  std::vector<Ray> rays = {Ray{make_float4(0, 1.05f, 5, 0), make_float4(0, 0, -1, INFINITY)},    // the carved cube
+                           Ray{make_float4(0, 0.55f, 5, 0), make_float4(0, 0, -1, INFINITY)}};   // the glass blob
+  uint first_sdf = uint(s.triangles.size() + s.spheres.size() + s.planes.size());
+  CastOptions o;
+  std::vector<Hit> cl = cast_rays(s, rays, o);
+  o.double_precision = true;
+  std::vector<Hit> dbl = cast_rays(s, rays, o);
+  o.double_precision = false;
+  o.backend = "embree";
+  std::vector<Hit> em = cast_rays(s, rays, o);
+  for (size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(cl[i].prim >> PRIM_KIND_SHIFT, PRIM_SDF) << i;
+    EXPECT_EQ(prim_id(s, cl[i].prim), first_sdf + uint(i));
+    EXPECT_EQ(em[i].prim, cl[i].prim);
+    EXPECT_EQ(dbl[i].prim, cl[i].prim);
+    EXPECT_EQ(em[i].t, cl[i].t);  // the same float code
+    EXPECT_NEAR(dbl[i].t, cl[i].t, 1e-5f);
+  }
+  EXPECT_NEAR(cl[0].t, 5.0f + 1.3f - 0.55f / std::cos(glm::radians(30.0f)), 1e-3f);  // the front edge's face at x = 0
 }
 
 std::string run(const std::string& args) {
