@@ -80,7 +80,7 @@ struct PixelTracer {
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
       Hit hit = rtc.intersect_closest(ray);
       Ray child_rays[2];
-      PathState child_paths[2];
+      PathState child_paths[2] = {};
       MediumStack child_media[2] = {air_medium(), air_medium()};
       c += shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths, child_media,
                                counters);
