@@ -38,7 +38,7 @@ add_custom_command(
 add_library(raytree_core STATIC
   host/atomic_file.cpp
   host/bench.cpp
-  host/bvh2_build.cpp
+  host/bvh4_build.cpp
   host/cast.cpp
   host/device_scene.cpp
   host/embree_device.cpp

@@ -177,10 +177,11 @@ struct Replayers {
   std::ostream& log;
 };
 
-double opencl_ms(Replayers& r, const std::vector<Ray>& rays, bool any_hit, std::vector<Hit>& hits) {
+// coherent: the rays come in packets (4x4 tiles), traced by cast_rays_packet.
+double opencl_ms(Replayers& r, const std::vector<Ray>& rays, bool any_hit, bool coherent, std::vector<Hit>& hits) {
   return median_ms(r.runs, [&] {
     CastStats st;
-    hits = r.caster.cast(rays, any_hit, &st);
+    hits = r.caster.cast(rays, any_hit, &st, coherent);
     return st.kernel_ms;
   });
 }
@@ -199,6 +200,7 @@ struct KindResult {
 // OpenCL and Embree 1-wide on `rays`; the OpenCL hits go to *opencl_hits if given.
 KindResult replay(Replayers& r, const std::string& name, const std::vector<Ray>& rays, bool any_hit,
                   RTCIntersectContextFlags flags, std::vector<Hit>* opencl_hits = nullptr) {
+  bool coherent = flags == RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   KindResult k;
   k.name = name;
   k.any_hit = any_hit;
@@ -206,7 +208,7 @@ KindResult replay(Replayers& r, const std::string& name, const std::vector<Ray>&
   if (rays.empty()) return k;
   r.log << "bench:   " << name << ": " << rays.size() << " rays\n";
   std::vector<Hit> cl_hits, em_hits(rays.size());
-  k.opencl_ms = opencl_ms(r, rays, any_hit, cl_hits);
+  k.opencl_ms = opencl_ms(r, rays, any_hit, coherent, cl_hits);
   k.embree1_ms = median_ms(r.runs, [&] { return wall_ms([&] { embree1(r.embree, rays, any_hit, flags, em_hits); }); });
   k.mismatches = count_mismatches(rays, cl_hits, em_hits, any_hit, name + " OpenCL/Embree1", r.log);
   if (opencl_hits) *opencl_hits = std::move(cl_hits);
@@ -224,7 +226,7 @@ void replay_packets(Replayers& r, const Packets& p, KindResult& k, const std::ve
     cl_hits = *cast;
     k.opencl_packet_ms = k.opencl_ms;
   } else {
-    k.opencl_packet_ms = opencl_ms(r, rays, k.any_hit, cl_hits);
+    k.opencl_packet_ms = opencl_ms(r, rays, k.any_hit, true, cl_hits);
   }
   k.embree16_ms = median_ms(r.runs, [&] { return wall_ms([&] { embree16(r.embree, p, k.any_hit, lane_hits); }); });
   k.packet_mismatches = count_mismatches(rays, cl_hits, live(p, lane_hits), k.any_hit, k.name + " OpenCL/Embree16", r.log);

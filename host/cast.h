@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "bvh2_build.h"
+#include "bvh4_build.h"
 #include "device_scene.h"
 #include "scene.h"
 
@@ -20,6 +20,7 @@ struct CastOptions {
   bool embree_watertight = false;
   bool naive_intersection = false;  // OpenCL: Moeller-Trumbore and a plain slab test (not robust; reports only)  // Embree path: raytree's watertight triangle test instead of Embree's
   BuildQuality bvh_quality = BuildQuality::medium;
+  bool packets = false;  // OpenCL float32, watertight: trace consecutive rays as coherent packets (cast_rays_packet)
 };
 
 struct CastStats {
@@ -33,18 +34,19 @@ class RayCaster {
  public:
   RayCaster(const Scene& scene, const CastOptions& options);
   // One Hit per ray, as cast_rays; any_hit overrides the options'. stats->kernel_ms is the kernel's own time
-  // (event profiling), stats->total_ms includes the upload and read-back.
-  std::vector<Hit> cast(const std::vector<Ray>& rays, bool any_hit, CastStats* stats = nullptr);
+  // (event profiling), stats->total_ms includes the upload and read-back. packets: trace PACKET_SIZE
+  // consecutive rays together (cast_rays_packet; the same hit distances), unless float64 or naive.
+  std::vector<Hit> cast(const std::vector<Ray>& rays, bool any_hit, CastStats* stats = nullptr, bool packets = false);
   const DeviceGeometry& geometry() const { return geometry_; }
   const DeviceInfo& device() const { return cl_.device; }
   std::string describe() const;
 
  private:
-  std::vector<Hit> cast_all(const std::vector<Ray>& rays, bool any_hit, CastStats& st);
+  std::vector<Hit> cast_all(const std::vector<Ray>& rays, bool any_hit, CastStats& st, bool packets);
 
   OpenClSession cl_;
   bool double_precision_, naive_;
-  cl::Kernel kernel_;
+  cl::Kernel kernel_, packet_kernel_;  // packet_kernel_: null in float64 and naive builds
   DeviceGeometry geometry_;
 };
 

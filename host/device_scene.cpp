@@ -40,7 +40,7 @@ void DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
 
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality) {
   EmbreeDevice embree;
-  Bvh2 bvh = build_bvh2(embree, scene, quality);
+  Bvh4 bvh = build_bvh4(embree, scene, quality);
   DeviceGeometry g;
   g.build_ms = bvh.build_ms;
   g.flatten_ms = bvh.flatten_ms;
@@ -56,7 +56,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   cl.doing = "uploading the geometry";
   cl.queue.finish();
   g.upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  g.bytes = bvh.nodes.size() * sizeof(Bvh2Node) + bvh.prim_refs.size() * sizeof(uint) +
+  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.prim_refs.size() * sizeof(uint) +
             scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
             scene.planes.size() * sizeof(Plane);
   return g;

@@ -1,12 +1,12 @@
 // device_scene.h: what every OpenCL user of a scene needs: the selected device with its context and
 // profiling queue, buffers uploaded from host vectors, and the scene's geometry on the device (the BVH
-// built by build_bvh2 and the primitives), ready to bind as the kernels' SCENE_GEOMETRY_PARAMS.
+// built by build_bvh4 and the primitives), ready to bind as the kernels' SCENE_GEOMETRY_PARAMS.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "bvh2_build.h"
+#include "bvh4_build.h"
 #include "opencl.h"
 
 namespace raytree {
@@ -40,7 +40,7 @@ struct DeviceGeometry {
   int bvh_depth = 0;
   double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
   size_t bytes = 0;  // device memory of the geometry
-  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh2.h) of k from argument index `first` on.
+  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh4.h) of k from argument index `first` on.
   void set_args(cl::Kernel& k, cl_uint first) const;
 };
 

@@ -3,7 +3,7 @@
 
 #include <chrono>
 
-#include "../kernels/bvh2.h"
+#include "../kernels/bvh4.h"
 
 namespace raytree {
 namespace {

@@ -113,7 +113,7 @@ void print_stats(const RenderStats& s, int w, int h) {
 struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
-  std::string kernel = "specialized", aa;
+  std::string kernel = "specialized", aa, traversal = "packets";
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f;
   bool stats = false, quiet = false, no_kernel_cache = false;
@@ -149,6 +149,7 @@ int cmd_render(const RenderArgs& a) {
   o.device = a.device;
   o.kernel_cache = !a.no_kernel_cache;
   o.generic_kernels = a.kernel == "generic";
+  o.packets = a.traversal == "packets";
   o.progress = !a.quiet;
   o.spp = a.spp;
   if (!a.aa.empty() && a.aa != "adaptive") o.sampling = a.aa == "jittered" ? int(SAMPLING_JITTERED) : int(SAMPLING_REGULAR);
@@ -200,7 +201,7 @@ int cmd_info(const std::string& path, int depth) {
 struct CastArgs {
   std::string scene, rays, out, backend = "opencl", device, precision = "float";
   std::string embree_triangles = "embree", intersect = "robust";
-  bool any = false, quiet = false, no_kernel_cache = false;
+  bool any = false, quiet = false, no_kernel_cache = false, packets = false;
 };
 
 int cmd_cast(const CastArgs& a) {
@@ -215,6 +216,7 @@ int cmd_cast(const CastArgs& a) {
   o.kernel_cache = !a.no_kernel_cache;
   o.embree_watertight = a.embree_triangles == "raytree";
   o.naive_intersection = a.intersect == "naive";
+  o.packets = a.packets;
   CastStats st;
   std::vector<Hit> hits = cast_rays(scene, rays, o, &st);
   write_hits(a.out, scene, hits, a.any);
@@ -270,6 +272,8 @@ int main(int argc, char** argv) {
   render->add_option("--light-samples", ra.light_samples,
                      "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
       ->check(CLI::Range(1, 4096));
+  render->add_option("--traversal", ra.traversal, "OpenCL: packets (default: camera rays and their shadow rays in packets of 16) or single")
+      ->check(CLI::IsMember({"packets", "single"}));
   render->add_flag("--stats", ra.stats, "print rays traced by kind and the time of each stage");
   render->add_flag("--quiet", ra.quiet, "no progress or summary on stderr");
   render->add_flag("--no-kernel-cache", ra.no_kernel_cache, "do not read or write the program-binary cache");
@@ -292,6 +296,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"embree", "raytree"}));
   cast->add_option("--intersect", ca.intersect, "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
       ->check(CLI::IsMember({"robust", "naive"}));
+  cast->add_flag("--packets", ca.packets, "OpenCL, float, robust: trace each 16 consecutive rays as one packet (coherent rays)");
   cast->add_flag("--quiet", ca.quiet, "no summary on stderr");
   cast->add_flag("--no-kernel-cache", ca.no_kernel_cache, "do not read or write the program-binary cache");
   CLI::App* bench = app.add_subcommand("bench", "replay a render's rays on OpenCL and Embree; time builds and renders");

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "bvh2_build.h"
+#include "bvh4_build.h"
 #include "scene.h"
 
 namespace raytree {
@@ -27,6 +27,7 @@ struct RenderOptions {
   std::string device;         // OpenCL device selector (see select_device)
   bool kernel_cache = true;   // the persistent program-binary cache
   bool generic_kernels = false;  // compile every feature in, not only the scene's (scene_features.h)
+  bool packets = true;           // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
   std::string extra_build_options;  // appended to the kernels' build options (benchmarks: a nonce for cold builds)
   bool progress = false;      // a progress line on stderr for renders longer than about a second
   BuildQuality bvh_quality = BuildQuality::medium;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "../kernels/bvh4.h"
 #include "adaptive.h"
 #include "errors.h"
 #include "scene_features.h"
@@ -22,6 +23,7 @@ namespace {
 
 constexpr size_t kGroupSize = 64;  // every launch; compact_rays.cl's SCAN_GROUP
 constexpr size_t kScanTile = 512;  // compact_rays.cl's SCAN_TILE
+constexpr size_t kPacketGroup = 8;  // packet kernels: packets per work-group
 const char* const kStages[] = {"generate_camera_rays", "intersect_closest", "shade_surface", "intersect_shadow",
                                "accumulate", "compact_rays"};
 
@@ -115,9 +117,10 @@ class Wavefront {
     for (uint off = 0; off < count; off += uint(chunk_)) {
       uint n = std::min(uint(chunk_), count - off);
       RayQueue& q = queue_at(wave);
-      intersect_closest(q, off, n);
+      bool coherent = wave == 0 && options_.packets;  // camera rays, and their shadow rays
+      intersect_closest(q, off, n, coherent);
       shade_surface(q, off, n);
-      intersect_shadow(n * shadow_slots());
+      intersect_shadow(n * shadow_slots(), coherent);
       accumulate(q, off, n);
       uint children = secondary_ ? compact_rays(2 * n, queue_at(wave + 1)) : 0;
       collect_stage_times();
@@ -236,15 +239,28 @@ class Wavefront {
     events_.emplace_back(stage, ev);
   }
 
+  // `packets` work-items of packet kernels, in small work-groups (each item is a whole packet's work).
+  void launch_packets(const char* stage, const char* name, size_t packets) {
+    if (packets == 0) return;
+    size_t global = (packets + kPacketGroup - 1) / kPacketGroup * kPacketGroup;
+    cl_.doing = std::string("launching kernel ") + name;
+    cl::Event ev;
+    cl_.queue.enqueueNDRangeKernel(kernel(name), cl::NullRange, cl::NDRange(global), cl::NDRange(kPacketGroup), nullptr, &ev);
+    events_.emplace_back(stage, ev);
+  }
+
   void generate_camera_rays(uint first, uint count) {
     RayQueue& q = queue_at(0);
     args("generate_camera_rays", camera_, first, count, q.rays, q.paths);
     launch("generate_camera_rays", "generate_camera_rays", size_t(count) * spp_);
   }
 
-  void intersect_closest(RayQueue& q, uint first, uint count) {
-    set_geometry_args(args("intersect_closest", first, count, q.rays, hits_), 4);
-    launch("intersect_closest", "intersect_closest", count);
+  // packets: PACKET_SIZE consecutive rays per work-item (coherent rays).
+  void intersect_closest(RayQueue& q, uint first, uint count, bool packets) {
+    const char* name = packets ? "intersect_closest_packet" : "intersect_closest";
+    set_geometry_args(args(name, first, count, q.rays, hits_), 4);
+    if (packets) launch_packets("intersect_closest", name, (count + PACKET_SIZE - 1) / PACKET_SIZE);
+    else launch("intersect_closest", name, count);
   }
 
   void shade_surface(RayQueue& q, uint first, uint count) {
@@ -254,7 +270,16 @@ class Wavefront {
     launch("shade_surface", "shade_surface", count);
   }
 
-  void intersect_shadow(uint count) {
+  // packets: PACKET_SIZE items' rays toward one light per work-item, unless shadows are transmissive (those
+  // follow each ray through the surfaces it crosses).
+  void intersect_shadow(uint count, bool packets) {
+    bool transmissive = (stats_.features & FEATURE_TRANSMISSIVE_SHADOWS) && sc_.transmissive_shadows;
+    if (packets && !transmissive && count) {
+      uint slots = shadow_slots(), items = count / slots;
+      set_geometry_args(args("intersect_shadow_packet", count, slots, shadow_rays_, counters_), 4);
+      launch_packets("intersect_shadow", "intersect_shadow_packet", size_t((items + PACKET_SIZE - 1) / PACKET_SIZE) * slots);
+      return;
+    }
     set_geometry_args(args("intersect_shadow", count, shadow_rays_, materials_, sc_.transmissive_shadows, counters_), 5);
     launch("intersect_shadow", "intersect_shadow", count);
   }

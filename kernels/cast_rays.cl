@@ -1,9 +1,25 @@
 /* cast_rays: the ray-query kernel behind `raytree cast`: the closest hit (any_hit == 0) or any hit of each
- * ray. Built as float32, or as float64 with -DRT_DOUBLE (the real-type switch in compat.h). */
-#include "bvh2.h"
+ * ray. Built as float32, or as float64 with -DRT_DOUBLE (the real-type switch in compat.h).
+ * cast_rays_packet: the same answers for coherent rays, PACKET_SIZE consecutive rays per work-item
+ * (bvh4_packet.h; float32 builds only). */
+#include "bvh4_packet.h"
 
 __kernel void cast_rays(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits, SCENE_GEOMETRY_PARAMS) {
   uint i = get_global_id(0);
   if (i >= count) return;
-  hits[i] = intersect_bvh2(scene_geometry(SCENE_GEOMETRY_ARGS), rays[i], (int)any_hit);
+  hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[i], (int)any_hit);
 }
+
+#ifndef RT_DOUBLE
+__kernel void cast_rays_packet(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits,
+                               SCENE_GEOMETRY_PARAMS) {
+  uint first = get_global_id(0) * PACKET_SIZE;
+  if (first >= count) return;
+  uint n = min((uint)PACKET_SIZE, count - first);
+  Ray r[PACKET_SIZE];
+  Hit h[PACKET_SIZE];
+  for (uint k = 0; k < n; ++k) r[k] = rays[first + k];
+  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, (int)any_hit, h);
+  for (uint k = 0; k < n; ++k) hits[first + k] = h[k];
+}
+#endif

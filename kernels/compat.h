@@ -24,12 +24,18 @@
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 typedef double real;
 typedef double3 real3;
+typedef double4 real4;
 #define to_real3(v) convert_double3((v).xyz)
+#define to_real4(v) convert_double4(v)
+#define splat_real4(x) ((double4)(x))
 #define make_real3(x, y, z) ((double3)((x), (y), (z)))
 #else
 typedef float real;
 typedef float3 real3;
+typedef float4 real4;
 #define to_real3(v) ((v).xyz)
+#define to_real4(v) (v)
+#define splat_real4(x) ((float4)(x))
 #define make_real3(x, y, z) ((float3)((x), (y), (z)))
 #endif
 
@@ -67,6 +73,9 @@ inline float3 make_real3(float x, float y, float z) { return make_float3(x, y, z
 inline float4 make_float4(float x, float y, float z, float w) { return float4{x, y, z, w}; }
 inline float3 to_float3(float4 v) { return float3{v.x, v.y, v.z, 0.0f}; }
 inline float3 to_real3(float4 v) { return to_float3(v); }
+typedef float4 real4;
+inline float4 to_real4(float4 v) { return v; }
+inline float4 splat_real4(float x) { return float4{x, x, x, x}; }
 
 inline float3 operator+(float3 a, float3 b) { return make_float3(a.x + b.x, a.y + b.y, a.z + b.z); }
 inline float3 operator-(float3 a, float3 b) { return make_float3(a.x - b.x, a.y - b.y, a.z - b.z); }
@@ -82,6 +91,8 @@ inline float3& operator*=(float3& a, float3 b) { return a = a * b; }
 
 inline float4 operator+(float4 a, float4 b) { return make_float4(a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w); }
 inline float4 operator*(float4 a, float s) { return make_float4(a.x * s, a.y * s, a.z * s, a.w * s); }
+inline float4 operator-(float4 a, float4 b) { return make_float4(a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w); }
+inline float4 operator*(float4 a, float4 b) { return make_float4(a.x * b.x, a.y * b.y, a.z * b.z, a.w * b.w); }
 
 inline float dot(float3 a, float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline float3 cross(float3 a, float3 b) {
@@ -94,6 +105,12 @@ inline float3 fmin(float3 a, float3 b) {
 }
 inline float3 fmax(float3 a, float3 b) {
   return make_float3(std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z));
+}
+inline float4 fmin(float4 a, float4 b) {
+  return make_float4(std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z), std::fmin(a.w, b.w));
+}
+inline float4 fmax(float4 a, float4 b) {
+  return make_float4(std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z), std::fmax(a.w, b.w));
 }
 inline float3 fabs(float3 a) { return make_float3(std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)); }
 inline float3 exp(float3 a) { return make_float3(std::exp(a.x), std::exp(a.y), std::exp(a.z)); }

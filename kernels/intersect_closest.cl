@@ -1,10 +1,24 @@
 /* intersect_closest: the nearest hit of rays [first, first + count) of a ray queue, into hits[0, count)
- * (prim == PRIM_NONE for a miss). */
-#include "bvh2.h"
+ * (prim == PRIM_NONE for a miss), one ray per work-item (bvh4.h).
+ * intersect_closest_packet: the same for coherent rays (camera rays), PACKET_SIZE consecutive queue items
+ * per work-item (bvh4_packet.h). */
+#include "bvh4_packet.h"
 
 __kernel void intersect_closest(uint first, uint count, __global const Ray* rays, __global Hit* hits,
                                 SCENE_GEOMETRY_PARAMS) {
   uint i = get_global_id(0);
   if (i >= count) return;
-  hits[i] = intersect_bvh2(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);
+  hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);
+}
+
+__kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
+                                       SCENE_GEOMETRY_PARAMS) {
+  uint base = get_global_id(0) * PACKET_SIZE;
+  if (base >= count) return;
+  uint n = min((uint)PACKET_SIZE, count - base);
+  Ray r[PACKET_SIZE];
+  Hit h[PACKET_SIZE];
+  for (uint k = 0; k < n; ++k) r[k] = rays[first + base + k];
+  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 0, h);
+  for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
 }

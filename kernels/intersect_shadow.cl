@@ -1,5 +1,9 @@
 /* intersect_shadow: scales each live shadow ray's radiance by the share that reaches its light (0 when
- * blocked; see shadow_transmittance). Dead shadow rays (tmax < 0) are skipped. */
+ * blocked; see shadow_transmittance). Dead shadow rays (tmax < 0) are skipped.
+ * intersect_shadow_packet: the same for opaque shadows (no transmissive shadows) of coherent rays, in packets
+ * of PACKET_SIZE rays toward the same light: the shadow rays of `slots` per item are interleaved
+ * (ray j of item i at i * slots + j), so packet p holds slot p % slots of PACKET_SIZE consecutive items. */
+#include "bvh4_packet.h"
 #include "shade.h"
 
 __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __global const Material* materials,
@@ -11,4 +15,24 @@ __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __gl
   COUNT(counters, COUNTER_SHADOW);
   float3 t = shadow_transmittance(scene_geometry(SCENE_GEOMETRY_ARGS), materials, r, transmissive);
   shadow_rays[i].radiance *= (float4)(t, 0.0f);
+}
+
+__kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay* shadow_rays, __global uint* counters,
+                                      SCENE_GEOMETRY_PARAMS) {
+  uint p = get_global_id(0), items = count / slots;
+  uint base = (p / slots) * PACKET_SIZE, slot = p % slots;
+  if (base >= items) return;
+  uint n = min((uint)PACKET_SIZE, items - base), live = 0;
+  Ray r[PACKET_SIZE];
+  Hit h[PACKET_SIZE];
+  for (uint k = 0; k < n; ++k) {
+    r[k] = shadow_rays[(base + k) * slots + slot].ray;
+    live += r[k].dir.w >= 0.0f ? 1u : 0u;
+  }
+  if (live == 0) return;
+  atomic_add(&counters[COUNTER_SHADOW], live);
+  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
+  for (uint k = 0; k < n; ++k) /* as intersect_shadow: scaled by (1, 1, 1, 0) when unblocked, by 0 when blocked */
+    if (r[k].dir.w >= 0.0f)
+      shadow_rays[(base + k) * slots + slot].radiance *= h[k].prim == PRIM_NONE ? (float4)(1.0f, 1.0f, 1.0f, 0.0f) : (float4)(0.0f);
 }

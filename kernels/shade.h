@@ -148,9 +148,9 @@ INLINE uint prim_material(SceneGeometry g, uint ref) {
  * shadows are straight), up to MAX_SHADOW_CROSSINGS surfaces. */
 INLINE float3 shadow_transmittance(SceneGeometry g, GLOBAL const Material* materials, Ray r, uint transmissive) {
   float3 zero = make_float3(0.0f, 0.0f, 0.0f), t = make_float3(1.0f, 1.0f, 1.0f);
-  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive) return intersect_bvh2(g, r, 1).prim == PRIM_NONE ? t : zero;
+  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive) return intersect_bvh4(g, r, 1).prim == PRIM_NONE ? t : zero;
   for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
-    Hit h = intersect_bvh2(g, r, 0);
+    Hit h = intersect_bvh4(g, r, 0);
     if (h.prim == PRIM_NONE) return t;
     GLOBAL const Material* m = &materials[prim_material(g, h.prim)];
     if (!is_dielectric(m)) return zero;

@@ -7,7 +7,7 @@
 #ifndef RAYTREE_SURFACE_H
 #define RAYTREE_SURFACE_H
 
-#include "bvh2.h"
+#include "bvh4.h"
 
 /* Everything shading reads besides the geometry. */
 typedef struct ShadingData {

@@ -89,14 +89,20 @@ typedef struct ShadowRay {
   float4 radiance; /* rgb, already multiplied by the path weight; w unused */
 } ShadowRay;
 
-/* A flattened binary BVH node (layout "Bvh2"). Interior (count == 0): children at first and first + 1.
- * Leaf: prim_refs[first .. first + count). */
-typedef struct Bvh2Node {
-  float lo_x, lo_y, lo_z;
-  uint first;
-  float hi_x, hi_y, hi_z;
-  uint count;
-} Bvh2Node;
+/* A node of the 4-wide BVH (layout "Bvh4"): the boxes of its four children side by side (lane c of each
+ * float4 is child c, so one float4 operation tests a ray against all four), and their references.
+ * A reference is NO_INDEX (no child: its box is all zeros and is never tested), an inner node's index, or a
+ * leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming prim_refs[first .. first + count). */
+typedef struct Bvh4Node {
+  float4 lo_x, lo_y, lo_z;
+  float4 hi_x, hi_y, hi_z;
+  uint4 child;
+} Bvh4Node;
+
+#define BVH4_LEAF 0x80000000u
+#define BVH4_COUNT_SHIFT 28
+#define BVH4_MAX_LEAF 8u /* prims per leaf: count - 1 fits 3 bits */
+#define BVH4_FIRST_MASK 0x0fffffffu
 
 #define SHADING_FLAT 0u    /* the face normal */
 #define SHADING_GOURAUD 1u /* the local model at the vertices, intensities interpolated */
@@ -227,9 +233,9 @@ typedef struct SceneConstants {
 /* The layout checked on both sides: sizes, and the offsets of fields that follow float4s. The host checks it
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
-  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
+  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
       SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
-      OFFSET(PathState, pixel) OFFSET(PathState, media) OFFSET(PathState, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
+      OFFSET(PathState, pixel) OFFSET(PathState, media) OFFSET(PathState, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
       OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows)
@@ -241,7 +247,8 @@ RT_CHECK_LAYOUT(Ray, 32);
 RT_CHECK_LAYOUT(Hit, 16);
 RT_CHECK_LAYOUT(PathState, 64);
 RT_CHECK_LAYOUT(ShadowRay, 48);
-RT_CHECK_LAYOUT(Bvh2Node, 32);
+RT_CHECK_LAYOUT(Bvh4Node, 112);
+static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96, "Bvh4Node fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(Plane, 32);

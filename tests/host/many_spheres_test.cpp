@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "../../kernels/bvh2.h"
+#include "../../kernels/bvh4.h"
 #include "../test_util.h"
 
 namespace raytree {
@@ -58,14 +58,14 @@ TEST(ManySpheres, TheBvhHoldsEverySphereOnceWithinTheTraversalStack) {
   Scene s = many_spheres_scene();
   ASSERT_EQ(s.spheres.size(), 100000u);
   EmbreeDevice device;
-  Bvh2 bvh = build_bvh2(device, s);
+  Bvh4 bvh = build_bvh4(device, s);
   ASSERT_EQ(bvh.prim_refs.size(), s.spheres.size());  // medium quality: no spatial splits, so no duplicates
   std::vector<uint> refs = bvh.prim_refs;
   std::sort(refs.begin(), refs.end());
   std::vector<uint> expected(s.spheres.size());
   std::iota(expected.begin(), expected.end(), uint(PRIM_SPHERE) << PRIM_KIND_SHIFT);
   EXPECT_EQ(refs, expected);
-  EXPECT_LT(bvh.depth, BVH2_STACK_SIZE);
+  EXPECT_LE(bvh.depth, BVH4_MAX_DEPTH);
   std::cout << "100000 spheres: " << bvh.nodes.size() << " BVH nodes, depth " << bvh.depth << "\n";
 }
 

@@ -1,5 +1,5 @@
-// robustness_test.cpp: every class of ../shared/ROBUSTNESS.md on the OpenCL backend in float32 and float64
-// and on the Embree path, each with its pass criterion: zero wrong answers (tests/robustness_cases.h).
+// robustness_test.cpp: every class of ../shared/ROBUSTNESS.md on the OpenCL backend in float32 (one ray per
+// work-item, and in packets) and float64 and on the Embree path, each with its pass criterion: zero wrong answers (tests/robustness_cases.h).
 // Class 7 (sphere tracing) waits for SDF objects; class 5 (refraction) is tested on the host in
 // tests/kernels/refraction_test.cpp and on the devices below.
 #include <gtest/gtest.h>
@@ -18,17 +18,20 @@ struct Backend {
   const char* backend;
   bool double_precision;
   bool embree_watertight;
+  bool packets;  // OpenCL: consecutive rays in packets (kernels/bvh4_packet.h)
 };
-const Backend kBackends[] = {{"opencl-float32", "opencl", false, false},
-                             {"opencl-float64", "opencl", true, false},
-                             {"embree", "embree", false, false},
-                             {"embree-watertight", "embree", false, true}};
+const Backend kBackends[] = {{"opencl-float32", "opencl", false, false, false},
+                             {"opencl-float32-packets", "opencl", false, false, true},
+                             {"opencl-float64", "opencl", true, false, false},
+                             {"embree", "embree", false, false, false},
+                             {"embree-watertight", "embree", false, true, false}};
 
 std::vector<Hit> cast(const robustness::Case& c, const Backend& b) {
   CastOptions o;
   o.backend = b.backend;
   o.double_precision = b.double_precision;
   o.embree_watertight = b.embree_watertight;
+  o.packets = b.packets;
   o.any_hit = c.any_hit;
   return cast_rays(c.scene, c.rays, o);
 }

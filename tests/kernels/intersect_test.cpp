@@ -1,10 +1,10 @@
-// intersect_test.cpp: the ray/primitive tests of kernels/intersect.h and the traversal of kernels/bvh2.h,
+// intersect_test.cpp: the ray/primitive tests of kernels/intersect.h and the traversal of kernels/bvh4.h,
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
-#include "../../kernels/bvh2.h"
+#include "../../kernels/bvh4.h"
 #include "../test_util.h"
-#include "bvh2_build.h"
+#include "bvh4_build.h"
 
 namespace raytree {
 namespace {
@@ -90,8 +90,8 @@ TEST(Intersect, OffsetRayLeavesTheSurfaceAtAnyScale) {
   }
 }
 
-// The flattened Bvh2 finds the same closest hit as testing every primitive.
-TEST(Bvh2, TraversalMatchesBruteForce) {
+// The flattened Bvh4 finds the same closest hit as testing every primitive.
+TEST(Bvh4, TraversalMatchesBruteForce) {
   Scene s;
   uint m = test::add_material(s, default_material(), "m");
   unsigned seed = 1;
@@ -104,13 +104,13 @@ TEST(Bvh2, TraversalMatchesBruteForce) {
   }
   EmbreeDevice dev;
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
-    Bvh2 bvh = build_bvh2(dev, s, q);
+    Bvh4 bvh = build_bvh4(dev, s, q);
     SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
                     uint(bvh.nodes.size()), 0};
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
-      Hit hit = intersect_bvh2(g, ray, 0);
+      Hit hit = intersect_bvh4(g, ray, 0);
       float best = INFINITY;
       uint best_ref = PRIM_NONE;
       for (uint i = 0; i < s.triangles.size() + s.spheres.size(); ++i) {
@@ -123,24 +123,24 @@ TEST(Bvh2, TraversalMatchesBruteForce) {
       if (best_ref != PRIM_NONE) {
         EXPECT_EQ(hit.t, best);
       }
-      Hit any = intersect_bvh2(g, ray, 1);
+      Hit any = intersect_bvh4(g, ray, 1);
       EXPECT_EQ(any.prim == PRIM_NONE, best_ref == PRIM_NONE);
     }
   }
 }
 
-TEST(Bvh2, RaysWithNanOrInfinityAreMisses) {
+TEST(Bvh4, RaysWithNanOrInfinityAreMisses) {
   Scene s;
   test::add_sphere(s, {0, 0, 0}, 1.0f, test::add_material(s, default_material(), "m"));
   EmbreeDevice dev;
-  Bvh2 bvh = build_bvh2(dev, s);
+  Bvh4 bvh = build_bvh4(dev, s);
   SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
                   uint(bvh.nodes.size()), 0};
   float nan = std::nanf("");
-  EXPECT_EQ(intersect_bvh2(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_EQ(intersect_bvh2(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_EQ(intersect_bvh2(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, 0, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_NE(intersect_bvh2(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, 0, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_NE(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include "../../kernels/shade.h"
 #include "../test_util.h"
-#include "bvh2_build.h"
+#include "bvh4_build.h"
 
 namespace raytree {
 namespace {
@@ -86,12 +86,12 @@ struct TreeStep {
 
 struct HostTracer {
   Scene scene;
-  Bvh2 bvh;
+  Bvh4 bvh;
   uint counters[NUM_COUNTERS] = {};
 
   void build() {
     EmbreeDevice dev;
-    bvh = build_bvh2(dev, scene);
+    bvh = build_bvh4(dev, scene);
   }
   SceneGeometry geometry() const {
     return SceneGeometry{bvh.nodes.data(), bvh.prim_refs.data(), scene.triangles.data(), scene.spheres.data(),
@@ -99,7 +99,7 @@ struct HostTracer {
   }
   TreeStep step(Ray ray, PathState path) {
     TreeStep s;
-    s.hit = intersect_bvh2(geometry(), ray, 0);
+    s.hit = intersect_bvh4(geometry(), ray, 0);
     ShadowRay shadow[1];
     SceneConstants sc = scene_constants(scene);
     sc.max_depth = 16;

@@ -1,13 +1,14 @@
-// bvh2_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
+// bvh4_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
 // callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
-// then a depth-first flatten into Bvh2Node / prim_refs.
-#include "bvh2_build.h"
+// Embree builds the 4-wide tree itself (maxBranchingFactor 4). Then a depth-first flatten into Bvh4Node /
+// prim_refs, each leaf folded into its parent's child reference.
+#include "bvh4_build.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
-#include "../kernels/bvh2.h"
+#include "../kernels/bvh4.h"
 #include "errors.h"
 
 namespace raytree {
@@ -17,8 +18,9 @@ struct BuildNode {
   bool leaf;
 };
 struct InnerNode : BuildNode {
-  RTCBounds bounds[2];
-  BuildNode* children[2];
+  unsigned count;
+  RTCBounds bounds[4];
+  BuildNode* children[4];
 };
 struct LeafNode : BuildNode {
   unsigned count;
@@ -28,16 +30,18 @@ struct LeafNode : BuildNode {
 void* create_node(RTCThreadLocalAllocator alloc, unsigned int, void*) {
   auto* n = static_cast<InnerNode*>(rtcThreadLocalAlloc(alloc, sizeof(InnerNode), 16));
   n->leaf = false;
-  n->children[0] = n->children[1] = nullptr;
+  n->count = 0;
   return n;
 }
 
 void set_children(void* node, void** children, unsigned int count, void*) {
-  for (unsigned i = 0; i < count && i < 2; ++i) static_cast<InnerNode*>(node)->children[i] = static_cast<BuildNode*>(children[i]);
+  auto* n = static_cast<InnerNode*>(node);
+  n->count = std::min(count, 4u);
+  for (unsigned i = 0; i < n->count; ++i) n->children[i] = static_cast<BuildNode*>(children[i]);
 }
 
 void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
-  for (unsigned i = 0; i < count && i < 2; ++i) static_cast<InnerNode*>(node)->bounds[i] = *bounds[i];
+  for (unsigned i = 0; i < count && i < 4; ++i) static_cast<InnerNode*>(node)->bounds[i] = *bounds[i];
 }
 
 void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
@@ -86,26 +90,48 @@ std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
   return prims;
 }
 
+void set_lane(float4& v, int c, float x) { (&v.x)[c] = x; }
+
+void set_child_bounds(Bvh4Node& dst, int c, const RTCBounds& b) {
+  set_lane(dst.lo_x, c, b.lower_x), set_lane(dst.lo_y, c, b.lower_y), set_lane(dst.lo_z, c, b.lower_z);
+  set_lane(dst.hi_x, c, b.upper_x), set_lane(dst.hi_y, c, b.upper_y), set_lane(dst.hi_z, c, b.upper_z);
+}
+
 struct Flattener {
-  Bvh2& out;
-  void node(const BuildNode* n, const RTCBounds& b, uint index, int depth) {
+  Bvh4& out;
+  // A child reference to the subtree n (a leaf: its references appended to prim_refs).
+  uint reference(const BuildNode* n, int depth) {
     out.depth = std::max(out.depth, depth);
-    Bvh2Node& dst = out.nodes[index];
-    dst.lo_x = b.lower_x, dst.lo_y = b.lower_y, dst.lo_z = b.lower_z;
-    dst.hi_x = b.upper_x, dst.hi_y = b.upper_y, dst.hi_z = b.upper_z;
-    if (n->leaf) {
-      auto* leaf = static_cast<const LeafNode*>(n);
-      dst.first = uint(out.prim_refs.size());
-      dst.count = leaf->count;
-      out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
+    if (!n->leaf) return node(static_cast<const InnerNode*>(n), depth);
+    auto* leaf = static_cast<const LeafNode*>(n);
+    if (leaf->count == 0 || leaf->count > BVH4_MAX_LEAF) throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
+    uint first = uint(out.prim_refs.size());
+    if (first + leaf->count > BVH4_FIRST_MASK) throw RuntimeError("too many BVH primitive references for the Bvh4 layout");
+    out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
+    return BVH4_LEAF | ((leaf->count - 1) << BVH4_COUNT_SHIFT) | first;
+  }
+  uint node(const InnerNode* n, int depth) {
+    uint index = uint(out.nodes.size());
+    out.nodes.push_back(Bvh4Node{});
+    uint child[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    for (unsigned c = 0; c < n->count; ++c) {
+      child[c] = reference(n->children[c], depth + 1);
+      set_child_bounds(out.nodes[index], int(c), n->bounds[c]);
+    }
+    out.nodes[index].child = uint4{child[0], child[1], child[2], child[3]};
+    return index;
+  }
+  // The root is always an inner node (node 0), even when the whole tree is one leaf.
+  void root(const BuildNode* n, const RTCBounds& bounds) {
+    if (!n->leaf) {
+      node(static_cast<const InnerNode*>(n), 0);
       return;
     }
-    auto* inner = static_cast<const InnerNode*>(n);
-    uint first = uint(out.nodes.size());
-    out.nodes[index].first = first;
-    out.nodes[index].count = 0;
-    out.nodes.resize(out.nodes.size() + 2);
-    for (int c = 0; c < 2; ++c) node(inner->children[c], inner->bounds[c], first + uint(c), depth + 1);
+    out.nodes.push_back(Bvh4Node{});
+    out.nodes[0].child = uint4{NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    uint leaf = reference(n, 1);
+    out.nodes[0].child.x = leaf;
+    set_child_bounds(out.nodes[0], 0, bounds);
   }
 };
 
@@ -121,8 +147,8 @@ RTCBounds root_bounds(const std::vector<RTCBuildPrimitive>& prims) {
 
 }  // namespace
 
-Bvh2 build_bvh2(const EmbreeDevice& device, const Scene& scene, BuildQuality quality) {
-  Bvh2 out;
+Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality) {
+  Bvh4 out;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<RTCBuildPrimitive> prims = scene_primitives(scene);
   if (prims.empty()) return out;
@@ -137,8 +163,8 @@ Bvh2 build_bvh2(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   args.buildQuality = quality == BuildQuality::low ? RTC_BUILD_QUALITY_LOW
                       : quality == BuildQuality::high ? RTC_BUILD_QUALITY_HIGH
                                                       : RTC_BUILD_QUALITY_MEDIUM;
-  args.maxBranchingFactor = 2;
-  args.maxDepth = BVH2_STACK_SIZE - 8;
+  args.maxBranchingFactor = 4;
+  args.maxDepth = BVH4_MAX_DEPTH - 8;
   args.sahBlockSize = 1;
   args.minLeafSize = 1;
   args.maxLeafSize = 4;
@@ -161,11 +187,10 @@ Bvh2 build_bvh2(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   }
   auto t1 = std::chrono::steady_clock::now();
 
-  out.nodes.reserve(2 * count);
-  out.nodes.resize(1);
-  Flattener{out}.node(static_cast<const BuildNode*>(root), bounds, 0, 0);
+  out.nodes.reserve(count / 2 + 1);
+  Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
   rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
-  if (out.depth >= BVH2_STACK_SIZE) throw RuntimeError("BVH deeper than the kernels' traversal stack");
+  if (out.depth > BVH4_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
   auto t2 = std::chrono::steady_clock::now();
   out.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.flatten_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

@@ -1,6 +1,7 @@
-// bvh2_build.h: the "Bvh2" layout (kernels/types.h: Bvh2Node) built with Embree's rtcBuildBVH (SAH) over
+// bvh4_build.h: the "Bvh4" layout (kernels/types.h: Bvh4Node) built with Embree's rtcBuildBVH (SAH) over
 // every bounded primitive of a scene (triangles and spheres; infinite planes are tested beside the BVH),
-// then flattened depth-first into plain arrays with the two children of a node stored side by side.
+// four children per node (maxBranchingFactor 4), then flattened depth-first into plain arrays: inner nodes
+// hold their children's boxes side by side, leaves are ranges of prim_refs.
 #pragma once
 
 #include <vector>
@@ -12,13 +13,13 @@ namespace raytree {
 
 enum class BuildQuality { low, medium, high };  // RTC_BUILD_QUALITY_*; high adds spatial splits
 
-struct Bvh2 {
-  std::vector<Bvh2Node> nodes;   // nodes[0] is the root; empty for a scene without bounded primitives
+struct Bvh4 {
+  std::vector<Bvh4Node> nodes;   // nodes[0] is the root; empty for a scene without bounded primitives
   std::vector<uint> prim_refs;   // (kind << PRIM_KIND_SHIFT) | index, referenced by leaves
   int depth = 0;                 // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;
 };
 
-Bvh2 build_bvh2(const EmbreeDevice& device, const Scene& scene, BuildQuality quality = BuildQuality::medium);
+Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality = BuildQuality::medium);
 
 }  // namespace raytree

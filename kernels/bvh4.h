@@ -1,0 +1,173 @@
+/* bvh4.h: closest-hit and any-hit traversal of one ray through the "Bvh4" layout (types.h: Bvh4Node), plus
+ * the infinite planes that live beside it, and intersect_prim, the one per-primitive test every leaf calls
+ * (bvh4_packet.h's packets too). Iterative, with a fixed-size private stack: an inner node pushes at most
+ * three children, and the host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot
+ * overflow. The four child boxes of a node are tested at once with the slab test of intersect.h's ray_box
+ * in real4 lanes (the same operations in the same order, so the same answers).
+ * Rays with non-finite or zero directions are answered as misses before any node is touched. */
+#ifndef RAYTREE_BVH4_H
+#define RAYTREE_BVH4_H
+
+#include "intersect.h"
+
+#define BVH4_MAX_DEPTH 40
+#define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
+#define PACKET_SIZE 16 /* rays per packet of bvh4_packet.h (here for the host, which launches them) */
+
+typedef struct SceneGeometry {
+  GLOBAL const Bvh4Node* nodes;
+  GLOBAL const uint* prim_refs;
+  GLOBAL const Triangle* triangles;
+  GLOBAL const Sphere* spheres;
+  GLOBAL const Plane* planes;
+  uint num_nodes;
+  uint num_planes;
+} SceneGeometry;
+
+/* The kernel parameters that make a SceneGeometry, in the order scene_geometry() takes them. */
+#define SCENE_GEOMETRY_PARAMS                                                                                \
+  GLOBAL const Bvh4Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles, \
+      GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes
+#define SCENE_GEOMETRY_ARGS nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes
+
+INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
+  SceneGeometry g;
+  g.nodes = nodes;
+  g.num_nodes = num_nodes;
+  g.prim_refs = prim_refs;
+  g.triangles = triangles;
+  g.spheres = spheres;
+  g.planes = planes;
+  g.num_planes = num_planes;
+  return g;
+}
+
+INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
+  return isfinite3(o) && isfinite3(d) && dot(d, d) > 0.0f && tmin <= tmax && tmin == tmin;
+}
+
+/* Tests one primitive; on a hit inside (tmin, *tmax) updates *tmax and *hit. */
+INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, real tmin, real* tmax, Hit* hit) {
+  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
+  real t = 0, u = 0, v = 0;
+  int found = 0;
+  if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
+    GLOBAL const Triangle* tri = &g.triangles[index];
+    found = ray_triangle(o, d, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
+  } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
+    float4 s = g.spheres[index].center_radius;
+    found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);
+  }
+  if (found) {
+    *tmax = t;
+    hit->t = (float)t;
+    hit->prim = ref;
+    hit->u = (float)u;
+    hit->v = (float)v;
+  }
+  return found;
+}
+
+/* Tests the planes; on a hit inside (tmin, *tmax) updates *tmax and *hit. Returns whether any plane was hit. */
+INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* tmax, Hit* hit, int any_hit) {
+  int found = 0;
+  for (uint i = 0; FEATURE(FEATURE_PLANES) && i < g.num_planes; ++i) {
+    real t;
+    if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t)) {
+      *tmax = t;
+      hit->t = (float)t;
+      hit->prim = (PRIM_PLANE << PRIM_KIND_SHIFT) | i;
+      hit->u = hit->v = 0.0f;
+      found = 1;
+      if (any_hit) return 1;
+    }
+  }
+  return found;
+}
+
+INLINE uint bvh4_child(GLOBAL const Bvh4Node* n, int c) { return ((GLOBAL const uint*)&n->child)[c]; }
+INLINE uint bvh4_leaf_first(uint ref) { return ref & BVH4_FIRST_MASK; }
+INLINE uint bvh4_leaf_count(uint ref) { return ((ref >> BVH4_COUNT_SHIFT) & 7u) + 1u; }
+INLINE int bvh4_is_leaf(uint ref) { return (ref & BVH4_LEAF) != 0u; }
+
+/* Entry distances of the ray into the four child boxes; a child whose box the ray misses within
+ * [tmin, tmax] (or an empty slot) gets +infinity. */
+INLINE real4 bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
+  real4 t0x = (to_real4(n->lo_x) - splat_real4(o.x)) * splat_real4(inv_d.x);
+  real4 t1x = (to_real4(n->hi_x) - splat_real4(o.x)) * splat_real4(inv_d.x);
+  real4 t0y = (to_real4(n->lo_y) - splat_real4(o.y)) * splat_real4(inv_d.y);
+  real4 t1y = (to_real4(n->hi_y) - splat_real4(o.y)) * splat_real4(inv_d.y);
+  real4 t0z = (to_real4(n->lo_z) - splat_real4(o.z)) * splat_real4(inv_d.z);
+  real4 t1z = (to_real4(n->hi_z) - splat_real4(o.z)) * splat_real4(inv_d.z);
+  real4 tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), splat_real4(tmin)));
+#ifdef RT_NAIVE_INTERSECT
+  real4 tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));
+#else
+  real4 tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * splat_real4((real)1.0000003576f);
+#endif
+  tfar = fmin(tfar, splat_real4(tmax));
+  real inf = (real)RT_INFINITY;
+  real4 e;
+  e.x = tnear.x <= tfar.x && bvh4_child(n, 0) != NO_INDEX ? tnear.x : inf;
+  e.y = tnear.y <= tfar.y && bvh4_child(n, 1) != NO_INDEX ? tnear.y : inf;
+  e.z = tnear.z <= tfar.z && bvh4_child(n, 2) != NO_INDEX ? tnear.z : inf;
+  e.w = tnear.w <= tfar.w && bvh4_child(n, 3) != NO_INDEX ? tnear.w : inf;
+  return e;
+}
+
+/* Pushes the children the ray enters, farthest first, so the nearest is popped next. */
+INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top) {
+  real t[4] = {e.x, e.y, e.z, e.w};
+  int order[4] = {0, 1, 2, 3};
+  for (int i = 1; i < 4; ++i) /* insertion sort, descending */
+    for (int j = i; j > 0 && t[order[j]] > t[order[j - 1]]; --j) {
+      int tmp = order[j];
+      order[j] = order[j - 1];
+      order[j - 1] = tmp;
+    }
+  for (int i = 0; i < 4; ++i) {
+    int c = order[i];
+    if (t[c] == (real)RT_INFINITY) continue;
+    stack[top] = bvh4_child(n, c);
+    dist[top] = t[c];
+    ++top;
+  }
+  return top;
+}
+
+/* Traverses the BVH and the planes. any_hit: stop at the first hit (shadow rays). */
+INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
+  Hit hit;
+  hit.t = ray.dir.w;
+  hit.prim = PRIM_NONE;
+  hit.u = hit.v = 0.0f;
+  if (!ray_is_valid(to_float3(ray.org), to_float3(ray.dir), ray.org.w, ray.dir.w)) return hit;
+  real3 o = to_real3(ray.org), d = to_real3(ray.dir);
+  /* Hits are reported in float: a hit beyond the largest float (a float64 build can find one) is a miss. */
+  real tmin = ray.org.w, tmax = fmin((real)ray.dir.w, (real)FLT_MAX);
+  if (intersect_planes(g, o, d, tmin, &tmax, &hit, any_hit) && any_hit) return hit;
+  if (g.num_nodes == 0) return hit;
+
+  real3 inv_d = safe_inverse3(d);
+  uint stack[BVH4_STACK_SIZE];
+  real dist[BVH4_STACK_SIZE];
+  int top = 0;
+  stack[top] = 0;
+  dist[top++] = tmin;
+  while (top > 0) {
+    --top;
+    if (dist[top] > tmax) continue; /* entered beyond the closest hit so far */
+    uint ref = stack[top];
+    if (!bvh4_is_leaf(ref)) {
+      GLOBAL const Bvh4Node* n = &g.nodes[ref];
+      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, tmax), stack, dist, top);
+      continue;
+    }
+    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+    for (uint i = 0; i < count; ++i)
+      if (intersect_prim(g, g.prim_refs[first + i], o, d, tmin, &tmax, &hit) && any_hit) return hit;
+  }
+  return hit;
+}
+
+#endif /* RAYTREE_BVH4_H */

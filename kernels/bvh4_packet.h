@@ -1,0 +1,272 @@
+/* bvh4_packet.h: closest-hit and any-hit traversal of a packet of PACKET_SIZE coherent rays through the
+ * "Bvh4" layout, one ray per float16 lane (OpenCL C, float32 only: PoCL runs each work-item as scalar code,
+ * so the SIMD has to be written out). The packet shares one stack: a child is visited when any live lane
+ * enters its box, nearest entry first; a child entered beyond every live lane's closest hit is skipped;
+ * any-hit packets stop when every lane has hit.
+ *
+ * Every lane finds the closest hit distance intersect_bvh4 finds for its ray alone (on an exact tie the
+ * primitive may differ, as the visiting order does): the slab test is ray_box's and the triangle test is
+ * ray_triangle's (watertight), operation for operation, in lanes. The watertight test permutes the
+ * axes by each ray's dominant direction; the packet runs it once per permutation present among its live
+ * lanes (almost always one), each lane taking the run of its own permutation. Other primitive kinds go lane
+ * by lane through intersect_prim, the one per-primitive dispatch. Rays that ray_is_valid refuses are misses. */
+#ifndef RAYTREE_BVH4_PACKET_H
+#define RAYTREE_BVH4_PACKET_H
+
+#include "bvh4.h"
+
+#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE)
+
+/* The packet's rays in lanes, and the lanes' answers so far. */
+typedef struct Packet {
+  float16 ox, oy, oz, dx, dy, dz;
+  float16 ix, iy, iz; /* safe_inverse of the direction */
+  float16 tmin, tmax; /* tmax: the closest hit so far */
+  float16 sx, sy, sz; /* ray_triangle's shear constants, in the lane's own axis permutation */
+  int16 key;          /* the lane's permutation: 2 kz + (direction along kz < 0) */
+  int16 live;         /* -1: a valid ray that (any-hit) has not hit yet */
+  uint keys;          /* bit k set: some live lane has permutation k */
+  float16 t, u, v;    /* the hit reported so far */
+  uint16 prim;
+} Packet;
+
+/* ray_triangle's axis permutation of direction d; returns its key, 2 kz + (d[kz] < 0). */
+INLINE int triangle_axes(float3 d, int* kx, int* ky, int* kz) {
+  float3 ad = fabs(d);
+  *kz = (ad.x > ad.y) ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
+  *kx = (*kz + 1) % 3;
+  *ky = (*kx + 1) % 3;
+  int flip = comp3(d, *kz) < 0.0f;
+  if (flip) {
+    int tmp = *kx;
+    *kx = *ky;
+    *ky = tmp;
+  }
+  return 2 * *kz + flip;
+}
+
+INLINE float16 lanes_f(const float* a) { return vload16(0, a); }
+
+/* The smallest of v's lanes, and the largest. */
+INLINE float hmin16(float16 v) {
+  float8 a = fmin(v.lo, v.hi);
+  float4 b = fmin(a.lo, a.hi);
+  float2 c = fmin(b.lo, b.hi);
+  return fmin(c.x, c.y);
+}
+INLINE float hmax16(float16 v) {
+  float8 a = fmax(v.lo, v.hi);
+  float4 b = fmax(a.lo, a.hi);
+  float2 c = fmax(b.lo, b.hi);
+  return fmax(c.x, c.y);
+}
+
+/* Loads rays[0, n) into lanes (lanes from n on are dead) and tests the planes, lane by lane. */
+INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit) {
+  float f[17][PACKET_SIZE];
+  int key[PACKET_SIZE], live[PACKET_SIZE];
+  uint prim[PACKET_SIZE];
+  Packet p;
+  p.keys = 0u;
+  for (uint k = 0; k < PACKET_SIZE; ++k) {
+    Ray r = rays[k < n ? k : 0];
+    Hit h;
+    h.t = r.dir.w;
+    h.prim = PRIM_NONE;
+    h.u = h.v = 0.0f;
+    int ok = k < n && ray_is_valid(r.org.xyz, r.dir.xyz, r.org.w, r.dir.w);
+    float3 o = ok ? r.org.xyz : (float3)(0.0f), d = ok ? r.dir.xyz : (float3)(1.0f);
+    float tmin = ok ? r.org.w : INFINITY, tmax = ok ? fmin(r.dir.w, FLT_MAX) : -INFINITY;
+    if (ok && intersect_planes(g, o, d, tmin, &tmax, &h, any_hit) && any_hit) ok = 0;
+    float3 inv = safe_inverse3(d);
+    int kx, ky, kz;
+    key[k] = triangle_axes(d, &kx, &ky, &kz);
+    float dz = comp3(d, kz);
+    float v[17] = {o.x, o.y,  o.z,  d.x,  d.y,  d.z, inv.x, inv.y, inv.z, tmin, tmax, comp3(d, kx) / dz, comp3(d, ky) / dz,
+                   1.0f / dz, h.t, h.u, h.v};
+    for (int c = 0; c < 17; ++c) f[c][k] = v[c];
+    live[k] = ok ? -1 : 0;
+    if (ok) p.keys |= 1u << key[k];
+    prim[k] = h.prim;
+  }
+  p.ox = lanes_f(f[0]), p.oy = lanes_f(f[1]), p.oz = lanes_f(f[2]);
+  p.dx = lanes_f(f[3]), p.dy = lanes_f(f[4]), p.dz = lanes_f(f[5]);
+  p.ix = lanes_f(f[6]), p.iy = lanes_f(f[7]), p.iz = lanes_f(f[8]);
+  p.tmin = lanes_f(f[9]), p.tmax = lanes_f(f[10]);
+  p.sx = lanes_f(f[11]), p.sy = lanes_f(f[12]), p.sz = lanes_f(f[13]);
+  p.t = lanes_f(f[14]), p.u = lanes_f(f[15]), p.v = lanes_f(f[16]);
+  p.key = vload16(0, key);
+  p.live = vload16(0, live);
+  p.prim = vload16(0, prim);
+  return p;
+}
+
+INLINE void packet_store(const Packet* p, uint n, Hit* hits) {
+  float t[PACKET_SIZE], u[PACKET_SIZE], v[PACKET_SIZE];
+  uint prim[PACKET_SIZE];
+  vstore16(p->t, 0, t);
+  vstore16(p->u, 0, u);
+  vstore16(p->v, 0, v);
+  vstore16(p->prim, 0, prim);
+  for (uint k = 0; k < n; ++k) {
+    hits[k].t = t[k];
+    hits[k].prim = prim[k];
+    hits[k].u = u[k];
+    hits[k].v = v[k];
+  }
+}
+
+/* ray_box in lanes: the lanes that enter [lo, hi] within [tmin, tmax], and their entry distances. */
+INLINE int16 packet_box(const Packet* p, float3 lo, float3 hi, float16* entry) {
+  float16 t0x = ((float16)(lo.x) - p->ox) * p->ix, t1x = ((float16)(hi.x) - p->ox) * p->ix;
+  float16 t0y = ((float16)(lo.y) - p->oy) * p->iy, t1y = ((float16)(hi.y) - p->oy) * p->iy;
+  float16 t0z = ((float16)(lo.z) - p->oz) * p->iz, t1z = ((float16)(hi.z) - p->oz) * p->iz;
+  float16 tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), p->tmin));
+  float16 tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * (float16)(1.0000003576f);
+  tfar = fmin(tfar, p->tmax);
+  *entry = tnear;
+  return (tnear <= tfar) & p->live;
+}
+
+INLINE float16 pick_axis(int k, float16 x, float16 y, float16 z) { return k == 0 ? x : (k == 1 ? y : z); }
+
+/* ray_triangle in the lanes `mask` (all of permutation `key`); returns the lanes it hits within [tmin, tmax]. */
+INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, float3 p1, float3 p2, float16* u,
+                                  float16* v, float16* t) {
+  int kz = key >> 1, kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+  if (key & 1) {
+    int tmp = kx;
+    kx = ky;
+    ky = tmp;
+  }
+  float16 okx = pick_axis(kx, p->ox, p->oy, p->oz), oky = pick_axis(ky, p->ox, p->oy, p->oz);
+  float16 okz = pick_axis(kz, p->ox, p->oy, p->oz);
+  float16 akx = (float16)(comp3(p0, kx)) - okx, aky = (float16)(comp3(p0, ky)) - oky, akz = (float16)(comp3(p0, kz)) - okz;
+  float16 bkx = (float16)(comp3(p1, kx)) - okx, bky = (float16)(comp3(p1, ky)) - oky, bkz = (float16)(comp3(p1, kz)) - okz;
+  float16 ckx = (float16)(comp3(p2, kx)) - okx, cky = (float16)(comp3(p2, ky)) - oky, ckz = (float16)(comp3(p2, kz)) - okz;
+  float16 ax = akx - p->sx * akz, ay = aky - p->sy * akz;
+  float16 bx = bkx - p->sx * bkz, by = bky - p->sy * bkz;
+  float16 cx = ckx - p->sx * ckz, cy = cky - p->sy * ckz;
+  float16 e0 = cx * by - cy * bx, e1 = ax * cy - ay * cx, e2 = bx * ay - by * ax;
+  float16 zero = (float16)(0.0f);
+  int16 outside = ((e0 < zero) | (e1 < zero) | (e2 < zero)) & ((e0 > zero) | (e1 > zero) | (e2 > zero));
+  float16 det = e0 + e1 + e2;
+  mask &= ~outside & (det != zero) & (det == det);
+  if (!any(mask)) return mask;
+  float16 tz = e0 * p->sz * akz + e1 * p->sz * bkz + e2 * p->sz * ckz;
+  float16 inv = (float16)(1.0f) / det;
+  *t = tz * inv;
+  *u = e1 * inv;
+  *v = e2 * inv;
+  return mask & (*t >= p->tmin) & (*t <= p->tmax);
+}
+
+INLINE int16 packet_triangle(Packet* p, uint ref, GLOBAL const Triangle* tri) {
+  float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
+  int16 found = (int16)(0);
+  for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {
+    int key = (int)(31 - clz(keys & (0u - keys))); /* the lowest set bit */
+    float16 u, v, t;
+    int16 m = packet_triangle_axes(p, p->live & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
+    if (!any(m)) continue;
+    p->tmax = select(p->tmax, t, m);
+    p->t = select(p->t, t, m);
+    p->u = select(p->u, u, m);
+    p->v = select(p->v, v, m);
+    p->prim = select(p->prim, (uint16)(ref), m);
+    found |= m;
+  }
+  return found;
+}
+
+/* intersect_prim for each live lane, one by one. */
+INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, uint ref) {
+  float f[12][PACKET_SIZE];
+  float16 v[12] = {p->ox, p->oy, p->oz, p->dx, p->dy, p->dz, p->tmin, p->tmax, p->t, p->u, p->v, p->t};
+  for (int c = 0; c < 12; ++c) vstore16(v[c], 0, f[c]);
+  int live[PACKET_SIZE], found[PACKET_SIZE];
+  uint prim[PACKET_SIZE];
+  vstore16(p->live, 0, live);
+  vstore16(p->prim, 0, prim);
+  for (int k = 0; k < PACKET_SIZE; ++k) {
+    found[k] = 0;
+    if (!live[k]) continue;
+    Hit h;
+    h.t = f[8][k], h.prim = prim[k], h.u = f[9][k], h.v = f[10][k];
+    float tmax = f[7][k];
+    if (!intersect_prim(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), (float3)(f[3][k], f[4][k], f[5][k]), f[6][k], &tmax, &h))
+      continue;
+    found[k] = -1;
+    f[7][k] = tmax, f[8][k] = h.t, f[9][k] = h.u, f[10][k] = h.v, prim[k] = h.prim;
+  }
+  p->tmax = lanes_f(f[7]), p->t = lanes_f(f[8]), p->u = lanes_f(f[9]), p->v = lanes_f(f[10]);
+  p->prim = vload16(0, prim);
+  return vload16(0, found);
+}
+
+/* The packet form of intersect_prim: triangles in lanes, any other kind lane by lane. */
+INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, uint ref) {
+  if (FEATURE(FEATURE_TRIANGLES) && (ref >> PRIM_KIND_SHIFT) == PRIM_TRIANGLE)
+    return packet_triangle(p, ref, &g.triangles[ref & PRIM_INDEX_MASK]);
+  return packet_prim_by_lane(g, p, ref);
+}
+
+INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) {
+  return (float3)(((GLOBAL const float*)&n->lo_x)[c], ((GLOBAL const float*)&n->lo_y)[c], ((GLOBAL const float*)&n->lo_z)[c]);
+}
+INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) {
+  return (float3)(((GLOBAL const float*)&n->hi_x)[c], ((GLOBAL const float*)&n->hi_y)[c], ((GLOBAL const float*)&n->hi_z)[c]);
+}
+
+/* Pushes the children that some live lane enters, farthest (by the packet's nearest entry) first. */
+INLINE int packet_push_children(const Packet* p, GLOBAL const Bvh4Node* n, uint* stack, float* dist, int top) {
+  float t[4];
+  int order[4], hits = 0;
+  for (int c = 0; c < 4; ++c) {
+    uint ref = bvh4_child(n, c);
+    if (ref == NO_INDEX) break;
+    float16 entry;
+    int16 m = packet_box(p, bvh4_lo(n, c), bvh4_hi(n, c), &entry);
+    if (!any(m)) continue;
+    t[c] = hmin16(select((float16)(INFINITY), entry, m));
+    int j = hits++;
+    for (; j > 0 && t[order[j - 1]] < t[c]; --j) order[j] = order[j - 1]; /* descending */
+    order[j] = c;
+  }
+  for (int i = 0; i < hits; ++i) {
+    stack[top] = bvh4_child(n, order[i]);
+    dist[top++] = t[order[i]];
+  }
+  return top;
+}
+
+/* Traces rays[0, n) (n <= PACKET_SIZE) into hits[0, n), as intersect_bvh4 would one by one. */
+INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int any_hit, Hit* hits) {
+  Packet p = packet_load(g, rays, n, any_hit);
+  uint stack[BVH4_STACK_SIZE];
+  float dist[BVH4_STACK_SIZE];
+  int top = 0;
+  if (g.num_nodes != 0 && any(p.live)) {
+    stack[top] = 0;
+    dist[top++] = -INFINITY;
+  }
+  while (top > 0) {
+    --top;
+    if (dist[top] > hmax16(select((float16)(-INFINITY), p.tmax, p.live))) continue;
+    uint ref = stack[top];
+    if (!bvh4_is_leaf(ref)) {
+      top = packet_push_children(&p, &g.nodes[ref], stack, dist, top);
+      continue;
+    }
+    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+    for (uint i = 0; i < count; ++i) {
+      int16 m = intersect_prim_packet(g, &p, g.prim_refs[first + i]);
+      if (any_hit) p.live &= ~m;
+    }
+    if (any_hit && !any(p.live)) break;
+  }
+  packet_store(&p, n, hits);
+}
+
+#endif /* __OPENCL_C_VERSION__ && !RT_DOUBLE */
+#endif /* RAYTREE_BVH4_PACKET_H */
