@@ -251,7 +251,7 @@ class Wavefront {
 
   void generate_camera_rays(uint first, uint count) {
     RayQueue& q = queue_at(0);
-    args("generate_camera_rays", camera_, first, count, q.rays, q.paths);
+    args("generate_camera_rays", camera_, first, count, uint(options_.packets), q.rays, q.paths);
     launch("generate_camera_rays", "generate_camera_rays", size_t(count) * spp_);
   }
 

@@ -135,6 +135,31 @@ INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, re
   return top;
 }
 
+/* Traverses the subtree at reference `root` (an inner node or a leaf); on hits inside [tmin, *tmax] updates
+ * *tmax and *hit. Returns 1 if any_hit and something was hit. */
+INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv_d, real tmin, real* tmax, Hit* hit,
+                         int any_hit) {
+  uint stack[BVH4_STACK_SIZE];
+  real dist[BVH4_STACK_SIZE];
+  int top = 0;
+  stack[top] = root;
+  dist[top++] = tmin;
+  while (top > 0) {
+    --top;
+    if (dist[top] > *tmax) continue; /* entered beyond the closest hit so far */
+    uint ref = stack[top];
+    if (!bvh4_is_leaf(ref)) {
+      GLOBAL const Bvh4Node* n = &g.nodes[ref];
+      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, *tmax), stack, dist, top);
+      continue;
+    }
+    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+    for (uint i = 0; i < count; ++i)
+      if (intersect_prim(g, g.prim_refs[first + i], o, d, tmin, tmax, hit) && any_hit) return 1;
+  }
+  return 0;
+}
+
 /* Traverses the BVH and the planes. any_hit: stop at the first hit (shadow rays). */
 INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
   Hit hit;
@@ -146,27 +171,7 @@ INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
   /* Hits are reported in float: a hit beyond the largest float (a float64 build can find one) is a miss. */
   real tmin = ray.org.w, tmax = fmin((real)ray.dir.w, (real)FLT_MAX);
   if (intersect_planes(g, o, d, tmin, &tmax, &hit, any_hit) && any_hit) return hit;
-  if (g.num_nodes == 0) return hit;
-
-  real3 inv_d = safe_inverse3(d);
-  uint stack[BVH4_STACK_SIZE];
-  real dist[BVH4_STACK_SIZE];
-  int top = 0;
-  stack[top] = 0;
-  dist[top++] = tmin;
-  while (top > 0) {
-    --top;
-    if (dist[top] > tmax) continue; /* entered beyond the closest hit so far */
-    uint ref = stack[top];
-    if (!bvh4_is_leaf(ref)) {
-      GLOBAL const Bvh4Node* n = &g.nodes[ref];
-      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, tmax), stack, dist, top);
-      continue;
-    }
-    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
-    for (uint i = 0; i < count; ++i)
-      if (intersect_prim(g, g.prim_refs[first + i], o, d, tmin, &tmax, &hit) && any_hit) return hit;
-  }
+  if (g.num_nodes != 0) bvh4_traverse(g, 0, o, d, safe_inverse3(d), tmin, &tmax, &hit, any_hit);
   return hit;
 }
 

@@ -1,8 +1,10 @@
 /* bvh4_packet.h: closest-hit and any-hit traversal of a packet of PACKET_SIZE coherent rays through the
  * "Bvh4" layout, one ray per float16 lane (OpenCL C, float32 only: PoCL runs each work-item as scalar code,
- * so the SIMD has to be written out). The packet shares one stack: a child is visited when any live lane
- * enters its box, nearest entry first; a child entered beyond every live lane's closest hit is skipped;
- * any-hit packets stop when every lane has hit.
+ * so the SIMD has to be written out). The packet shares one stack whose entries carry the lanes that entered
+ * the box: a child is visited when one of its lanes enters it, nearest entry first; a child entered beyond
+ * every such lane's closest hit is skipped; any-hit packets stop when every lane has hit. A subtree that
+ * fewer than PACKET_MIN_LANES lanes reach is traced by each of them alone (bvh4.h: bvh4_traverse), as
+ * Embree's hybrid traversal does: packets pay only while their rays stay together.
  *
  * Every lane finds the closest hit distance intersect_bvh4 finds for its ray alone (on an exact tie the
  * primitive may differ, as the visiting order does): the slab test is ray_box's and the triangle test is
@@ -60,6 +62,18 @@ INLINE float hmax16(float16 v) {
   float2 c = fmax(b.lo, b.hi);
   return fmax(c.x, c.y);
 }
+
+#define LANE_BITS (uint16)(1u, 2u, 4u, 8u, 16u, 32u, 64u, 128u, 256u, 512u, 1024u, 2048u, 4096u, 8192u, 16384u, 32768u)
+
+/* A lane mask (-1 / 0 per lane) as bits, lane k at bit k, and back. */
+INLINE uint mask_bits(int16 m) {
+  uint16 b = as_uint16(m) & LANE_BITS;
+  uint8 a = b.lo | b.hi;
+  uint4 c = a.lo | a.hi;
+  uint2 e = c.lo | c.hi;
+  return e.x | e.y;
+}
+INLINE int16 bits_mask(uint bits) { return as_int16(((uint16)(bits) & LANE_BITS) != (uint16)(0u)); }
 
 /* Loads rays[0, n) into lanes (lanes from n on are dead) and tests the planes, lane by lane. */
 INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit) {
@@ -161,13 +175,13 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   return mask & (*t >= p->tmin) & (*t <= p->tmax);
 }
 
-INLINE int16 packet_triangle(Packet* p, uint ref, GLOBAL const Triangle* tri) {
+INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Triangle* tri) {
   float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
   int16 found = (int16)(0);
   for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {
     int key = (int)(31 - clz(keys & (0u - keys))); /* the lowest set bit */
     float16 u, v, t;
-    int16 m = packet_triangle_axes(p, p->live & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
+    int16 m = packet_triangle_axes(p, lanes & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
     if (!any(m)) continue;
     p->tmax = select(p->tmax, t, m);
     p->t = select(p->t, t, m);
@@ -179,14 +193,14 @@ INLINE int16 packet_triangle(Packet* p, uint ref, GLOBAL const Triangle* tri) {
   return found;
 }
 
-/* intersect_prim for each live lane, one by one. */
-INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, uint ref) {
+/* intersect_prim for each of the lanes, one by one. */
+INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
   float f[12][PACKET_SIZE];
   float16 v[12] = {p->ox, p->oy, p->oz, p->dx, p->dy, p->dz, p->tmin, p->tmax, p->t, p->u, p->v, p->t};
   for (int c = 0; c < 12; ++c) vstore16(v[c], 0, f[c]);
   int live[PACKET_SIZE], found[PACKET_SIZE];
   uint prim[PACKET_SIZE];
-  vstore16(p->live, 0, live);
+  vstore16(lanes, 0, live);
   vstore16(p->prim, 0, prim);
   for (int k = 0; k < PACKET_SIZE; ++k) {
     found[k] = 0;
@@ -204,11 +218,11 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, uint ref) {
   return vload16(0, found);
 }
 
-/* The packet form of intersect_prim: triangles in lanes, any other kind lane by lane. */
-INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, uint ref) {
+/* The packet form of intersect_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
+INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
   if (FEATURE(FEATURE_TRIANGLES) && (ref >> PRIM_KIND_SHIFT) == PRIM_TRIANGLE)
-    return packet_triangle(p, ref, &g.triangles[ref & PRIM_INDEX_MASK]);
-  return packet_prim_by_lane(g, p, ref);
+    return packet_triangle(p, lanes, ref, &g.triangles[ref & PRIM_INDEX_MASK]);
+  return packet_prim_by_lane(g, p, lanes, ref);
 }
 
 INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) {
@@ -218,52 +232,92 @@ INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) {
   return (float3)(((GLOBAL const float*)&n->hi_x)[c], ((GLOBAL const float*)&n->hi_y)[c], ((GLOBAL const float*)&n->hi_z)[c]);
 }
 
-/* Pushes the children that some live lane enters, farthest (by the packet's nearest entry) first. */
-INLINE int packet_push_children(const Packet* p, GLOBAL const Bvh4Node* n, uint* stack, float* dist, int top) {
+/* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest
+ * entry of a lane) first. */
+INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4Node* n, uint* stack, float* dist,
+                                uint* bits, int top) {
   float t[4];
+  uint b[4];
   int order[4], hits = 0;
   for (int c = 0; c < 4; ++c) {
     uint ref = bvh4_child(n, c);
     if (ref == NO_INDEX) break;
     float16 entry;
-    int16 m = packet_box(p, bvh4_lo(n, c), bvh4_hi(n, c), &entry);
+    int16 m = packet_box(p, bvh4_lo(n, c), bvh4_hi(n, c), &entry) & lanes;
     if (!any(m)) continue;
     t[c] = hmin16(select((float16)(INFINITY), entry, m));
+    b[c] = mask_bits(m);
     int j = hits++;
     for (; j > 0 && t[order[j - 1]] < t[c]; --j) order[j] = order[j - 1]; /* descending */
     order[j] = c;
   }
   for (int i = 0; i < hits; ++i) {
     stack[top] = bvh4_child(n, order[i]);
-    dist[top++] = t[order[i]];
+    dist[top] = t[order[i]];
+    bits[top++] = b[order[i]];
   }
   return top;
 }
 
+/* The subtree at `ref` for each lane of `bits` alone (bvh4_traverse): cheaper than the packet once few lanes
+ * are left in it. Returns the lanes that hit something (any-hit). */
+INLINE int16 packet_lanes_alone(SceneGeometry g, Packet* p, uint ref, uint bits, int any_hit) {
+  float f[14][PACKET_SIZE];
+  float16 v[14] = {p->ox, p->oy, p->oz, p->dx, p->dy, p->dz, p->ix, p->iy, p->iz, p->tmin, p->tmax, p->t, p->u, p->v};
+  for (int c = 0; c < 14; ++c) vstore16(v[c], 0, f[c]);
+  uint prim[PACKET_SIZE];
+  vstore16(p->prim, 0, prim);
+  uint found = 0u;
+  for (; bits != 0u; bits &= bits - 1u) {
+    int k = (int)(31 - clz(bits & (0u - bits)));
+    Hit h;
+    h.t = f[11][k], h.prim = prim[k], h.u = f[12][k], h.v = f[13][k];
+    float tmax = f[10][k];
+    if (bvh4_traverse(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), (float3)(f[3][k], f[4][k], f[5][k]),
+                      (float3)(f[6][k], f[7][k], f[8][k]), f[9][k], &tmax, &h, any_hit))
+      found |= 1u << k;
+    f[10][k] = tmax, f[11][k] = h.t, f[12][k] = h.u, f[13][k] = h.v, prim[k] = h.prim;
+  }
+  p->tmax = lanes_f(f[10]), p->t = lanes_f(f[11]), p->u = lanes_f(f[12]), p->v = lanes_f(f[13]);
+  p->prim = vload16(0, prim);
+  return bits_mask(found);
+}
+
+/* Below this many lanes in a subtree, they go on alone (incoherent rays, or geometry finer than their spacing). */
+#define PACKET_MIN_LANES 4
+
 /* Traces rays[0, n) (n <= PACKET_SIZE) into hits[0, n), as intersect_bvh4 would one by one. */
 INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int any_hit, Hit* hits) {
   Packet p = packet_load(g, rays, n, any_hit);
-  uint stack[BVH4_STACK_SIZE];
+  uint stack[BVH4_STACK_SIZE], bits[BVH4_STACK_SIZE];
   float dist[BVH4_STACK_SIZE];
   int top = 0;
   if (g.num_nodes != 0 && any(p.live)) {
     stack[top] = 0;
-    dist[top++] = -INFINITY;
+    dist[top] = -INFINITY;
+    bits[top++] = mask_bits(p.live);
   }
   while (top > 0) {
     --top;
-    if (dist[top] > hmax16(select((float16)(-INFINITY), p.tmax, p.live))) continue;
-    uint ref = stack[top];
-    if (!bvh4_is_leaf(ref)) {
-      top = packet_push_children(&p, &g.nodes[ref], stack, dist, top);
+    int16 lanes = bits_mask(bits[top]) & p.live;
+    if (!any(lanes) || dist[top] > hmax16(select((float16)(-INFINITY), p.tmax, lanes))) continue;
+    uint ref = stack[top], lane_bits = mask_bits(lanes);
+    int16 found;
+    if (popcount(lane_bits) < PACKET_MIN_LANES) {
+      found = packet_lanes_alone(g, &p, ref, lane_bits, any_hit);
+    } else if (!bvh4_is_leaf(ref)) {
+      top = packet_push_children(&p, lanes, &g.nodes[ref], stack, dist, bits, top);
       continue;
+    } else {
+      uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+      found = (int16)(0);
+      for (uint i = 0; i < count; ++i)
+        found |= intersect_prim_packet(g, &p, any_hit ? lanes & ~found : lanes, g.prim_refs[first + i]);
     }
-    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
-    for (uint i = 0; i < count; ++i) {
-      int16 m = intersect_prim_packet(g, &p, g.prim_refs[first + i]);
-      if (any_hit) p.live &= ~m;
+    if (any_hit) {
+      p.live &= ~found;
+      if (!any(p.live)) break;
     }
-    if (any_hit && !any(p.live)) break;
   }
   packet_store(&p, n, hits);
 }

@@ -48,4 +48,17 @@ INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s) {
   return p;
 }
 
+/* Camera rays may go in CAMERA_TILE x CAMERA_TILE pixel tiles: bands of CAMERA_TILE rows top to bottom,
+ * tiles left to right in a band, pixels row by row in a tile (tiles at the right and bottom edges are
+ * narrower or shorter), so that PACKET_SIZE consecutive one-sample rays cover one tile (bvh4_packet.h).
+ * Returns the index (y * width + x) of the i-th pixel in that order. */
+#define CAMERA_TILE 4u
+INLINE uint tile_order_pixel(uint i, uint width, uint height) {
+  uint band = i / (CAMERA_TILE * width), o = i % (CAMERA_TILE * width);
+  uint bh = min(CAMERA_TILE, height - band * CAMERA_TILE);
+  uint tx = o / (CAMERA_TILE * bh), k = o % (CAMERA_TILE * bh);
+  uint tw = min(CAMERA_TILE, width - tx * CAMERA_TILE);
+  return (band * CAMERA_TILE + k / tw) * width + tx * CAMERA_TILE + k % tw;
+}
+
 #endif /* RAYTREE_CAMERA_H */

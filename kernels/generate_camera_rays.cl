@@ -1,14 +1,16 @@
-/* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count): cam.spp per pixel,
+/* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count) of the image in row
+ * order, or with `tiled` in tile order (camera.h: tile_order_pixel; for packets): cam.spp per pixel,
  * consecutive in the depth-0 ray queue (so a pixel's items stay contiguous, as accumulate needs), each with
  * weight 1 / spp, in air. */
 #include "camera.h"
 
-__kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, __global Ray* rays,
+__kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, uint tiled, __global Ray* rays,
                                    __global PathState* paths) {
   uint i = get_global_id(0);
   uint spp = camera_spp(cam);
   if (i >= count * spp) return;
   uint pixel = first_pixel + i / spp, s = i % spp;
+  if (tiled) pixel = tile_order_pixel(pixel, cam.width, cam.height);
   uint x = pixel % cam.width, y = pixel / cam.width;
   rays[i] = camera_sample_ray(cam, x, y, s);
   paths[i] = camera_sample_path(cam, pixel, s);

@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(raytree_tests
   robustness_cases.cpp
   kernels/bvh4_packet_test.cpp
+  kernels/camera_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp

@@ -40,7 +40,9 @@ void expect_same_hits(const std::vector<Hit>& one, const std::vector<Hit>& packe
     ASSERT_EQ(one[i].prim == PRIM_NONE, packets[i].prim == PRIM_NONE) << what << " ray " << i;
     if (one[i].prim == PRIM_NONE) continue;
     ++hits;
-    if (!any_hit) ASSERT_EQ(one[i].t, packets[i].t) << what << " ray " << i;
+    if (!any_hit) {
+      ASSERT_EQ(one[i].t, packets[i].t) << what << " ray " << i;
+    }
   }
   std::cout << what << ": " << hits << " of " << one.size() << " rays hit, the same in packets\n";
 }
