@@ -46,14 +46,14 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
   return isfinite3(o) && isfinite3(d) && dot(d, d) > 0.0f && tmin <= tmax && tmin == tmin;
 }
 
-/* Tests one primitive; on a hit inside (tmin, *tmax) updates *tmax and *hit. */
-INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, real tmin, real* tmax, Hit* hit) {
+/* Tests one primitive; on a hit inside (tmin, *tmax) updates *tmax and *hit. s: the ray's triangle_ray(d). */
+INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
   uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
     GLOBAL const Triangle* tri = &g.triangles[index];
-    found = ray_triangle(o, d, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
+    found = ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
     float4 s = g.spheres[index].center_radius;
     found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);
@@ -139,6 +139,7 @@ INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, re
  * *tmax and *hit. Returns 1 if any_hit and something was hit. */
 INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv_d, real tmin, real* tmax, Hit* hit,
                          int any_hit) {
+  TriangleRay s = triangle_ray(d);
   uint stack[BVH4_STACK_SIZE];
   real dist[BVH4_STACK_SIZE];
   int top = 0;
@@ -155,7 +156,7 @@ INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv
     }
     uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
     for (uint i = 0; i < count; ++i)
-      if (intersect_prim(g, g.prim_refs[first + i], o, d, tmin, tmax, hit) && any_hit) return 1;
+      if (intersect_prim(g, g.prim_refs[first + i], o, d, s, tmin, tmax, hit) && any_hit) return 1;
   }
   return 0;
 }

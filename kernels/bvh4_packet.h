@@ -32,21 +32,6 @@ typedef struct Packet {
   uint16 prim;
 } Packet;
 
-/* ray_triangle's axis permutation of direction d; returns its key, 2 kz + (d[kz] < 0). */
-INLINE int triangle_axes(float3 d, int* kx, int* ky, int* kz) {
-  float3 ad = fabs(d);
-  *kz = (ad.x > ad.y) ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
-  *kx = (*kz + 1) % 3;
-  *ky = (*kx + 1) % 3;
-  int flip = comp3(d, *kz) < 0.0f;
-  if (flip) {
-    int tmp = *kx;
-    *kx = *ky;
-    *ky = tmp;
-  }
-  return 2 * *kz + flip;
-}
-
 INLINE float16 lanes_f(const float* a) { return vload16(0, a); }
 
 /* The smallest of v's lanes, and the largest. */
@@ -93,11 +78,9 @@ INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit)
     float tmin = ok ? r.org.w : INFINITY, tmax = ok ? fmin(r.dir.w, FLT_MAX) : -INFINITY;
     if (ok && intersect_planes(g, o, d, tmin, &tmax, &h, any_hit) && any_hit) ok = 0;
     float3 inv = safe_inverse3(d);
-    int kx, ky, kz;
-    key[k] = triangle_axes(d, &kx, &ky, &kz);
-    float dz = comp3(d, kz);
-    float v[17] = {o.x, o.y,  o.z,  d.x,  d.y,  d.z, inv.x, inv.y, inv.z, tmin, tmax, comp3(d, kx) / dz, comp3(d, ky) / dz,
-                   1.0f / dz, h.t, h.u, h.v};
+    TriangleRay s = triangle_ray(d);
+    key[k] = 2 * s.kz + (s.sz < 0.0f ? 1 : 0);
+    float v[17] = {o.x, o.y, o.z, d.x, d.y, d.z, inv.x, inv.y, inv.z, tmin, tmax, s.sx, s.sy, s.sz, h.t, h.u, h.v};
     for (int c = 0; c < 17; ++c) f[c][k] = v[c];
     live[k] = ok ? -1 : 0;
     if (ok) p.keys |= 1u << key[k];
@@ -144,7 +127,8 @@ INLINE int16 packet_box(const Packet* p, float3 lo, float3 hi, float16* entry) {
 
 INLINE float16 pick_axis(int k, float16 x, float16 y, float16 z) { return k == 0 ? x : (k == 1 ? y : z); }
 
-/* ray_triangle in the lanes `mask` (all of permutation `key`); returns the lanes it hits within [tmin, tmax]. */
+/* ray_triangle_with in the lanes `mask`, all of permutation `key` (triangle_ray's kz, and whether it swapped kx
+ * and ky: d[kz] < 0); returns the lanes it hits within [tmin, tmax]. */
 INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, float3 p1, float3 p2, float16* u,
                                   float16* v, float16* t) {
   int kz = key >> 1, kx = (kz + 1) % 3, ky = (kx + 1) % 3;
@@ -208,8 +192,8 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
     Hit h;
     h.t = f[8][k], h.prim = prim[k], h.u = f[9][k], h.v = f[10][k];
     float tmax = f[7][k];
-    if (!intersect_prim(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), (float3)(f[3][k], f[4][k], f[5][k]), f[6][k], &tmax, &h))
-      continue;
+    float3 d = (float3)(f[3][k], f[4][k], f[5][k]);
+    if (!intersect_prim(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), d, triangle_ray(d), f[6][k], &tmax, &h)) continue;
     found[k] = -1;
     f[7][k] = tmax, f[8][k] = h.t, f[9][k] = h.u, f[10][k] = h.v, prim[k] = h.prim;
   }
@@ -284,7 +268,7 @@ INLINE int16 packet_lanes_alone(SceneGeometry g, Packet* p, uint ref, uint bits,
 }
 
 /* Below this many lanes in a subtree, they go on alone (incoherent rays, or geometry finer than their spacing). */
-#define PACKET_MIN_LANES 4
+#define PACKET_MIN_LANES 8
 
 /* Traces rays[0, n) (n <= PACKET_SIZE) into hits[0, n), as intersect_bvh4 would one by one. */
 INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int any_hit, Hit* hits) {

@@ -40,21 +40,53 @@ INLINE int ray_triangle(real3 o, real3 d, real tmin, real tmax, real3 p0, real3 
   *v = vv;
   return 1;
 }
+/* The naive test needs no per-ray constants. */
+typedef struct TriangleRay {
+  int unused;
+} TriangleRay;
+INLINE TriangleRay triangle_ray(real3 d) {
+  TriangleRay s;
+  s.unused = (int)(d.x != d.x);
+  return s;
+}
+INLINE int ray_triangle_with(real3 o, real3 d, TriangleRay s, real tmin, real tmax, real3 p0, real3 p1, real3 p2,
+                             real* t, real* u, real* v) {
+  (void)s;
+  return ray_triangle(o, d, tmin, tmax, p0, p1, p2, t, u, v);
+}
 #else
-/* Returns 1 and sets *t, *u, *v (barycentrics of v1 and v2) when the ray hits the triangle. */
-INLINE int ray_triangle(real3 o, real3 d, real tmin, real tmax, real3 p0, real3 p1, real3 p2, real* t, real* u,
-                        real* v) {
+/* The watertight test's per-ray constants: the axis permutation (kz the dominant direction axis, kx and ky
+ * swapped when d[kz] < 0, keeping the winding) and the shear (sx, sy, sz). Computed once per ray. */
+typedef struct TriangleRay {
+  int kx, ky, kz;
+  real sx, sy, sz;
+} TriangleRay;
+
+INLINE TriangleRay triangle_ray(real3 d) {
+  TriangleRay s;
   real3 ad = fabs(d);
-  int kz = (ad.x > ad.y) ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
-  int kx = (kz + 1) % 3;
-  int ky = (kx + 1) % 3;
-  real dz = comp3(d, kz);
+  s.kz = (ad.x > ad.y) ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
+  s.kx = (s.kz + 1) % 3;
+  s.ky = (s.kx + 1) % 3;
+  real dz = comp3(d, s.kz);
   if (dz < (real)0) {
-    int tmp = kx;
-    kx = ky;
-    ky = tmp;
+    int tmp = s.kx;
+    s.kx = s.ky;
+    s.ky = tmp;
   }
-  real sx = comp3(d, kx) / dz, sy = comp3(d, ky) / dz, sz = (real)1 / dz;
+  s.sx = comp3(d, s.kx) / dz;
+  s.sy = comp3(d, s.ky) / dz;
+  s.sz = (real)1 / dz;
+  return s;
+}
+
+/* Returns 1 and sets *t, *u, *v (barycentrics of v1 and v2) when the ray (o, d), whose constants s are, hits the
+ * triangle. */
+INLINE int ray_triangle_with(real3 o, real3 d, TriangleRay s, real tmin, real tmax, real3 p0, real3 p1, real3 p2,
+                             real* t, real* u, real* v) {
+  (void)d;
+  int kx = s.kx, ky = s.ky, kz = s.kz;
+  real sx = s.sx, sy = s.sy, sz = s.sz;
   real3 a = p0 - o, b = p1 - o, c = p2 - o;
   real ax = comp3(a, kx) - sx * comp3(a, kz), ay = comp3(a, ky) - sy * comp3(a, kz);
   real bx = comp3(b, kx) - sx * comp3(b, kz), by = comp3(b, ky) - sy * comp3(b, kz);
@@ -73,6 +105,12 @@ INLINE int ray_triangle(real3 o, real3 d, real tmin, real tmax, real3 p0, real3 
   *u = e1 * inv;
   *v = e2 * inv;
   return 1;
+}
+
+/* Returns 1 and sets *t, *u, *v (barycentrics of v1 and v2) when the ray hits the triangle. */
+INLINE int ray_triangle(real3 o, real3 d, real tmin, real tmax, real3 p0, real3 p1, real3 p2, real* t, real* u,
+                        real* v) {
+  return ray_triangle_with(o, d, triangle_ray(d), tmin, tmax, p0, p1, p2, t, u, v);
 }
 #endif
 

@@ -117,7 +117,7 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
         uint ref = i < s.triangles.size() ? i : ((PRIM_SPHERE << PRIM_KIND_SHIFT) | uint(i - s.triangles.size()));
         float tmax = best;
         Hit h{};
-        if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), 0.0f, &tmax, &h)) best = h.t, best_ref = ref;
+        if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f, &tmax, &h)) best = h.t, best_ref = ref;
       }
       ASSERT_EQ(hit.prim, best_ref) << "ray " << r;
       if (best_ref != PRIM_NONE) {
