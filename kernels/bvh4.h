@@ -10,7 +10,7 @@
 
 #include "intersect.h"
 
-#define BVH4_MAX_DEPTH 40
+#define BVH4_MAX_DEPTH 32
 #define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
 #define PACKET_SIZE 16 /* rays per packet of bvh4_packet.h (here for the host, which launches them) */
 
