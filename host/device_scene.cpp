@@ -31,14 +31,14 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
 }
 
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
-static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh2& bvh, const Scene& scene) {
+static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, const Scene& scene) {
   if (bytes <= cl.device.global_mem / 2) return;
   const double mib = 1048576.0;
   char msg[512];
   std::snprintf(msg, sizeof msg,
                 "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, primitive references %.3g, "
                 "triangles %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of global memory",
-                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh2Node)) / mib,
+                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
                 double(bvh.prim_refs.size() * sizeof(uint)) / mib, double(scene.triangles.size() * sizeof(Triangle)) / mib,
                 double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
@@ -65,14 +65,14 @@ void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uin
 
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality) {
   EmbreeDevice embree;
-  Bvh2 bvh = build_bvh2(embree, scene, quality);
+  Bvh4 bvh = build_bvh4(embree, scene, quality);
   DeviceGeometry g;
   g.build_ms = bvh.build_ms;
   g.flatten_ms = bvh.flatten_ms;
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
-  g.bytes = bvh.nodes.size() * sizeof(Bvh2Node) + bvh.prim_refs.size() * sizeof(uint) +
+  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.prim_refs.size() * sizeof(uint) +
             scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
             scene.planes.size() * sizeof(Plane) + scene.sdf_objects.size() * sizeof(SdfObject) +
             scene.sdf_nodes.size() * sizeof(SdfNode);

@@ -79,7 +79,9 @@ struct PixelTracer {
       stack.pop_back();
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
       Hit hit = rtc.intersect_closest(ray);
-      Ray child_rays[2];
+      Ray child_rays[2];  // dead unless shading spawns a child (it writes none at depth limit 0)
+      kill_ray(&child_rays[0]);
+      kill_ray(&child_rays[1]);
       PathState child_paths[2] = {};
       MediumStack child_media[2] = {air_medium(), air_medium()};
       c += shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths, child_media,
