@@ -113,10 +113,11 @@ void print_stats(const RenderStats& s, int w, int h) {
 struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
-  std::string kernel = "specialized", aa;
+  float min_weight = -1.0f;
+  std::string kernel = "specialized", aa, filter, precision = "float", intersect = "robust";
   int spp = 0, light_samples = 0, aa_depth = 2;
-  float aa_threshold = 0.1f;
-  bool stats = false, quiet = false, no_kernel_cache = false;
+  float aa_threshold = 0.1f, filter_radius = 0.0f;
+  bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
 };
 
 // "WxH" with both positive, as --max-size takes it.
@@ -146,6 +147,7 @@ int cmd_render(const RenderArgs& a) {
   o.height = a.height;
   fit_max_size(scene, a.max_size, o);
   o.max_depth = a.depth;
+  o.min_weight = a.min_weight;
   o.device = a.device;
   o.kernel_cache = !a.no_kernel_cache;
   o.generic_kernels = a.kernel == "generic";
@@ -156,9 +158,15 @@ int cmd_render(const RenderArgs& a) {
     o.adaptive.on = true;
     o.adaptive.threshold = a.aa_threshold;
     o.adaptive.depth = a.aa_depth;
+    o.adaptive.centre = a.aa_centre;
+    o.adaptive.neighbours = a.aa_neighbours;
     o.adaptive.max_samples = a.spp;  // --spp is the cap
     o.spp = 0;
   }
+  if (!a.filter.empty()) o.filter = a.filter == "tent" ? int(FILTER_TENT) : a.filter == "gaussian" ? int(FILTER_GAUSSIAN) : int(FILTER_BOX);
+  o.filter_radius = a.filter_radius;
+  o.double_precision = a.precision == "double";
+  o.naive_intersection = a.intersect == "naive";
   o.light_samples = a.light_samples;
   o.bvh_quality = a.quality == "low" ? BuildQuality::low : a.quality == "high" ? BuildQuality::high : BuildQuality::medium;
   RenderStats stats;
@@ -250,6 +258,8 @@ int main(int argc, char** argv) {
         return parse_size(v, w, h) ? std::string() : std::string("expected WxH with W, H > 0, e.g. 640x480");
       });
   render->add_option("--depth", ra.depth, "ray-tree depth limit (default: the scene's, else 5)")->check(CLI::Range(0, MAX_TREE_DEPTH));
+  render->add_option("--min-weight", ra.min_weight, "ray-tree weight cutoff: child rays of a smaller weight are not traced (default: the scene's, else 0.001)")
+      ->check(CLI::Range(0.0f, 1.0f));
   render->add_option("--bvh-quality", ra.quality, "low, medium (default) or high")->check(CLI::IsMember({"low", "medium", "high"}));
   render->add_option("--kernel", ra.kernel, "specialized (default: compiled with only the scene's features) or generic")
       ->check(CLI::IsMember({"specialized", "generic"}));
@@ -267,6 +277,17 @@ int main(int argc, char** argv) {
   render->add_option("--aa-threshold", ra.aa_threshold, "adaptive: split where corner samples differ by more (default 0.1)")
       ->check(CLI::Range(0.0f, 1e30f));
   render->add_option("--aa-depth", ra.aa_depth, "adaptive: the most splits per pixel, 0 to 8 (default 2)")->check(CLI::Range(0, 8));
+  render->add_flag("--aa-centre", ra.aa_centre, "adaptive: also trace each pixel's centre before the first split (depth >= 1)");
+  render->add_flag("--aa-neighbours", ra.aa_neighbours, "adaptive: split a pixel also where one of its 8 neighbours exceeds the threshold");
+  render->add_option("--filter", ra.filter, "reconstruction filter: box, tent or gaussian (default: the scene's, else box)")
+      ->check(CLI::IsMember({"box", "tent", "gaussian"}));
+  render->add_option("--filter-radius", ra.filter_radius,
+                     "filter radius in pixels, 0.5 to 8 (default: the scene's, else box 0.5, tent 1, gaussian 1.5)")
+      ->check(CLI::Range(0.5f, 8.0f));
+  render->add_option("--precision", ra.precision, "float (default) or double (OpenCL: intersection in double, needs cl_khr_fp64)")
+      ->check(CLI::IsMember({"float", "double"}));
+  render->add_option("--intersect", ra.intersect, "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
+      ->check(CLI::IsMember({"robust", "naive"}));
   render->add_option("--light-samples", ra.light_samples,
                      "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
       ->check(CLI::Range(1, 4096));

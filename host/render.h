@@ -16,17 +16,22 @@ struct RayRecorder;
 // Adaptive supersampling (host/adaptive.h), instead of the n x n grid when `on`.
 struct AdaptiveSampling {
   bool on = false;
-  float threshold = 0.1f;  // split where the corners' largest per-channel spread exceeds this
+  float threshold = 0.1f;  // split where the samples' largest per-channel spread exceeds this
   int depth = 2;           // at most this many splits deep (squares 1 / 2^depth of a pixel wide), 0 to 8
-  int max_samples = 0;     // the cap per pixel, counted as 4 corners plus 5 per split; 0: none
+  int max_samples = 0;     // the cap on the samples charged to one pixel (shared ones once, see adaptive.h); 0: none
+  bool centre = false;     // also trace each pixel's centre before the first split
+  bool neighbours = false;  // the first split also where one of the 8 neighbouring pixels exceeds the threshold
 };
 
 struct RenderOptions {
   int width = 0, height = 0;  // 0: the scene's camera resolution
   int max_depth = -1;         // the ray tree's depth limit; -1: the scene's
+  float min_weight = -1.0f;   // the ray tree's weight cutoff; < 0: the scene's
   std::string device;         // OpenCL device selector (see select_device)
   bool kernel_cache = true;   // the persistent program-binary cache
   bool generic_kernels = false;  // compile every feature in, not only the scene's (scene_features.h)
+  bool double_precision = false;    // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
+  bool naive_intersection = false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
   std::string extra_build_options;  // appended to the kernels' build options (benchmarks: a nonce for cold builds)
   bool progress = false;      // a progress line on stderr for renders longer than about a second
   BuildQuality bvh_quality = BuildQuality::medium;
@@ -34,6 +39,8 @@ struct RenderOptions {
   int spp = 0;                  // camera samples per pixel, a square; 0: the scene's (Scene::sampling)
   int sampling = -1;            // SAMPLING_REGULAR or SAMPLING_JITTERED; -1: the scene's
   int light_samples = 0;        // shadow rays per area or line light (light_sample_count); 0: each light's own
+  int filter = -1;              // FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN; -1: the scene's
+  float filter_radius = 0.0f;   // pixels; 0: the scene's, else the filter's default
   AdaptiveSampling adaptive;
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
 };
@@ -93,6 +100,12 @@ std::vector<Light> render_lights(const Scene& scene, const RenderOptions& o);
 int render_spp(const Scene& scene, const RenderOptions& o);
 uint render_sampling(const Scene& scene, const RenderOptions& o);
 
+// The reconstruction filter of a render (kernels/filter.h), and whether it needs one frame slot per camera sample
+// and the reconstruct stage (every filter but the one-pixel box, which sums each pixel's samples in place).
+// Adaptive renders take only the one-pixel box.
+Filter render_filter(const Scene& scene, const RenderOptions& o);
+inline bool filter_gathers(const Filter& f) { return !(f.type == FILTER_BOX && f.radius == 0.5f); }
+
 // The device camera of a render of width x height pixels: make_camera with the render's sampling.
 Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int height);
 
@@ -100,6 +113,11 @@ Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int 
 // render_lights, and the weight cutoff divided by spp (a camera sample starts at weight 1 / spp, so the ray
 // tree of each sample is the one a single sample would have).
 SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
+
+// The weight cutoff of a render, per camera sample: the options', else the scene's.
+inline float render_min_weight(const Scene& scene, const RenderOptions& o) {
+  return o.min_weight >= 0.0f ? o.min_weight : scene.ray_tree.min_weight;
+}
 
 // All textures of a scene in one texel buffer, as the kernels read them (kernels/surface.h).
 struct TextureBuffers {

@@ -55,6 +55,23 @@ uint render_sampling(const Scene& scene, const RenderOptions& o) {
   return o.sampling >= 0 ? uint(o.sampling) : scene.sampling.mode;
 }
 
+// The default radius of each filter type, in pixels.
+static float default_filter_radius(uint type) { return type == FILTER_TENT ? 1.0f : type == FILTER_GAUSSIAN ? 1.5f : 0.5f; }
+
+Filter render_filter(const Scene& scene, const RenderOptions& o) {
+  const SamplingSettings& s = scene.sampling;
+  Filter f{};
+  f.type = o.filter >= 0 ? uint(o.filter) : s.filter;
+  f.radius = o.filter_radius > 0.0f ? o.filter_radius
+             : o.filter < 0 && s.filter_radius > 0.0f ? s.filter_radius
+                                                      : default_filter_radius(f.type);
+  f.alpha = 1.0f / (2.0f * s.filter_sigma * s.filter_sigma);
+  if (!(f.radius >= 0.5f && f.radius <= 8.0f)) throw InputError("the filter radius must be from 0.5 to 8 pixels");
+  if (o.adaptive.on && filter_gathers(f))
+    throw InputError("adaptive supersampling reconstructs with the one-pixel box filter only (no --filter or sampling.filter)");
+  return f;
+}
+
 Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int height) {
   Camera cam = make_camera(scene.camera, width, height);
   cam.spp = uint(render_spp(scene, o));
@@ -68,7 +85,7 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
   sc.max_depth = uint(std::min(depth, MAX_TREE_DEPTH));
   sc.shadow_slots = 0;
   for (const Light& l : render_lights(scene, o)) sc.shadow_slots += l.samples;
-  sc.min_weight = scene.ray_tree.min_weight / float(render_spp(scene, o));
+  sc.min_weight = render_min_weight(scene, o) / float(render_spp(scene, o));
   return sc;
 }
 

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "../kernels/camera.h"
+#include "../kernels/filter.h"
 #include "../kernels/shade.h"
 #include "adaptive.h"
 #include "embree_scene.h"
@@ -85,6 +86,8 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   RenderStats local;
   RenderStats& st = stats ? *stats : local;
   st.backend = "embree";
+  if (options.double_precision || options.naive_intersection)
+    throw InputError("--precision and --intersect apply to the OpenCL backend only");
   st.device = "Embree " RTC_VERSION_STRING " on the host CPU (TBB)";
   EmbreeDevice device;
   auto t0 = std::chrono::steady_clock::now();
@@ -94,6 +97,9 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   auto [w, h] = render_size(scene, options);
   Camera cam = render_camera(scene, options, w, h);
   uint spp = cam.spp;
+  Filter filter = render_filter(scene, options);
+  bool gather = filter_gathers(filter);  // as render_opencl: one slot per sample, then reconstruct_pixel
+  std::vector<float4> samples(gather ? size_t(w) * size_t(h) * spp : 0);
   SceneConstants sc = render_constants(scene, options);
   std::vector<Light> lights = render_lights(scene, options);
   SceneGeometry g{};
@@ -136,8 +142,11 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       for (int x = 0; x < w; ++x) {
         uint pixel = uint(y) * uint(w) + uint(x);
         float3 c = make_float3(0, 0, 0);
-        for (uint s = 0; s < spp; ++s)  // the same samples as generate_camera_rays, summed in sample order
-          c += tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_sample_path(cam, pixel, s));
+        for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
+          float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_sample_path(cam, pixel, s));
+          if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
+          c += v;
+        }
         float* px = img.at(x, y);
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
       }
@@ -149,6 +158,14 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       if (y % 16 == 0) progress.update(double(done) / double(h));
     });
   }
+  if (gather)
+    tbb::parallel_for(0, h, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        float4 c = reconstruct_pixel(cam, filter, samples.data(), x, y);
+        float* px = img.at(x, y);
+        px[0] = c.x, px[1] = c.y, px[2] = c.z;
+      }
+    });
   st.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   if (options.recorder) {
     *options.recorder = RayRecorder{};
@@ -161,7 +178,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   }
   st.add_counters(counters);
   st.max_depth = int(sc.max_depth);
-  st.min_weight = scene.ray_tree.min_weight;
+  st.min_weight = render_min_weight(scene, options);
   st.add_stage("trace_and_shade", st.render_ms);
   device.check("rendering");
   return img;

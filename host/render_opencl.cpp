@@ -3,6 +3,8 @@
 // then each wave of the ray tree reads like the algorithm:
 //   intersect_closest -> shade_surface (local model; spawn shadow, reflection, refraction rays)
 //   -> intersect_shadow -> accumulate -> compact_rays (children into the next wave's queue)
+// and, for filters wider than the one-pixel box, accumulate keeps one frame slot per camera sample and a last
+// stage, reconstruct, gathers each pixel from the samples around it (kernels/filter.h).
 // Waves run over chunks of at most `chunk_` rays, so every buffer is sized by construction: a chunk of n
 // rays has at most 2n children, which is the capacity of each wave's queue; the next wave is traced
 // depth-first before the next chunk. Only counts are read back between waves.
@@ -23,7 +25,7 @@ namespace {
 constexpr size_t kGroupSize = 64;  // every launch; compact_rays.cl's SCAN_GROUP
 constexpr size_t kScanTile = 512;  // compact_rays.cl's SCAN_TILE
 const char* const kStages[] = {"generate_camera_rays", "intersect_closest", "shade_surface", "intersect_shadow",
-                               "accumulate", "compact_rays"};
+                               "accumulate", "compact_rays", "reconstruct"};
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -48,7 +50,8 @@ class Wavefront {
 
  private:
   Image render_all() {
-    stats_.device = cl_.describe();
+    stats_.device = cl_.describe() + (options_.double_precision ? ", float64" : "") +
+                    (options_.naive_intersection ? ", naive intersection" : "");
     features_ = scene_features(scene_, sc_);
     secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
     if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
@@ -56,7 +59,9 @@ class Wavefront {
     upload_scene();
     auto [w, h] = render_size(scene_, options_);
     camera_ = render_camera(scene_, options_, w, h);
+    filter_ = render_filter(scene_, options_);
     spp_ = camera_.spp;
+    sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
     size_t pixels = size_t(w) * size_t(h);
     chunk_ = chunk_size(pixels);
     allocate(pixels);
@@ -77,7 +82,8 @@ class Wavefront {
       stats_.batches++;
       progress.update(double(first + count) / double(pixels));
     }
-    Image img = read_frame(w, h);
+    if (sample_slots_ > 1) reconstruct(pixels);
+    Image img = read_frame(w, h, sample_slots_ > 1 ? image_ : frame_);
     stats_.render_ms = ms_since(t0);
     stats_.primary_rays = pixels * spp_;
     stats_.samples_per_pixel_mean = double(spp_);
@@ -128,8 +134,12 @@ class Wavefront {
   void build_kernels() {
     auto t0 = std::chrono::steady_clock::now();
     stats_.features = options_.generic_kernels ? FEATURE_ALL : features_;
+    if (options_.double_precision && !cl_.device.fp64)
+      throw RuntimeError("--precision double needs cl_khr_fp64, which " + cl_.device.name + " does not report");
+    std::string precision = std::string(options_.double_precision ? " -DRT_DOUBLE" : "") +
+                            (options_.naive_intersection ? " -DRT_NAIVE_INTERSECT" : "");
     ProgramLoader loader(cl_.context, cl_.device, options_.kernel_cache,
-                         (options_.generic_kernels ? "" : feature_build_option(stats_.features)) + " " +
+                         (options_.generic_kernels ? "" : feature_build_option(stats_.features)) + precision + " " +
                              options_.extra_build_options);
     for (const char* stage : kStages) {
       cl_.doing = std::string("building kernels/") + stage + ".cl";
@@ -155,7 +165,7 @@ class Wavefront {
     stats_.bvh_nodes = geometry_.num_nodes;
     stats_.geometry_bytes = geometry_.bytes;
     stats_.max_depth = int(sc_.max_depth);
-    stats_.min_weight = scene_.ray_tree.min_weight;
+    stats_.min_weight = render_min_weight(scene_, options_);
     auto t0 = std::chrono::steady_clock::now();
     materials_ = upload_buffer(cl_, scene_.materials, "materials");
     lights_host_ = render_lights(scene_, options_);  // kept: the upload may read it after this returns
@@ -201,9 +211,10 @@ class Wavefront {
     tile_counts_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, ((slots + kScanTile - 1) / kScanTile) * sizeof(uint));
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
     total_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, sizeof(uint));
-    frame_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, pixels * sizeof(float4));
+    size_t slots_bytes = pixels * sample_slots_ * sizeof(float4);  // one slot per pixel, or per camera sample
+    frame_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots_bytes);
     cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
-    cl_.queue.enqueueFillBuffer(frame_, make_float4(0, 0, 0, 0), 0, pixels * sizeof(float4));
+    cl_.queue.enqueueFillBuffer(frame_, make_float4(0, 0, 0, 0), 0, slots_bytes);
   }
 
   // The queue of wave `wave`, allocated when first reached (most scenes never reach deep waves).
@@ -260,8 +271,17 @@ class Wavefront {
   }
 
   void accumulate(RayQueue& q, uint first, uint count) {
-    args("accumulate", first, count, shadow_slots(), q.paths, local_radiance_, shadow_rays_, frame_);
+    args("accumulate", first, count, shadow_slots(), sample_slots_, q.paths, local_radiance_, shadow_rays_, frame_);
     launch("accumulate", "accumulate", count);
+  }
+
+  // The filtered image of the per-sample frame, into image_.
+  void reconstruct(size_t pixels) {
+    cl_.doing = "allocating the reconstructed image";
+    image_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, pixels * sizeof(float4));
+    args("reconstruct", camera_, filter_, frame_, image_);
+    launch("reconstruct", "reconstruct", pixels);
+    collect_stage_times();
   }
 
   // Compacts the live ones of `slots` child slots into `out`; returns how many (the only read-back).
@@ -290,10 +310,10 @@ class Wavefront {
     events_.clear();
   }
 
-  Image read_frame(int w, int h) {
+  Image read_frame(int w, int h, const cl::Buffer& buffer) {
     cl_.doing = "reading back the frame buffer";
     std::vector<float4> frame(size_t(w) * size_t(h));
-    cl_.queue.enqueueReadBuffer(frame_, CL_TRUE, 0, frame.size() * sizeof(float4), frame.data());
+    cl_.queue.enqueueReadBuffer(buffer, CL_TRUE, 0, frame.size() * sizeof(float4), frame.data());
     Image img;
     img.width = w;
     img.height = h;
@@ -322,6 +342,8 @@ class Wavefront {
   std::vector<std::pair<std::string, cl::Kernel>> kernels_;
   std::vector<std::pair<const char*, cl::Event>> events_;
   Camera camera_{};
+  Filter filter_{};
+  uint sample_slots_ = 1;  // frame slots per pixel: 1 (box, summed in place) or spp (reconstruct gathers)
   uint features_ = 0;  // what the scene needs (scene_features.h)
   bool secondary_ = false;
   size_t chunk_ = 0;  // rays per chunk, a multiple of spp_
@@ -329,7 +351,7 @@ class Wavefront {
   std::vector<Light> lights_host_;
   cl::Buffer materials_, lights_, attributes_, textures_, texels_;
   std::vector<RayQueue> queues_;
-  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, tile_counts_, counters_, total_, frame_;
+  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, tile_counts_, counters_, total_, frame_, image_;
 };
 
 }  // namespace

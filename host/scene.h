@@ -44,6 +44,9 @@ struct RayTreeSettings {
 struct SamplingSettings {
   int spp = 1;
   uint mode = SAMPLING_REGULAR;  // SAMPLING_REGULAR or SAMPLING_JITTERED
+  uint filter = FILTER_BOX;      // the reconstruction filter (kernels/filter.h)
+  float filter_radius = 0.0f;    // pixels; 0: the filter's default (box 0.5, tent 1, Gaussian 1.5)
+  float filter_sigma = 0.5f;     // Gaussian only
 };
 
 constexpr int kMaxSpp = 256;

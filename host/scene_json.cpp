@@ -252,8 +252,29 @@ Light read_light(const Node& n) {
   return l;
 }
 
+// "filter": "box" | "tent" | "gaussian", or {"type": ..., "radius": pixels, "sigma": pixels (gaussian)}.
+void read_filter_type(const Node& type, SamplingSettings& s) {
+  std::string t = type.str();
+  if (t == "box") s.filter = FILTER_BOX;
+  else if (t == "tent") s.filter = FILTER_TENT;
+  else if (t == "gaussian") s.filter = FILTER_GAUSSIAN;
+  else type.fail("must be \"box\", \"tent\" or \"gaussian\", not \"" + t + "\"");
+}
+
+void read_filter(const Node& n, SamplingSettings& s) {
+  if (!n.raw().is_object()) return read_filter_type(n, s);
+  n.object({"type", "radius", "sigma"});
+  read_filter_type(n["type"], s);
+  if (n.has("radius")) {
+    s.filter_radius = n["radius"].positive();
+    if (s.filter_radius < 0.5f || s.filter_radius > 8.0f) n["radius"].fail("must be from 0.5 to 8 (pixels)");
+  }
+  if (n.has("sigma")) s.filter_sigma = n["sigma"].positive();
+}
+
 void read_sampling(const Node& n, SamplingSettings& s) {
-  n.object({"spp", "aa"});
+  n.object({"spp", "aa", "filter"});
+  if (n.has("filter")) read_filter(n["filter"], s);
   if (n.has("spp")) {
     int spp = n["spp"].positive_int();
     int k = int(std::lround(std::sqrt(double(spp))));

@@ -1,7 +1,9 @@
 /* accumulate: adds the radiance of queue items [first, first + count) (each item's local radiance plus
- * its sc.shadow_slots live shadow rays) to their pixels. Queues are kept in pixel order, so the items of one pixel are
- * contiguous: the first item of each run sums the run and is the only writer of that pixel in this pass.
- * The order of every sum is fixed, so the image is the same bit for bit run after run. */
+ * its sc.shadow_slots live shadow rays) to their slot of the frame: frame[pixel] (sample_slots == 1: the box
+ * filter sums a pixel's samples here), or frame[pixel * sample_slots + sample] (one slot per camera sample, for
+ * kernels/reconstruct.cl's filters). Queues are kept in pixel order and, within a pixel, in sample order, so the
+ * items of one slot are contiguous: the first item of each run sums the run and is the only writer of that slot
+ * in this pass. The order of every sum is fixed, so the image is the same bit for bit run after run. */
 #include "types.h"
 
 INLINE float4 item_radiance(uint i, uint shadow_slots, __global const float4* local_radiance,
@@ -14,15 +16,19 @@ INLINE float4 item_radiance(uint i, uint shadow_slots, __global const float4* lo
   return c;
 }
 
-__kernel void accumulate(uint first, uint count, uint shadow_slots, __global const PathState* paths,
+INLINE uint frame_slot(__global const PathState* p, uint sample_slots) {
+  return sample_slots > 1u ? p->pixel * sample_slots + p->sample : p->pixel;
+}
+
+__kernel void accumulate(uint first, uint count, uint shadow_slots, uint sample_slots, __global const PathState* paths,
                          __global const float4* local_radiance, __global const ShadowRay* shadow_rays,
                          __global float4* frame) {
   uint i = get_global_id(0);
   if (i >= count) return;
-  uint pixel = paths[first + i].pixel;
-  if (i > 0 && paths[first + i - 1].pixel == pixel) return;
+  uint slot = frame_slot(&paths[first + i], sample_slots);
+  if (i > 0 && frame_slot(&paths[first + i - 1], sample_slots) == slot) return;
   float4 sum = (float4)(0.0f);
-  for (uint j = i; j < count && paths[first + j].pixel == pixel; ++j)
+  for (uint j = i; j < count && frame_slot(&paths[first + j], sample_slots) == slot; ++j)
     sum += item_radiance(j, shadow_slots, local_radiance, shadow_rays);
-  frame[pixel] += sum;
+  frame[slot] += sum;
 }

@@ -17,10 +17,10 @@ INLINE Ray camera_ray(Camera cam, float x, float y) {
 
 INLINE uint camera_spp(Camera cam) { return cam.spp > 0u ? cam.spp : 1u; }
 
-/* The camera ray of sample s (0 <= s < spp, row by row over the grid) of pixel (x, y): through the centre of
- * grid cell s (regular) or a random point of it (jittered). Every sample has the same weight, 1 / spp: a box
- * filter over the pixel. */
-INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {
+/* Where sample s (0 <= s < spp, row by row over the grid) of pixel (x, y) lies within the pixel, in [0, 1)^2 (xy):
+ * the centre of grid cell s (regular) or a random point of it (jittered). The reconstruction filter
+ * (kernels/filter.h) finds the samples of neighbouring pixels again through it. */
+INLINE float4 camera_sample_offset(Camera cam, uint x, uint y, uint s) {
   uint n = sample_grid_side(camera_spp(cam));
   uint pixel = y * cam.width + x;
   float jx = 0.5f, jy = 0.5f;
@@ -29,7 +29,14 @@ INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {
     jy = random_float(pixel, s, RANDOM_CAMERA_Y);
   }
   float inv = 1.0f / (float)n;
-  return camera_ray(cam, (float)x + ((float)(s % n) + jx) * inv, (float)y + ((float)(s / n) + jy) * inv);
+  return make_float4(((float)(s % n) + jx) * inv, ((float)(s / n) + jy) * inv, 0.0f, 0.0f);
+}
+
+/* The camera ray of sample s of pixel (x, y), through camera_sample_offset. Every sample starts with the same
+ * weight, 1 / spp: with the box filter the pixel is their sum. */
+INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {
+  float4 o = camera_sample_offset(cam, x, y, s);
+  return camera_ray(cam, (float)x + o.x, (float)y + o.y);
 }
 
 /* The path state of a camera sample: weight 1 / spp (the box filter), depth 0, in air. */

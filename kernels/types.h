@@ -210,6 +210,20 @@ typedef struct Camera {
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */
 #define SAMPLING_JITTERED 1u /* one uniformly random point in each cell of that grid (stratified) */
 
+/* The pixel reconstruction filter (kernels/filter.h): a pixel is the weighted mean of the camera samples within
+ * `radius` pixels of its centre in x and in y, each weighing f(dx) f(dy). Box: f = 1; tent: f = radius - |d|;
+ * Gaussian: f = exp(-alpha d^2) - exp(-alpha radius^2), alpha = 1 / (2 sigma^2). */
+typedef struct Filter {
+  uint type; /* FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN */
+  float radius;
+  float alpha; /* Gaussian only */
+  uint pad;
+} Filter;
+
+#define FILTER_BOX 0u
+#define FILTER_TENT 1u
+#define FILTER_GAUSSIAN 2u
+
 /* Scene-wide constants every shading stage needs. */
 typedef struct SceneConstants {
   float4 background; /* rgb radiance of rays that miss */
@@ -228,11 +242,11 @@ typedef struct SceneConstants {
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
-      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
+      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter) SIZE(SceneConstants) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
       OFFSET(PathState, pixel) OFFSET(PathState, media) OFFSET(PathState, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
-      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows)
+      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) OFFSET(Filter, alpha)
 
 #ifndef __OPENCL_C_VERSION__
 #include <cstddef>
@@ -250,6 +264,7 @@ RT_CHECK_LAYOUT(TriangleAttributes, 80);
 RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
 RT_CHECK_LAYOUT(Camera, 80);
+RT_CHECK_LAYOUT(Filter, 16);
 RT_CHECK_LAYOUT(SceneConstants, 64);
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");

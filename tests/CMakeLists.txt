@@ -23,7 +23,9 @@ add_executable(raytree_tests
   host/scene_gltf_test.cpp
   host/scene_features_test.cpp
   host/scene_json_test.cpp
-  host/scene_nff_test.cpp)
+  host/scene_nff_test.cpp
+  host/filter_test.cpp
+  host/adaptive_test.cpp)
 target_link_libraries(raytree_tests PRIVATE raytree_core GTest::gtest_main)
 target_compile_definitions(raytree_tests PRIVATE
   RAYTREE_EXE="$<TARGET_FILE:raytree>"

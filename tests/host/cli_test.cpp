@@ -84,9 +84,30 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
   EXPECT_NE(r.out.find("samples per pixel: mean "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" max 9\n"), std::string::npos) << r.out;  // the cap: 4 corners and one split
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-depth 9").code, 2);
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --spp 4 --filter gaussian --filter-radius 2 --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter mitchell").code, 2);
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter tent --filter-radius 20").code, 2);
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --aa adaptive --filter tent --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("box filter only"), std::string::npos) << r.out;
   r = run("info " + scenes("soft_shadows.json"));
   EXPECT_NE(r.out.find("area-lights line-lights"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("antialiasing-jittered-4spp"), std::string::npos) << r.out;
+}
+
+// The knobs of bench/speed_error.sh: --precision, --intersect and --min-weight reach the render and its stats.
+TEST_F(Cli, RenderPrecisionIntersectionAndWeightCutoff) {
+  fs::path png = dir_ / "p.png";
+  std::string base = "render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --stats --quiet";
+  Result r = run(base + " --precision double --min-weight 0.25");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(", float64\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("weight cutoff 0.25;"), std::string::npos) << r.out;
+  r = run(base + " --intersect naive");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(", naive intersection\n"), std::string::npos) << r.out;
+  EXPECT_EQ(run(base + " --backend embree --precision double").code, 2);
 }
 
 TEST_F(Cli, StatsGiveTheSceneItsLoadTimeAndDeviceMemory) {

@@ -7,6 +7,7 @@
 
 #include "../../kernels/camera.h"
 #include "../test_util.h"
+#include "edge_scene.h"
 
 namespace raytree {
 namespace {
@@ -15,56 +16,12 @@ Image render_with(const std::string& backend, const Scene& s, const RenderOption
   return backend == "embree" ? render_embree(s, o) : render_opencl(s, o);
 }
 
-// A white emissive half-plane on z = -1 in front of a black background, seen by a camera at the origin looking
-// down -z. The camera's image plane is z = -1 too, so image point (x, y) is world point corner + x du + y dv and the
-// edge is the image line x = x0 + y / 4: it moves a quarter pixel per row, so the pixels along it see every
-// sub-pixel position. White is the side x > x0 + y / 4.
-struct EdgeScene {
-  Scene scene;
-  double x0 = 10.25;
-  int w = 64, h = 128;
-
-  explicit EdgeScene(double edge_x0 = 10.25) : x0(edge_x0) {
-    scene.path = "edge";
-    scene.camera.position = {0, 0, 0};
-    scene.camera.look_at = {0, 0, -1};
-    scene.camera.fov_deg = 60.0f;
-    scene.camera.width = w;
-    scene.camera.height = h;
-    Material white = test::matte({0, 0, 0}, 0.0f, 0.0f);
-    white.emission = make_float4(1, 1, 1, 0);
-    uint m = test::add_material(scene, white, "white");
-    Camera cam = make_camera(scene.camera, w, h);
-    auto world = [&](double x, double y) {
-      return make_float4(cam.corner.x + float(x) * cam.du.x + float(y) * cam.dv.x,
-                         cam.corner.y + float(x) * cam.du.y + float(y) * cam.dv.y, -1.0f, 0.0f);
-    };
-    float4 a = world(edge_x(-10), -10), b = world(edge_x(h + 10), h + 10), c = world(w + 50, h + 10), d = world(w + 50, -10);
-    scene.object_names.push_back("edge");
-    scene.triangles.push_back(make_triangle(a, b, c, m, 0));
-    scene.triangles.push_back(make_triangle(a, c, d, m, 0));
-  }
-
-  double edge_x(double y) const { return x0 + y / 4.0; }
-
-  // The share of pixel (px, py) on the white side, integrated in double.
-  double coverage(int px, int py) const {
-    const int steps = 4096;
-    double sum = 0.0;
-    for (int k = 0; k < steps; ++k) {
-      double y = py + (k + 0.5) / steps;
-      sum += std::clamp(px + 1.0 - edge_x(y), 0.0, 1.0);
-    }
-    return sum / steps;
-  }
-};
-
 struct CoverageError {
   double max_abs = 0.0, mean = 0.0, mean_abs = 0.0;  // over the pixels the edge crosses: worst, signed and absolute mean
   int edge_pixels = 0;
 };
 
-CoverageError coverage_error(const EdgeScene& e, const Image& img) {
+CoverageError coverage_error(const test::EdgeScene& e, const Image& img) {
   CoverageError r;
   double sum = 0.0, sum_abs = 0.0;
   for (int y = 0; y < e.h; ++y)
@@ -88,7 +45,7 @@ class Coverage : public ::testing::TestWithParam<const char*> {};
 // 16 regular samples: the 4 x 4 grid's samples project onto the edge's normal at 16 evenly spaced offsets, and the
 // edge's positions fall midway between them, so every pixel gets its exact coverage (within 0.02).
 TEST_P(Coverage, SixteenRegularSamplesGiveTheAnalyticCoverage) {
-  EdgeScene e;
+  test::EdgeScene e;
   RenderOptions o;
   o.spp = 16;
   o.sampling = SAMPLING_REGULAR;
@@ -101,7 +58,7 @@ TEST_P(Coverage, SixteenRegularSamplesGiveTheAnalyticCoverage) {
 // mean over the edge's pixels is within 0.02 of the analytic coverage, and no pixel is off by more than 5 of its 16
 // strata could make it.
 TEST_P(Coverage, SixteenJitteredSamplesGiveTheAnalyticCoverage) {
-  EdgeScene e;
+  test::EdgeScene e;
   RenderOptions o;
   o.spp = 16;
   o.sampling = SAMPLING_JITTERED;
@@ -115,7 +72,7 @@ TEST_P(Coverage, SixteenJitteredSamplesGiveTheAnalyticCoverage) {
 
 // One sample is the pixel centre: coverage 0 or 1 only.
 TEST_P(Coverage, OneSampleIsThePixelCentre) {
-  EdgeScene e;
+  test::EdgeScene e;
   Image img = render_with(GetParam(), e.scene, RenderOptions{});
   for (int y = 0; y < e.h; ++y)
     for (int x = 0; x < e.w; ++x)
@@ -130,7 +87,7 @@ class Adaptive : public ::testing::TestWithParam<const char*> {};
 // split down to the depth limit, and their coverage comes out within 0.02 of the analytic one.
 // The edge is moved by 1/64 pixel so that no lattice point (a multiple of 1/8) lies on it.
 TEST_P(Adaptive, RefinesOnlyAlongTheEdge) {
-  EdgeScene e(10.25 + 1.0 / 64.0);
+  test::EdgeScene e(10.25 + 1.0 / 64.0);
   RenderOptions o;
   o.adaptive.on = true;
   o.adaptive.threshold = 0.1f;

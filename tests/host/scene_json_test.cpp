@@ -100,6 +100,12 @@ TEST_F(SceneJson, ReadsSamplingAndAreaAndLineLights) {
   Scene s = load_scene(path);
   EXPECT_EQ(s.sampling.spp, 9);
   EXPECT_EQ(s.sampling.mode, SAMPLING_JITTERED);
+  EXPECT_EQ(s.sampling.filter, FILTER_BOX);
+  EXPECT_EQ(load_scene(write("tent.json", scene("", R"("sampling": {"filter": "tent"},)"))).sampling.filter, FILTER_TENT);
+  Scene g = load_scene(write("gauss.json", scene("", R"("sampling": {"filter": {"type": "gaussian", "radius": 2, "sigma": 0.6}},)")));
+  EXPECT_EQ(g.sampling.filter, FILTER_GAUSSIAN);
+  EXPECT_EQ(g.sampling.filter_radius, 2.0f);
+  EXPECT_FLOAT_EQ(g.sampling.filter_sigma, 0.6f);
   ASSERT_EQ(s.lights.size(), 4u);
   EXPECT_EQ(s.lights[0].type, LIGHT_QUAD);
   EXPECT_EQ(s.lights[0].samples, 9u);  // the nearest square
@@ -119,6 +125,9 @@ TEST_F(SceneJson, ReadsSamplingAndAreaAndLineLights) {
 TEST_F(SceneJson, RejectsBadSamplingAndAreaLights) {
   expect_error(scene("", R"("sampling": {"spp": 8},)"), "/sampling/spp", "must be a square");
   expect_error(scene("", R"("sampling": {"aa": "random"},)"), "/sampling/aa", "\"regular\" or \"jittered\"");
+  expect_error(scene("", R"("sampling": {"filter": "mitchell"},)"), "/sampling/filter", "\"box\", \"tent\" or \"gaussian\"");
+  expect_error(scene("", R"("sampling": {"filter": {"type": "tent", "radius": 20}},)"), "/sampling/filter/radius", "0.5 to 8");
+  expect_error(scene("", R"("sampling": {"filter": {"radius": 1}},)"), "/sampling/filter", "missing required key 'type'");
   expect_error(scene("", R"("lights": [{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [2, 0, 0],
       "intensity": [1, 1, 1]}],)"), "/lights/0", "no area");
   expect_error(scene("", R"("lights": [{"type": "line", "from": [0, 0, 0], "to": [0, 0, 0], "intensity": [1, 1, 1]}],)"),
