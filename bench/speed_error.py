@@ -16,6 +16,8 @@ CONFIGS = (
     + [("spp jittered", str(n), ["--spp", str(n), "--aa", "jittered"]) for n in (4, 16, 64)]
     + [("adaptive", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "3", "--aa-threshold", str(t)])
        for t in (0.02, 0.05, 0.1, 0.2, 0.4)]
+    + [("adaptive+c+n", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "3", "--aa-threshold", str(t),
+                                     "--aa-centre", "--aa-neighbours"]) for t in (0.02, 0.05, 0.1, 0.2, 0.4)]
     + [("depth limit", str(d), BASE + ["--depth", str(d)]) for d in (0, 1, 2, 3, 8)]
     + [("weight cutoff", str(w), BASE + ["--min-weight", str(w)]) for w in (0.3, 0.1, 0.03, 0.01, 0.0)]
     + [("precision", "double", BASE + ["--precision", "double"])]
@@ -88,7 +90,7 @@ def plot(rows, scenes, path):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--raytree", default="build/raytree")
-    p.add_argument("--size", default="256x192")
+    p.add_argument("--size", default="160x120")
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--scenes", default="scenes/whitted.json scenes/teapot.json")
     p.add_argument("--out", default="bench/out")

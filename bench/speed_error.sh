@@ -6,7 +6,7 @@
 # render time of several runs, and compares each image with OpenImageIO's idiff against a converged reference
 # (double precision, 256 regular samples per pixel, depth 10, no weight cutoff; rendered once and cached in
 # bench/out/reference/). Writes bench/out/speed_error.csv and bench/out/speed_error.png (time against RMSE, log
-# scales, one panel per scene, the Pareto front marked). Options: --size WxH (default 256x192), --runs N (3),
+# scales, one panel per scene, the Pareto front marked). Options: --size WxH (default 160x120), --runs N (3),
 # --scenes "a.json b.json", --out DIR. Needs build/raytree (RAYTREE overrides), idiff (openimageio-tools) and
 # /usr/bin/python3 with python3-matplotlib. Run from the repository root.
 set -euo pipefail

@@ -83,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, Coverage, ::testing::Values("opencl", "embree
 
 class Adaptive : public ::testing::TestWithParam<const char*> {};
 
-// Whitted's adaptive supersampling on the edge: pixels away from it keep their 4 corners, the edge's pixels are
+// Whitted's adaptive supersampling on the edge: pixels away from it keep their shared corners, the edge's pixels are
 // split down to the depth limit, and their coverage comes out within 0.02 of the analytic one.
 // The edge is moved by 1/64 pixel so that no lattice point (a multiple of 1/8) lies on it.
 TEST_P(Adaptive, RefinesOnlyAlongTheEdge) {
@@ -97,8 +97,8 @@ TEST_P(Adaptive, RefinesOnlyAlongTheEdge) {
   CoverageError err = coverage_error(e, img);
   std::cout << GetParam() << " adaptive depth 3: samples per pixel mean " << st.samples_per_pixel_mean << " max "
             << st.samples_per_pixel_max << "; coverage mean absolute error " << err.mean_abs << ", worst " << err.max_abs << "\n";
-  EXPECT_GT(st.samples_per_pixel_max, 25);  // split 3 deep somewhere: more than a full 2-deep split's 5 x 5
-  EXPECT_LE(st.samples_per_pixel_max, 81);  // (2^3 + 1)^2
+  EXPECT_GT(st.samples_per_pixel_max, 16);  // split 3 deep somewhere: more than a full 2-deep split's share, 16
+  EXPECT_LE(st.samples_per_pixel_max, 64);  // a full 3-deep split's share
   EXPECT_LT(st.samples_per_pixel_mean, 12.0);
   EXPECT_LE(err.max_abs, 0.02);
   for (int y = 0; y < e.h; ++y)
@@ -119,7 +119,7 @@ TEST(AdaptiveSampling, CapDeterminismAndParity) {
   o.adaptive.on = true;
   o.adaptive.threshold = 0.05f;
   o.adaptive.depth = 3;
-  o.adaptive.max_samples = 9;  // 4 corners and one split
+  o.adaptive.max_samples = 9;  // a share of 9 samples: the corners and about two splits
   RenderStats st, se;
   Image a = render_opencl(s, o, &st), b = render_opencl(s, o), e = render_embree(s, o, &se);
   EXPECT_EQ(a.rgb, b.rgb);
