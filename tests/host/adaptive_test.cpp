@@ -26,6 +26,12 @@ struct AdaptiveCase {
 
 class AdaptiveTarget : public ::testing::TestWithParam<AdaptiveCase> {};
 
+std::string case_name(const ::testing::TestParamInfo<AdaptiveCase>& i) {
+  std::string scene = i.param.scene;
+  return scene.substr(0, scene.find('.')) + "_t" + std::to_string(int(i.param.threshold * 100 + 0.5f)) +
+         (i.param.centre_and_neighbours ? "_centre_neighbours" : "_corners");
+}
+
 TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
   const AdaptiveCase& c = GetParam();
   Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/" + c.scene);
@@ -64,7 +70,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, AdaptiveTarget,
                          ::testing::Values(AdaptiveCase{"whitted.json", 0.1f, false, 7.2, 1.85},
                                            AdaptiveCase{"whitted.json", 0.1f, true, 8.4, 1.2},
                                            AdaptiveCase{"teapot.json", 0.2f, true, 5.0, 1.46},
-                                           AdaptiveCase{"teapot.json", 0.05f, true, 8.5, 1.13}));
+                                           AdaptiveCase{"teapot.json", 0.05f, true, 8.5, 1.13}),
+                         case_name);
 
 }  // namespace
 }  // namespace raytree
