@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "errors.h"
+#include "image_io.h"
 
 namespace raytree {
 namespace {
@@ -65,8 +66,16 @@ int square_samples(const Lattice& lat, const Square& s, float3 c[5]) {
   return 5;
 }
 
+// What the threshold compares: linear radiance, or its display value (clamped to [0, 1], sRGB-encoded).
+float3 contrast_value(float3 c, bool perceptual) {
+  if (!perceptual) return c;
+  return make_float3(srgb_encode(c.x), srgb_encode(c.y), srgb_encode(c.z));
+}
+
 // The largest per-channel spread of n samples.
-float spread(const float3* c, int n) {
+float spread(const float3* in, int n, bool perceptual) {
+  float3 c[5] = {};
+  for (int i = 0; i < n; ++i) c[i] = contrast_value(in[i], perceptual);
   float3 lo = c[0], hi = c[0];
   for (int i = 1; i < n; ++i) lo = fmin(lo, c[i]), hi = fmax(hi, c[i]);
   return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
@@ -154,7 +163,7 @@ Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, con
   std::vector<char> contrast;  // level 0: whether each pixel's samples exceed the threshold
   for (const Square& s : active) {
     float3 c[5];
-    contrast.push_back(spread(c, square_samples(lat, s, c)) > a.threshold);
+    contrast.push_back(spread(c, square_samples(lat, s, c), a.perceptual) > a.threshold);
   }
   auto first_split = [&](uint32_t p) {
     int x = int(p) % width, y = int(p) / width;
@@ -172,7 +181,7 @@ Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, con
     std::vector<Square> next;
     for (const Square& s : active) {
       float3 c[5];
-      bool wanted = level == 0 ? first_split(s.pixel) : spread(c, square_samples(lat, s, c)) > a.threshold;
+      bool wanted = level == 0 ? first_split(s.pixel) : spread(c, square_samples(lat, s, c), a.perceptual) > a.threshold;
       if (!wanted) continue;
       uint64_t p[5][2];
       split_points(s, p);

@@ -1,7 +1,8 @@
 // adaptive.h: Whitted's adaptive supersampling (1980), shared by both backends. The samples lie on a lattice of
 // step 1 / 2^depth pixel. The (W+1) x (H+1) pixel corners are traced once, shared by the up to four pixels that
 // meet there (and, with `centre`, each pixel's centre too). A square whose samples (its four corners, and its
-// centre where traced) differ by more than the threshold (the largest per-channel spread, in linear radiance)
+// centre where traced) differ by more than the threshold (the largest per-channel spread, in linear radiance, or
+// with `perceptual` in display values: clamped to [0, 1] and sRGB-encoded)
 // is split into four, whose new lattice points (edge midpoints and centre) are traced in the next pass, reusing
 // every point already traced, its neighbours' included, down to the depth limit and under a per-pixel cap. A
 // leaf square's value is the mean of its four corners (or, where its centre was traced, half the centre plus

@@ -114,7 +114,7 @@ struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
   float min_weight = -1.0f;
-  std::string kernel = "specialized", aa, filter, precision = "float", intersect = "robust";
+  std::string kernel = "specialized", aa, aa_contrast = "linear", filter, precision = "float", intersect = "robust";
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
@@ -160,6 +160,7 @@ int cmd_render(const RenderArgs& a) {
     o.adaptive.depth = a.aa_depth;
     o.adaptive.centre = a.aa_centre;
     o.adaptive.neighbours = a.aa_neighbours;
+    o.adaptive.perceptual = a.aa_contrast == "display";
     o.adaptive.max_samples = a.spp;  // --spp is the cap
     o.spp = 0;
   }
@@ -278,6 +279,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0f, 1e30f));
   render->add_option("--aa-depth", ra.aa_depth, "adaptive: the most splits per pixel, 0 to 8 (default 2)")->check(CLI::Range(0, 8));
   render->add_flag("--aa-centre", ra.aa_centre, "adaptive: also trace each pixel's centre before the first split (depth >= 1)");
+  render->add_option("--aa-contrast", ra.aa_contrast,
+                     "adaptive: what the threshold compares: linear (radiance, default) or display (clamped, sRGB-encoded)")
+      ->check(CLI::IsMember({"linear", "display"}));
   render->add_flag("--aa-neighbours", ra.aa_neighbours, "adaptive: split a pixel also where one of its 8 neighbours exceeds the threshold");
   render->add_option("--filter", ra.filter, "reconstruction filter: box, tent or gaussian (default: the scene's, else box)")
       ->check(CLI::IsMember({"box", "tent", "gaussian"}));

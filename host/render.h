@@ -20,6 +20,7 @@ struct AdaptiveSampling {
   int depth = 2;           // at most this many splits deep (squares 1 / 2^depth of a pixel wide), 0 to 8
   int max_samples = 0;     // the cap on the samples charged to one pixel (shared ones once, see adaptive.h); 0: none
   bool centre = false;     // also trace each pixel's centre before the first split
+  bool perceptual = false;  // compare display values (clamped, sRGB-encoded) instead of linear radiance
   bool neighbours = false;  // the first split also where one of the 8 neighbouring pixels exceeds the threshold
 };
 

@@ -21,6 +21,7 @@ struct AdaptiveCase {
   const char* scene;
   float threshold;
   bool centre_and_neighbours;           // AdaptiveSampling::centre and ::neighbours
+  bool display = false;                 // AdaptiveSampling::perceptual
   double max_mean_spp, max_rmse_ratio;  // the bounds it meets (a few percent above the measured values)
 };
 
@@ -29,7 +30,7 @@ class AdaptiveTarget : public ::testing::TestWithParam<AdaptiveCase> {};
 std::string case_name(const ::testing::TestParamInfo<AdaptiveCase>& i) {
   std::string scene = i.param.scene;
   return scene.substr(0, scene.find('.')) + "_t" + std::to_string(int(i.param.threshold * 100 + 0.5f)) +
-         (i.param.centre_and_neighbours ? "_centre_neighbours" : "_corners");
+         (i.param.centre_and_neighbours ? "_centre_neighbours" : "_corners") + (i.param.display ? "_display" : "");
 }
 
 TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
@@ -47,11 +48,12 @@ TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
   o.adaptive.threshold = c.threshold;
   o.adaptive.depth = 3;
   o.adaptive.centre = o.adaptive.neighbours = c.centre_and_neighbours;
+  o.adaptive.perceptual = c.display;
   o.adaptive.max_samples = 16;
   RenderStats st;
   Image adaptive = render_embree(s, o, &st);
   double ratio = rmse(adaptive, reference) / rmse(uniform, reference);
-  std::cout << c.scene << " adaptive threshold " << c.threshold << (c.centre_and_neighbours ? " centre neighbours" : "")
+  std::cout << c.scene << " adaptive threshold " << c.threshold << (c.centre_and_neighbours ? " centre neighbours" : "") << (c.display ? " display contrast" : "")
             << ": samples per pixel mean "
             << std::setprecision(3) << st.samples_per_pixel_mean << " max " << st.samples_per_pixel_max << "; RMSE "
             << rmse(adaptive, reference) << " against " << rmse(uniform, reference) << " for 16 uniform (ratio " << ratio
@@ -67,10 +69,11 @@ TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
 // sampling (Whitted's) is the cheapest and the least accurate; seeding each pixel's centre and splitting the
 // neighbours of contrasty pixels buys most of the accuracy back.
 INSTANTIATE_TEST_SUITE_P(Scenes, AdaptiveTarget,
-                         ::testing::Values(AdaptiveCase{"whitted.json", 0.1f, false, 7.2, 1.85},
-                                           AdaptiveCase{"whitted.json", 0.1f, true, 8.4, 1.2},
-                                           AdaptiveCase{"teapot.json", 0.2f, true, 5.0, 1.46},
-                                           AdaptiveCase{"teapot.json", 0.05f, true, 8.5, 1.13}),
+                         ::testing::Values(AdaptiveCase{"whitted.json", 0.1f, false, false, 7.2, 1.85},
+                                           AdaptiveCase{"whitted.json", 0.1f, true, false, 8.4, 1.2},
+                                           AdaptiveCase{"teapot.json", 0.2f, true, false, 5.0, 1.46},
+                                           AdaptiveCase{"teapot.json", 0.05f, true, false, 8.5, 1.13},
+                                           AdaptiveCase{"teapot.json", 0.1f, true, true, 8.4, 1.23}),
                          case_name);
 
 }  // namespace

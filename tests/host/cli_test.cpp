@@ -84,6 +84,11 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
   EXPECT_NE(r.out.find("samples per pixel: mean "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" max 9\n"), std::string::npos) << r.out;  // the cap on a pixel's share
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-depth 9").code, 2);
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-contrast gamma").code, 2);
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+          " --width 32 --height 24 --aa adaptive --aa-depth 3 --aa-centre --aa-neighbours --aa-contrast display --spp 16 --stats --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find(" max 16\n"), std::string::npos) << r.out;
   r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --spp 4 --filter gaussian --filter-radius 2 --quiet");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter mitchell").code, 2);
