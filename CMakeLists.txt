@@ -38,6 +38,7 @@ add_custom_command(
 add_library(raytree_core STATIC
   host/atomic_file.cpp
   host/bench.cpp
+  host/bench_variants.cpp
   host/bvh2_build.cpp
   host/cast.cpp
   host/device_scene.cpp
@@ -46,6 +47,7 @@ add_library(raytree_core STATIC
   host/scene_features.cpp
   host/file_bytes.cpp
   host/image_io.cpp
+  host/run_limits.cpp
   host/mesh_normals.cpp
   host/mesh_obj.cpp
   host/mesh_ply.cpp
