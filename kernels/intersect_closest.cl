@@ -11,6 +11,7 @@ __kernel void intersect_closest(uint first, uint count, __global const Ray* rays
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);
 }
 
+#ifndef RT_DOUBLE /* packets are float32 only (bvh4_packet.h) */
 __kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
                                        SCENE_GEOMETRY_PARAMS) {
   uint base = get_global_id(0) * PACKET_SIZE;
@@ -22,3 +23,4 @@ __kernel void intersect_closest_packet(uint first, uint count, __global const Ra
   intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 0, h);
   for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
 }
+#endif

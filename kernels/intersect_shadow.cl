@@ -17,6 +17,7 @@ __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __gl
   shadow_rays[i].radiance *= (float4)(t, 0.0f);
 }
 
+#ifndef RT_DOUBLE /* packets are float32 only (bvh4_packet.h) */
 __kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay* shadow_rays, __global uint* counters,
                                       SCENE_GEOMETRY_PARAMS) {
   uint p = get_global_id(0), items = count / slots;
@@ -36,3 +37,4 @@ __kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay
     if (r[k].dir.w >= 0.0f)
       shadow_rays[(base + k) * slots + slot].radiance *= h[k].prim == PRIM_NONE ? (float4)(1.0f, 1.0f, 1.0f, 0.0f) : (float4)(0.0f);
 }
+#endif

@@ -269,6 +269,20 @@ typedef struct Camera {
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */
 #define SAMPLING_JITTERED 1u /* one uniformly random point in each cell of that grid (stratified) */
 
+/* The pixel reconstruction filter (kernels/filter.h): a pixel is the weighted mean of the camera samples within
+ * `radius` pixels of its centre in x and in y, each weighing f(dx) f(dy). Box: f = 1; tent: f = radius - |d|;
+ * Gaussian: f = exp(-alpha d^2) - exp(-alpha radius^2), alpha = 1 / (2 sigma^2). */
+typedef struct Filter {
+  uint type; /* FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN */
+  float radius;
+  float alpha; /* Gaussian only */
+  uint pad;
+} Filter;
+
+#define FILTER_BOX 0u
+#define FILTER_TENT 1u
+#define FILTER_GAUSSIAN 2u
+
 /* Scene-wide constants every shading stage needs. */
 typedef struct SceneConstants {
   float4 background; /* rgb radiance of rays that miss */
@@ -287,12 +301,12 @@ typedef struct SceneConstants {
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
-      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) OFFSET(SdfNode, params) \
+      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) OFFSET(SdfNode, params) \
       OFFSET(SdfNode, op) OFFSET(SdfNode, k) OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
       OFFSET(PathState, pixel) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
-      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows)
+      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) OFFSET(Filter, alpha)
 
 #ifndef __OPENCL_C_VERSION__
 #include <cstddef>
@@ -312,6 +326,7 @@ RT_CHECK_LAYOUT(TriangleAttributes, 80);
 RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
 RT_CHECK_LAYOUT(Camera, 80);
+RT_CHECK_LAYOUT(Filter, 16);
 RT_CHECK_LAYOUT(SceneConstants, 64);
 RT_CHECK_LAYOUT(SdfNode, 80);
 RT_CHECK_LAYOUT(SdfObject, 48);

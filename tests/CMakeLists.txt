@@ -29,7 +29,9 @@ add_executable(raytree_tests
   host/scene_json_test.cpp
   host/scene_json_sdf_test.cpp
   host/sdf_render_test.cpp
-  host/scene_nff_test.cpp)
+  host/scene_nff_test.cpp
+  host/filter_test.cpp
+  host/adaptive_test.cpp)
 target_link_libraries(raytree_tests PRIVATE raytree_core GTest::gtest_main)
 target_compile_definitions(raytree_tests PRIVATE
   RAYTREE_EXE="$<TARGET_FILE:raytree>"
