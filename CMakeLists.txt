@@ -1,6 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(raytree LANGUAGES CXX)
 
+# Reliability builds (README.md, "Reliability"): tests/fuzz.sh and tests/sanitize.sh configure these.
+option(RAYTREE_FUZZ "Build only the loaders and their libFuzzer targets (tests/fuzz/; needs clang)" OFF)
+option(RAYTREE_SANITIZE "Build the library, the CLI and the tests with AddressSanitizer and UBSan" OFF)
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
@@ -8,6 +12,48 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Host copies of the kernel math must round like the kernels: no contraction into FMA.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(RAYTREE_FUZZ OR RAYTREE_SANITIZE)
+  # Every UB report is fatal, so a fuzzer or ctest run fails on it; frames stay readable in the reports.
+  set(RAYTREE_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${RAYTREE_SANITIZERS} -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RAYTREE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAYTREE_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
+find_package(nlohmann_json REQUIRED)
+find_package(tinyobjloader REQUIRED)
+# Debian's tinygltf is a shared library (built with stb_image from libstb): no TINYGLTF_IMPLEMENTATION here.
+find_package(TinyGLTF REQUIRED)
+find_package(glm REQUIRED)
+find_package(ZLIB REQUIRED)
+
+# The scene, mesh and ray-file loaders and the scene helpers that run after loading (dropping invalid
+# primitives, the default camera, the feature mask): no OpenCL, no Embree, no image files, so that the fuzz
+# targets link them alone.
+add_library(raytree_loaders STATIC
+  host/file_bytes.cpp
+  host/mesh_normals.cpp
+  host/mesh_obj.cpp
+  host/mesh_ply.cpp
+  host/ray_file.cpp
+  host/scene.cpp
+  host/scene_features.cpp
+  host/scene_gltf.cpp
+  host/scene_json.cpp
+  host/scene_nff.cpp)
+target_include_directories(raytree_loaders PUBLIC ${CMAKE_SOURCE_DIR}/host)
+target_link_libraries(raytree_loaders PUBLIC nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
+  glm::glm ZLIB::ZLIB)
+
+if(RAYTREE_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 find_package(OpenCL REQUIRED)
 find_package(embree 3 REQUIRED)
@@ -16,13 +62,7 @@ find_package(TBB REQUIRED)
 # its pkg-config file instead.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(tinyobjloader REQUIRED)
-# Debian's tinygltf is a shared library (built with stb_image from libstb): no TINYGLTF_IMPLEMENTATION here.
-find_package(TinyGLTF REQUIRED)
-find_package(glm REQUIRED)
-find_package(ZLIB REQUIRED)
 
 # The kernel sources travel inside the binary.
 file(GLOB KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
@@ -43,12 +83,7 @@ add_library(raytree_core STATIC
   host/device_scene.cpp
   host/embree_device.cpp
   host/embree_scene.cpp
-  host/scene_features.cpp
-  host/file_bytes.cpp
   host/image_io.cpp
-  host/mesh_normals.cpp
-  host/mesh_obj.cpp
-  host/mesh_ply.cpp
   host/opencl.cpp
   host/program_loader.cpp
   host/progress.cpp
@@ -56,10 +91,6 @@ add_library(raytree_core STATIC
   host/adaptive.cpp
   host/render_embree.cpp
   host/render_opencl.cpp
-  host/scene.cpp
-  host/scene_gltf.cpp
-  host/scene_json.cpp
-  host/scene_nff.cpp
   ${KERNEL_CPP})
 target_include_directories(raytree_core PUBLIC ${CMAKE_SOURCE_DIR}/host)
 # `raytree bench` finds ../shared/scenes beside the source tree too, and names the commit it measured (the
@@ -68,8 +99,7 @@ execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
   OUTPUT_VARIABLE RAYTREE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 set_source_files_properties(host/bench.cpp PROPERTIES COMPILE_DEFINITIONS
   "RAYTREE_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\";RAYTREE_GIT_COMMIT=\"${RAYTREE_GIT_COMMIT}\"")
-target_link_libraries(raytree_core PUBLIC OpenCL::OpenCL embree TBB::tbb PkgConfig::OIIO
-  nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF glm::glm ZLIB::ZLIB)
+target_link_libraries(raytree_core PUBLIC raytree_loaders OpenCL::OpenCL embree TBB::tbb PkgConfig::OIIO)
 
 add_executable(raytree host/main.cpp)
 target_link_libraries(raytree PRIVATE raytree_core CLI11::CLI11)

@@ -7,6 +7,7 @@
 
 #include "bvh2_build.h"
 #include "device_scene.h"
+#include "ray_file.h"
 #include "scene.h"
 
 namespace raytree {
@@ -52,10 +53,6 @@ class RayCaster {
 // tmin > tmax are misses.
 std::vector<Hit> cast_rays(const Scene& scene, const std::vector<Ray>& rays, const CastOptions& options,
                            CastStats* stats = nullptr);
-
-// Rays from a text file (one per line: ox oy oz dx dy dz [tmin tmax]; '#' comments; nan, inf, -inf and
-// denormals allowed) or a .bin file (little-endian float32, 8 per ray). InputError names file and line.
-std::vector<Ray> read_rays(const std::string& path);
 
 // The user-facing primitive id: triangles first, then spheres, then planes, in scene order.
 uint prim_id(const Scene& scene, uint prim_ref);

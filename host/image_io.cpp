@@ -24,13 +24,6 @@ void check_output_path(const std::string& path) {
     throw InputError(path + ": unsupported output format '" + e + "' (expected .png, .exr or .hdr)");
 }
 
-float srgb_encode(float x) {
-  x = std::fmin(std::fmax(x, 0.0f), 1.0f);
-  return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
-}
-
-float srgb_decode(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); }
-
 void write_image(const std::string& path, const Image& img) {
   check_output_path(path);
   bool png = lower_ext(path) == ".png";

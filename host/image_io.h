@@ -6,6 +6,7 @@
 #include <string>
 
 #include "render.h"
+#include "srgb.h"
 
 namespace raytree {
 
@@ -17,8 +18,5 @@ void write_image(const std::string& path, const Image& image);
 
 // Reads an image as linear RGB (PNG is sRGB-decoded). Throws InputError if it cannot.
 Image read_image(const std::string& path);
-
-float srgb_encode(float linear);
-float srgb_decode(float encoded);
 
 }  // namespace raytree

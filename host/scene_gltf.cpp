@@ -30,8 +30,8 @@
 #include <optional>
 
 #include "errors.h"
-#include "image_io.h"
 #include "scene_loaders.h"
+#include "srgb.h"
 
 namespace raytree {
 namespace {
