@@ -180,7 +180,7 @@ class PlyHeaderParser {
   }
 
   // A vertex element with scalar x y z (and nx ny nz together or not at all) and a face element with an integer
-  // list of vertex indices, each with no more elements than the body has bytes.
+  // list of vertex indices; no element with more items than the body can hold.
   void check_mesh() const {
     const PlyElement* v = find_element(header_, "vertex");
     const PlyElement* f = find_element(header_, "face");
@@ -201,9 +201,19 @@ class PlyHeaderParser {
     if (idx < 0 || !f->properties[size_t(idx)].list || !is_integer(f->properties[size_t(idx)].type))
       fail("the face element has no integer list property 'vertex_indices' (or 'vertex_index')", f->line);
     size_t body = data_.size() - header_.body_offset;
-    for (const PlyElement* e : {v, f})
-      if (e->count > body)
-        fail("the header promises " + std::to_string(e->count) + " " + e->name + " elements, more than the file can hold", e->line);
+    for (const PlyElement& e : header_.elements)
+      if (size_t least = min_bytes(e); least > 0 && e.count > body / least)
+        fail("the header promises " + std::to_string(e.count) + " " + e.name + " elements, more than the file can hold", e.line);
+  }
+
+  // The fewest bytes an element can take in the body: its values' sizes (binary), or a character and a blank
+  // or newline per value (ascii). Elements without properties take none.
+  size_t min_bytes(const PlyElement& e) const {
+    static const size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
+    size_t n = 0;
+    for (const PlyProperty& p : e.properties)
+      n += header_.format == PlyFormat::ascii ? 2 : sizes[int(p.list ? p.count_type : p.type)];
+    return header_.format == PlyFormat::ascii && n > 0 ? n - 1 : n;
   }
 
   const std::string& data_;
@@ -413,7 +423,7 @@ PlyMesh read_body(Source src, const PlyHeader& h) {
       read_vertices(src, e, mesh);
     } else if (e.name == "face") {
       read_faces(src, e, num_vertices, mesh);
-    } else {
+    } else if (!e.properties.empty()) {  // an element without properties has nothing to read, whatever its count
       for (size_t i = 0; i < e.count; ++i) {
         src.begin(e, i);
         for (const PlyProperty& p : e.properties) skip_property(src, p);

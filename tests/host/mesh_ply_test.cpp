@@ -282,5 +282,23 @@ TEST_F(MeshPly, RejectsATruncatedGzipFile) {
   test::expect_input_error([&] { load_mesh(dir_.path("missing.ply")); }, {"missing.ply", "does not exist"});
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_ply): an element without properties takes no bytes, so its count was never
+// bounded by the file and a binary body looped over all 2^64 - 1 of them. Such elements are now read past at once;
+// every other element's count is bounded by the fewest bytes one of its items can take.
+TEST_F(MeshPly, HugeCountsOfEmptyOrLargeElementsAreReadPastOrRejectedAtOnce) {
+  for (const char* format : {"binary_little_endian", "ascii"}) {
+    PlyWriter w;
+    w.format = format;
+    w.extras = false;
+    std::string good = w.file();
+    std::string empty = good;
+    empty.insert(empty.find("end_header"), "element pad 18446744073709551615\n");
+    EXPECT_EQ(geometry(load_mesh(dir_.write("empty.ply", empty))), geometry(load_mesh(dir_.write("good.ply", good)))) << format;
+    std::string big = good;  // a vertex takes 6 floats (24 bytes, or 11 ascii characters): 5 + 1 do not fit
+    big.replace(big.find("vertex 5"), 8, "vertex " + std::to_string(good.size() - good.find("end_header") + 1));
+    expect_error(big, {"bad.ply:4: the header promises", "vertex elements, more than the file can hold"});
+  }
+}
+
 }  // namespace
 }  // namespace raytree
