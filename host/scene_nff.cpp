@@ -94,9 +94,11 @@ std::vector<Point2> project_polygon(const std::vector<glm::vec3>& pts, double& o
 }
 
 // Whether a vertex of the ring other than a, b, c lies inside or on the (positively oriented) triangle a b c.
+// Adds the vertices it looked at to work.
 bool any_vertex_inside(const std::vector<Point2>& p, const std::vector<uint32_t>& ring, uint32_t a, uint32_t b, uint32_t c,
-                       double orientation) {
+                       double orientation, size_t& work) {
   auto same = [&](uint32_t i, uint32_t j) { return p[i].x == p[j].x && p[i].y == p[j].y; };
+  work += ring.size();
   for (uint32_t r : ring) {
     if (same(r, a) || same(r, b) || same(r, c)) continue;
     if (orientation * cross2(p[a], p[b], p[r]) >= 0.0 && orientation * cross2(p[b], p[c], p[r]) >= 0.0 &&
@@ -106,9 +108,14 @@ bool any_vertex_inside(const std::vector<Point2>& p, const std::vector<uint32_t>
   return false;
 }
 
+// How many vertex visits ear clipping may spend on one polygon (about a tenth of a second): ear clipping is
+// quadratic in the vertex count, cubic for polygons that are not simple, so a large polygon could otherwise
+// keep the loader busy for hours. What is left of the polygon when the budget is spent becomes a fan.
+constexpr size_t kEarClippingWork = size_t(1) << 25;
+
 // Ear clipping of a planar polygon: index triples in the polygon's own winding. Collinear vertices are dropped
 // (they bound no area); where no ear is found (a polygon that is not simple) the most convex vertex is clipped,
-// so the loop always ends.
+// so the loop always ends; past kEarClippingWork the rest of the ring is a fan from its first vertex.
 std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::vec3>& pts) {
   double orientation = 0.0;
   std::vector<Point2> p = project_polygon(pts, orientation);
@@ -119,24 +126,26 @@ std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::
   double extent = std::fmax(hi_x - lo_x, hi_y - lo_y), eps = 1e-12 * extent * extent;
   std::vector<uint32_t> ring(pts.size());
   for (size_t i = 0; i < ring.size(); ++i) ring[i] = uint32_t(i);
-  size_t start = 0;
-  while (ring.size() >= 3) {
+  size_t start = 0, work = 0;
+  while (ring.size() >= 3 && work < kEarClippingWork) {
     size_t n = ring.size(), best = 0, clip = n;
     double best_turn = -INFINITY;
     bool collinear = false;
-    for (size_t j = 0; j < n && clip == n; ++j) {
+    for (size_t j = 0; j < n && clip == n; ++j, ++work) {
       size_t i = (start + j) % n;
       uint32_t a = ring[(i + n - 1) % n], b = ring[i], c = ring[(i + 1) % n];
       double turn = orientation * cross2(p[a], p[b], p[c]);
       if (std::fabs(turn) <= eps) clip = i, collinear = true;
-      else if (turn > 0.0 && !any_vertex_inside(p, ring, a, b, c, orientation)) clip = i;
+      else if (turn > 0.0 && !any_vertex_inside(p, ring, a, b, c, orientation, work)) clip = i;
       if (turn > best_turn) best_turn = turn, best = i;
     }
     if (clip == n) clip = best;
     if (!collinear) tris.push_back({ring[(clip + n - 1) % n], ring[clip], ring[(clip + 1) % n]});
     ring.erase(ring.begin() + long(clip));
+    work += n;  // the erase
     start = clip == 0 ? 0 : clip - 1;
   }
+  for (size_t k = 1; k + 1 < ring.size(); ++k) tris.push_back({ring[0], ring[k], ring[k + 1]});
   return tris;
 }
 

@@ -2,6 +2,7 @@
 // spheres, cones, ear-clipped polygons and patches, and errors that name the file and line.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "../test_util.h"
@@ -216,6 +217,23 @@ TEST_F(SceneNff, TheShippedSpdTeapot) {
   EXPECT_EQ(s.camera.width, 512);
   std::ostringstream warnings;
   EXPECT_EQ(drop_invalid_primitives(s, warnings), 0u) << warnings.str();
+}
+
+// Found by fuzzing (tests/fuzz/fuzz_nff): ear clipping is cubic in the vertex count of a self-intersecting polygon,
+// so a 40 KB file of one 3000-vertex polygon of random points took minutes. Past a fixed budget the rest of the
+// ring is now a fan: the polygon still gives n - 2 triangles, at once.
+TEST_F(SceneNff, LargeSelfIntersectingPolygonsLoadQuickly) {
+  const int n = 3000;
+  std::string text = "p " + std::to_string(n) + "\n";
+  uint32_t state = 1;
+  auto next = [&] { return float((state = state * 1664525u + 1013904223u) >> 8) / float(1 << 24); };
+  for (int i = 0; i < n; ++i) text += std::to_string(next()) + " " + std::to_string(next()) + " 0\n";
+  auto t0 = std::chrono::steady_clock::now();
+  Scene s = load(text);
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 20.0);  // under a second unloaded, also under a sanitizer; minutes before the budget
+  EXPECT_GT(s.triangles.size(), 0u);
+  EXPECT_LE(s.triangles.size(), size_t(n - 2));
 }
 
 }  // namespace
