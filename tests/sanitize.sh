@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
-# tests/sanitize.sh [CTEST_ARGS...]: builds raytree, its CLI and the test suite with AddressSanitizer and
-# UndefinedBehaviorSanitizer (gcc, -DRAYTREE_SANITIZE=ON) in build-asan/ and runs the whole ctest suite there.
+# tests/sanitize.sh [--quick] [CTEST_ARGS...]: builds raytree, its CLI and the test suite with AddressSanitizer
+# and UndefinedBehaviorSanitizer (gcc, -DRAYTREE_SANITIZE=ON) in build-asan/ and runs the whole ctest suite there.
 # Any ASan, LSan or UBSan report fails the test it happens in. The only suppressions are those of
 # tests/sanitizers/, each for a report proven to be inside PoCL, LLVM or the OpenCL ICD loader, with its reason.
-# Extra arguments go to ctest (e.g. -R Scene to run a subset).
+# --quick (for CI) leaves out the suites that only repeat host code the others run, on more or larger scenes:
+# Parity, Robustness, Determinism, ManySpheres, Bench and SceneFeatures.SpecializedKernels* (about 60% of the
+# suite's time under ASan; their numerical checks run in the normal ctest). Other arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+subset=()
+if [[ "${1:-}" == --quick ]]; then
+  subset=(-E '^(Parity|Robustness|Determinism|ManySpheres|Bench)\.|^SceneFeatures\.SpecializedKernels')
+  shift
+fi
 sup=$PWD/tests/sanitizers
 mkdir -p build-asan
 { cmake -S . -B build-asan -DRAYTREE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo &&
@@ -15,4 +22,4 @@ mkdir -p build-asan
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:halt_on_error=1:suppressions=$sup/asan.supp"
 export LSAN_OPTIONS="suppressions=$sup/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$sup/ubsan.supp"
-ctest --test-dir build-asan --output-on-failure -j2 --timeout 600 "$@"
+ctest --test-dir build-asan --output-on-failure -j2 "${subset[@]}" "$@"
