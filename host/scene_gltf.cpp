@@ -31,8 +31,8 @@
 
 #include "errors.h"
 #include "run_limits.h"
-#include "image_io.h"
 #include "scene_loaders.h"
+#include "srgb.h"
 
 namespace raytree {
 namespace {
