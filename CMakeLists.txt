@@ -46,12 +46,14 @@ add_library(raytree_core STATIC
   host/embree_scene.cpp
   host/scene_features.cpp
   host/file_bytes.cpp
+  host/gbuffer.cpp
   host/image_io.cpp
   host/run_limits.cpp
   host/mesh_normals.cpp
   host/mesh_obj.cpp
   host/mesh_ply.cpp
   host/opencl.cpp
+  host/pick.cpp
   host/program_loader.cpp
   host/progress.cpp
   host/render_common.cpp

@@ -181,14 +181,6 @@ uint prim_id(const Scene& scene, uint ref) {
   return uint(scene.triangles.size() + scene.spheres.size()) + index;
 }
 
-static uint object_of(const Scene& scene, uint ref) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
-  if (kind == PRIM_TRIANGLE) return scene.triangles[index].object;
-  if (kind == PRIM_SPHERE) return scene.spheres[index].object;
-  if (kind == PRIM_SDF) return scene.sdf_objects[index].object;
-  return scene.planes[index].object;
-}
-
 void write_hits(const std::string& path, const Scene& scene, const std::vector<Hit>& hits, bool any_hit) {
   std::string text;
   text.reserve(hits.size() * 40);
@@ -199,7 +191,7 @@ void write_hits(const std::string& path, const Scene& scene, const std::vector<H
     } else if (h.prim == PRIM_NONE) {
       text += "miss\n";
     } else {
-      std::snprintf(buf, sizeof buf, "%.9g %u %u %.9g %.9g\n", double(h.t), prim_id(scene, h.prim), object_of(scene, h.prim),
+      std::snprintf(buf, sizeof buf, "%.9g %u %u %.9g %.9g\n", double(h.t), prim_id(scene, h.prim), prim_owner(scene, h.prim).object,
                     double(h.u), double(h.v));
       text += buf;
     }

@@ -44,7 +44,7 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh2& bvh, c
   throw RuntimeError(msg);
 }
 
-void DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
+cl_uint DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
   k.setArg(i++, nodes);
   k.setArg(i++, num_nodes);
   k.setArg(i++, prim_refs);
@@ -55,6 +55,7 @@ void DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
   k.setArg(i++, sdf_objects);
   k.setArg(i++, sdf_nodes);
   k.setArg(i++, sdf_counters);
+  return i;
 }
 
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c) {

@@ -43,8 +43,9 @@ struct DeviceGeometry {
   int bvh_depth = 0;
   double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
   size_t bytes = 0;  // device memory of the geometry
-  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh2.h) of k from argument index `first` on.
-  void set_args(cl::Kernel& k, cl_uint first) const;
+  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh2.h) of k from argument index `first` on; returns the
+  // index of the argument after them.
+  cl_uint set_args(cl::Kernel& k, cl_uint first) const;
 };
 
 // Builds the BVH and uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size

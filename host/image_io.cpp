@@ -31,22 +31,14 @@ float srgb_encode(float x) {
 
 float srgb_decode(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); }
 
-void write_image(const std::string& path, const Image& img) {
-  check_output_path(path);
-  bool png = lower_ext(path) == ".png";
+// Writes `data` (in `type`, spec's channels interleaved) to a temporary file beside path, then renames it into
+// place; on failure nothing is left behind.
+static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
   fs::path target(path);
   fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string());
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) throw RuntimeError(path + ": cannot write image: " + OIIO::geterror());
-  OIIO::ImageSpec spec(img.width, img.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-  std::vector<unsigned char> bytes;
-  const void* data = img.rgb.data();
-  if (png) {
-    bytes.resize(img.rgb.size());
-    for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(img.rgb[i]));
-    data = bytes.data();
-  }
-  bool ok = out->open(tmp.string(), spec) && out->write_image(png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT, data) && out->close();
+  bool ok = out->open(tmp.string(), spec) && out->write_image(type, data) && out->close();
   std::error_code ec;
   if (!ok) {
     std::string err = out->geterror();
@@ -58,6 +50,46 @@ void write_image(const std::string& path, const Image& img) {
     fs::remove(tmp, ec);
     throw RuntimeError(path + ": cannot write image: " + ec.message());
   }
+}
+
+void write_image(const std::string& path, const Image& img) {
+  check_output_path(path);
+  bool png = lower_ext(path) == ".png";
+  OIIO::ImageSpec spec(img.width, img.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (!png) return write_atomically(path, spec, OIIO::TypeDesc::FLOAT, img.rgb.data());
+  std::vector<unsigned char> bytes(img.rgb.size());
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(img.rgb[i]));
+  write_atomically(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+void write_exr_channels(const std::string& path, int width, int height, const Image* image, const Channels& extra) {
+  size_t pixels = size_t(width) * size_t(height), base = image ? 3 : 0, n = base + extra.names.size();
+  OIIO::ImageSpec spec(width, height, int(n), OIIO::TypeDesc::FLOAT);
+  spec.channelnames.clear();
+  if (image) spec.channelnames = {"R", "G", "B"};
+  spec.channelnames.insert(spec.channelnames.end(), extra.names.begin(), extra.names.end());
+  spec.alpha_channel = -1;
+  spec.z_channel = -1;
+  std::vector<float> data(pixels * n);
+  for (size_t i = 0; i < pixels; ++i) {
+    for (size_t c = 0; c < base; ++c) data[i * n + c] = image->rgb[3 * i + c];
+    for (size_t c = 0; c < extra.names.size(); ++c) data[i * n + base + c] = extra.data[i * extra.names.size() + c];
+  }
+  write_atomically(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+Channels read_channels(const std::string& path, int* width, int* height) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Channels ch;
+  ch.names = spec.channelnames;
+  ch.data.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, ch.data.data()))
+    throw InputError(path + ": cannot read image: " + in->geterror());
+  *width = spec.width;
+  *height = spec.height;
+  return ch;
 }
 
 Image read_image(const std::string& path) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "render.h"
 
@@ -14,6 +15,19 @@ void check_output_path(const std::string& path);
 
 // Throws RuntimeError if the image cannot be written; then nothing is left at PATH or beside it.
 void write_image(const std::string& path, const Image& image);
+
+// Named float channels of one image, pixel-interleaved: data[i * names.size() + c] is channel c of pixel i.
+struct Channels {
+  std::vector<std::string> names;
+  std::vector<float> data;
+};
+
+// Writes a float EXR holding `image`'s R G B (if given) followed by `extra`'s channels, under their names.
+// Throws as write_image.
+void write_exr_channels(const std::string& path, int width, int height, const Image* image, const Channels& extra);
+
+// Reads every channel of an image file as float, under the names the file gives them.
+Channels read_channels(const std::string& path, int* width, int* height);
 
 // Reads an image as linear RGB (PNG is sRGB-decoded). Throws InputError if it cannot.
 Image read_image(const std::string& path);

@@ -10,9 +10,11 @@
 #include "bench.h"
 #include "cast.h"
 #include "errors.h"
+#include "gbuffer.h"
 #include "image_io.h"
 #include "run_limits.h"
 #include "opencl.h"
+#include "pick.h"
 #include "render.h"
 #include "scene_features.h"
 
@@ -118,7 +120,7 @@ void print_stats(const RenderStats& s, int w, int h) {
 struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
-  std::string kernel = "specialized", aa;
+  std::string kernel = "specialized", aa, aov;
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f;
   bool stats = false, quiet = false, no_kernel_cache = false;
@@ -142,6 +144,7 @@ void fit_max_size(const Scene& scene, const std::string& max_size, RenderOptions
 
 int cmd_render(const RenderArgs& a) {
   check_output_path(a.out);
+  uint aovs = a.aov.empty() ? 0u : parse_aovs(a.aov);
   auto t0 = std::chrono::steady_clock::now();
   Scene scene = load_scene(a.scene);
   drop_invalid_primitives(scene, std::cerr);
@@ -166,9 +169,11 @@ int cmd_render(const RenderArgs& a) {
   }
   o.light_samples = a.light_samples;
   o.bvh_quality = a.quality == "low" ? BuildQuality::low : a.quality == "high" ? BuildQuality::high : BuildQuality::medium;
+  GBuffer gbuffer;
+  if (aovs) o.gbuffer = &gbuffer;
   RenderStats stats;
   Image img = a.backend == "embree" ? render_embree(scene, o, &stats) : render_opencl(scene, o, &stats);
-  write_image(a.out, img);
+  write_image_and_aovs(a.out, img, gbuffer, aovs);
   if (a.stats) {
     print_scene_stats(scene, load_ms);
     print_stats(stats, img.width, img.height);
@@ -230,6 +235,44 @@ int cmd_cast(const CastArgs& a) {
   return 0;
 }
 
+struct PickArgs {
+  std::string scene, pixels_file, backend = "opencl", device;
+  std::vector<std::string> coords;
+  int width = 0, height = 0;
+  bool json = false, no_kernel_cache = false;
+};
+
+// The X Y pairs of the command line, then those of --pixels.
+std::vector<PixelCoord> pick_coords(const PickArgs& a) {
+  if (a.coords.size() % 2 != 0) throw InputError("pick: pixel coordinates come in pairs X Y; got an odd count (" + std::to_string(a.coords.size()) + ")");
+  std::vector<PixelCoord> pixels;
+  for (size_t i = 0; i < a.coords.size(); i += 2) {
+    PixelCoord p;
+    char rest = 0;
+    if (std::sscanf(a.coords[i].c_str(), "%lld%c", &p.x, &rest) != 1 || std::sscanf(a.coords[i + 1].c_str(), "%lld%c", &p.y, &rest) != 1)
+      throw InputError("pick: pixel '" + a.coords[i] + " " + a.coords[i + 1] + "' is not two integers X Y");
+    pixels.push_back(p);
+  }
+  if (!a.pixels_file.empty())
+    for (const PixelCoord& p : read_pixels(a.pixels_file)) pixels.push_back(p);
+  if (pixels.empty()) throw InputError("pick: no pixels given (X Y ... or --pixels FILE)");
+  return pixels;
+}
+
+int cmd_pick(const PickArgs& a) {
+  std::vector<PixelCoord> pixels = pick_coords(a);
+  Scene scene = load_scene(a.scene);
+  drop_invalid_primitives(scene, std::cerr);
+  PickOptions o;
+  o.backend = a.backend;
+  o.device = a.device;
+  o.width = a.width;
+  o.height = a.height;
+  o.kernel_cache = !a.no_kernel_cache;
+  std::fputs(format_picks(scene, pick_pixels(scene, pixels, o), a.json).c_str(), stdout);
+  return 0;
+}
+
 int cmd_bench(const BenchOptions& o) {
   run_bench(o, std::cout, std::cerr);
   if (!o.json_path.empty()) std::fprintf(stderr, "wrote %s\n", o.json_path.c_str());
@@ -283,6 +326,9 @@ int main(int argc, char** argv) {
   render->add_option("--light-samples", ra.light_samples,
                      "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
       ->check(CLI::Range(1, 4096));
+  render->add_option("--aov", ra.aov,
+                     "primary-hit AOVs, comma-separated: depth, position, normal, albedo, object, material "
+                     "(EXR channels of OUT, else OUT-stem.NAME.exr files)");
   render->add_flag("--stats", ra.stats, "print rays traced by kind and the time of each stage");
   render->add_flag("--quiet", ra.quiet, "no progress or summary on stderr");
   render->add_flag("--no-kernel-cache", ra.no_kernel_cache, "do not read or write the program-binary cache");
@@ -307,6 +353,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"robust", "naive"}));
   cast->add_flag("--quiet", ca.quiet, "no summary on stderr");
   cast->add_flag("--no-kernel-cache", ca.no_kernel_cache, "do not read or write the program-binary cache");
+  CLI::App* pick = app.add_subcommand("pick", "print what the camera ray through each pixel's centre hits");
+  PickArgs pa;
+  pick->add_option("scene", pa.scene, "scene file")->required();
+  pick->add_option("coords", pa.coords, "pixel coordinates X Y [X Y ...], (0, 0) the top-left");
+  pick->add_option("--pixels", pa.pixels_file, "a file of pixels, one 'X Y' per line");
+  pick->add_flag("--json", pa.json, "print one JSON array");
+  pick->add_option("--backend", pa.backend, "opencl (default) or embree")->check(CLI::IsMember({"opencl", "embree"}));
+  pick->add_option("--device", pa.device, "OpenCL device: P:D or a name substring");
+  pick->add_option("--width", pa.width, "image width (default: the scene's)")->check(CLI::Range(1, 65536));
+  pick->add_option("--height", pa.height, "image height (default: the scene's)")->check(CLI::Range(1, 65536));
+  pick->add_flag("--no-kernel-cache", pa.no_kernel_cache, "do not read or write the program-binary cache");
   CLI::App* bench = app.add_subcommand("bench", "replay a render's rays on OpenCL and Embree; time builds and renders");
   BenchOptions bo;
   bool bench_no_cache = false;
@@ -329,6 +386,7 @@ int main(int argc, char** argv) {
     if (*devices) return cmd_devices();
     if (*render) return cmd_render(ra);
     if (*cast) return cmd_cast(ca);
+    if (*pick) return cmd_pick(pa);
     if (*info) return cmd_info(info_scene, info_depth);
     if (*bench) {
       bo.kernel_cache = !bench_no_cache;

@@ -12,6 +12,7 @@
 namespace raytree {
 
 struct RayRecorder;
+struct GBuffer;
 
 // Adaptive supersampling (host/adaptive.h), instead of the n x n grid when `on`.
 struct AdaptiveSampling {
@@ -36,6 +37,7 @@ struct RenderOptions {
   int light_samples = 0;        // shadow rays per area or line light (light_sample_count); 0: each light's own
   AdaptiveSampling adaptive;
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
+  GBuffer* gbuffer = nullptr;  // where to write the primary-hit AOVs (host/gbuffer.h), if wanted; grid sampling only
 };
 
 // The rays of one render_embree by kind, for replay benchmarks (host/bench.h). Each list is in pixel order
@@ -103,6 +105,9 @@ Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int 
 // render_lights, and the weight cutoff divided by spp (a camera sample starts at weight 1 / spp, so the ray
 // tree of each sample is the one a single sample would have).
 SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
+
+// Throws InputError if the options ask for a G-buffer that the render cannot give (adaptive sampling).
+void check_gbuffer_options(const RenderOptions& o);
 
 // All textures of a scene in one texel buffer, as the kernels read them (kernels/surface.h).
 struct TextureBuffers {

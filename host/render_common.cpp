@@ -79,6 +79,11 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
   return sc;
 }
 
+void check_gbuffer_options(const RenderOptions& o) {
+  if (o.gbuffer && o.adaptive.on)
+    throw InputError("--aov cannot be combined with --aa adaptive (its samples are not tied to pixels); use --aa regular or jittered");
+}
+
 TextureBuffers texture_buffers(const Scene& scene) {
   TextureBuffers b;
   for (const TextureImage& t : scene.textures) {

@@ -9,29 +9,19 @@
 #include <tbb/parallel_for.h>
 
 #include "../kernels/camera.h"
+#include "../kernels/gbuffer.h"
 #include "../kernels/shade.h"
 #include "adaptive.h"
 #include "embree_scene.h"
 #include "errors.h"
+#include "gbuffer.h"
+#include "host_shading.h"
 #include "run_limits.h"
 #include "progress.h"
 #include "render.h"
 
 namespace raytree {
 namespace {
-
-// The scene's primitives as the shading code reads them (no BVH: Embree traverses; marches are counted by
-// EmbreeScene).
-SceneGeometry host_geometry(const Scene& s) {
-  SceneGeometry g{};
-  g.triangles = s.triangles.data();
-  g.spheres = s.spheres.data();
-  g.planes = s.planes.data();
-  g.num_planes = uint(s.planes.size());
-  g.sdf_objects = s.sdf_objects.data();
-  g.sdf_nodes = s.sdf_nodes.data();
-  return g;
-}
 
 // kernels/shade.h's shadow_transmittance, with Embree's queries.
 float3 shadow_transmittance(const EmbreeScene& scene, const Scene& s, Ray r) {
@@ -71,7 +61,8 @@ struct PixelTracer {
   RayRecorder* record = nullptr;  // this row's rays, if recording
   bool one_sample = true;         // 1 spp: camera_shadow is recorded only then (one camera ray per pixel)
 
-  float3 trace(Ray camera, PathState start) {
+  // aov, if not null, gets the camera ray's primary hit (kernels/gbuffer.h), as shade_surface.cl writes it.
+  float3 trace(Ray camera, PathState start, GBufferSample* aov = nullptr) {
     float3 c = make_float3(0, 0, 0);
     stack.assign(1, {camera, start, air_medium()});
     for (bool camera_hit = true; !stack.empty(); camera_hit = false) {
@@ -79,6 +70,7 @@ struct PixelTracer {
       stack.pop_back();
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
       Hit hit = rtc.intersect_closest(ray);
+      if (aov && camera_hit) *aov = gbuffer_sample(g, sd, ray, hit);
       Ray child_rays[2];
       PathState child_paths[2];
       MediumStack child_media[2] = {air_medium(), air_medium()};
@@ -105,6 +97,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   RenderStats& st = stats ? *stats : local;
   st.backend = "embree";
   st.device = "Embree " RTC_VERSION_STRING " on the host CPU (TBB)";
+  check_gbuffer_options(options);
   EmbreeDevice device;
   auto t0 = std::chrono::steady_clock::now();
   EmbreeScene rtc(device, scene);
@@ -115,11 +108,11 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   Camera cam = render_camera(scene, options, w, h);
   uint spp = cam.spp;
   SceneConstants sc = render_constants(scene, options);
-  std::vector<Light> lights = render_lights(scene, options);
-  SceneGeometry g = host_geometry(scene);
-  TextureBuffers tex = texture_buffers(scene);
-  ShadingData sd{scene.materials.data(), lights.data(), scene.triangle_attributes.data(), tex.info.data(),
-                 tex.texels.data()};
+  HostShading host(scene, options);
+  const SceneGeometry& g = host.g;
+  const ShadingData& sd = host.sd;
+  if (options.gbuffer) options.gbuffer->reset(w, h);
+  uint aov_sample = camera_gbuffer_sample(cam);
   Image img;
   img.width = w;
   img.height = h;
@@ -152,8 +145,10 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       for (int x = 0; x < w; ++x) {
         uint pixel = uint(y) * uint(w) + uint(x);
         float3 c = make_float3(0, 0, 0);
+        GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
         for (uint s = 0; s < spp; ++s)  // the same samples as generate_camera_rays, summed in sample order
-          c += tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_sample_path(cam, pixel, s));
+          c += tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_sample_path(cam, pixel, s),
+                            s == aov_sample ? aov : nullptr);
         float* px = img.at(x, y);
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
       }

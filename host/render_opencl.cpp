@@ -10,7 +10,9 @@
 #include <chrono>
 
 #include "adaptive.h"
+#include "../kernels/camera.h"
 #include "errors.h"
+#include "gbuffer.h"
 #include "run_limits.h"
 #include "scene_features.h"
 #include "device_scene.h"
@@ -52,6 +54,7 @@ class Wavefront {
  private:
   Image render_all() {
     stats_.device = cl_.describe();
+    check_gbuffer_options(options_);
     features_ = scene_features(scene_, sc_);
     secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
     if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
@@ -81,6 +84,7 @@ class Wavefront {
       progress.update(double(first + count) / double(pixels));
     }
     Image img = read_frame(w, h);
+    read_gbuffer(w, h);
     stats_.render_ms = ms_since(t0);
     stats_.primary_rays = pixels * spp_;
     stats_.samples_per_pixel_mean = double(spp_);
@@ -211,6 +215,7 @@ class Wavefront {
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
     total_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, sizeof(uint));
     frame_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, pixels * sizeof(float4));
+    if (options_.gbuffer) gbuffer_ = cl::Buffer(cl_.context, CL_MEM_WRITE_ONLY, pixels * sizeof(GBufferSample));
     cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
     cl_.queue.enqueueFillBuffer(frame_, make_float4(0, 0, 0, 0), 0, pixels * sizeof(float4));
   }
@@ -227,7 +232,7 @@ class Wavefront {
     return queues_[wave];
   }
 
-  void set_geometry_args(cl::Kernel& k, cl_uint i) { geometry_.set_args(k, i); }
+  cl_uint set_geometry_args(cl::Kernel& k, cl_uint i) { return geometry_.set_args(k, i); }
 
   template <class... Args>
   cl::Kernel& args(const char* name, const Args&... a) {
@@ -261,7 +266,10 @@ class Wavefront {
     cl::Kernel& k = args("shade_surface", first, count, q.rays, q.paths, q.media, hits_, sc_, local_radiance_, shadow_rays_,
                          child_rays_, child_paths_, child_media_, counters_, materials_, lights_, attributes_, textures_,
                          texels_);
-    set_geometry_args(k, 18);
+    cl_uint i = set_geometry_args(k, 18);
+    if (options_.gbuffer) k.setArg(i, gbuffer_);
+    else k.setArg(i, sizeof(cl_mem), nullptr);  // a null pointer: no G-buffer writes
+    k.setArg(i + 1, camera_gbuffer_sample(camera_));
     launch("shade_surface", "shade_surface", count);
   }
 
@@ -326,6 +334,15 @@ class Wavefront {
     stats_.add_sdf_counters(wide);
   }
 
+  // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing.
+  void read_gbuffer(int w, int h) {
+    if (!options_.gbuffer) return;
+    cl_.doing = "reading back the G-buffer";
+    options_.gbuffer->reset(w, h);
+    cl_.queue.enqueueReadBuffer(gbuffer_, CL_TRUE, 0, options_.gbuffer->samples.size() * sizeof(GBufferSample),
+                                options_.gbuffer->samples.data());
+  }
+
   void read_counters() {
     cl_.doing = "reading the ray counters";
     uint c[NUM_COUNTERS];
@@ -351,6 +368,7 @@ class Wavefront {
   cl::Buffer materials_, lights_, attributes_, textures_, texels_;
   std::vector<RayQueue> queues_;
   cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, child_media_, tile_counts_, counters_, total_, frame_;
+  cl::Buffer gbuffer_;  // only when options_.gbuffer
 };
 
 }  // namespace

@@ -231,4 +231,34 @@ void add_default_camera_and_light(Scene& scene) {
   if (scene.lights.empty()) add_headlight(scene);
 }
 
+PrimOwner prim_owner(const Scene& scene, uint ref) {
+  uint kind = ref >> PRIM_KIND_SHIFT;
+  size_t index = ref & PRIM_INDEX_MASK;
+  auto owner = [&](const auto& prims) { return index < prims.size() ? PrimOwner{prims[index].object, prims[index].material} : PrimOwner{}; };
+  if (ref == PRIM_NONE) return PrimOwner{};
+  if (kind == PRIM_TRIANGLE) return owner(scene.triangles);
+  if (kind == PRIM_SPHERE) return owner(scene.spheres);
+  if (kind == PRIM_PLANE) return owner(scene.planes);
+  if (kind == PRIM_SDF) return owner(scene.sdf_objects);
+  return PrimOwner{};
+}
+
+const char* prim_kind_name(uint kind) {
+  switch (kind) {
+    case PRIM_TRIANGLE: return "triangle";
+    case PRIM_SPHERE: return "sphere";
+    case PRIM_PLANE: return "plane";
+    case PRIM_SDF: return "sdf";
+  }
+  return "unknown";
+}
+
+std::string object_name(const Scene& scene, uint index) {
+  return index < scene.object_names.size() ? scene.object_names[index] : std::string();
+}
+
+std::string material_name(const Scene& scene, uint index) {
+  return index < scene.material_names.size() ? scene.material_names[index] : std::string();
+}
+
 }  // namespace raytree

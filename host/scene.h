@@ -73,6 +73,21 @@ struct Scene {
   std::vector<TextureImage> textures;      // referenced by Material::texture
 };
 
+// The object and material a primitive reference (Hit::prim: kind and index) belongs to; the one place that maps
+// a primitive kind to its vector, so a new kind adds one case here. Objects are what the scene file lists
+// (object_names); NO_INDEX for a reference to nothing.
+struct PrimOwner {
+  uint object = NO_INDEX, material = NO_INDEX;
+};
+PrimOwner prim_owner(const Scene& scene, uint prim_ref);
+
+// "triangle", "sphere", "plane" for PRIM_TRIANGLE, ...; "unknown" otherwise.
+const char* prim_kind_name(uint kind);
+
+// The name of object or material `index`, or "" if it has none.
+std::string object_name(const Scene& scene, uint index);
+std::string material_name(const Scene& scene, uint index);
+
 // Loads a scene by file extension: .json (raytree's own format, README.md, "Scene format"), .nff (Haines' NFF),
 // .gltf/.glb (glTF 2.0, README.md, "glTF 2.0"), or .obj, .obj.gz, .ply, .ply.gz (a bare mesh, which gets a default camera
 // framing it and a headlight). Throws InputError naming the file and place.

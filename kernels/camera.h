@@ -32,6 +32,13 @@ INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {
   return camera_ray(cam, (float)x + ((float)(s % n) + jx) * inv, (float)y + ((float)(s / n) + jy) * inv);
 }
 
+/* The camera sample whose primary hit is its pixel's G-buffer: the centre cell of the n x n grid, row n / 2 and
+ * column n / 2 (the pixel's centre for odd n; just below and right of it for even n). */
+INLINE uint camera_gbuffer_sample(Camera cam) {
+  uint n = sample_grid_side(camera_spp(cam));
+  return (n / 2u) * n + n / 2u;
+}
+
 /* The path state of a camera sample: weight 1 / spp (the box filter), depth 0 (in air: ray_tree.h air_medium). */
 INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s) {
   PathState p;

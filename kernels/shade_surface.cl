@@ -2,18 +2,28 @@
  * Item i writes the radiance that needs no shadow test to local_radiance[i], its sc.shadow_slots shadow
  * rays (light_samples(L) per light, light after light) to shadow_rays[i * sc.shadow_slots + slot], and its two child slots child_rays/child_paths[2 i], [2 i + 1]
  * (reflection, refraction), dead (tmax < 0) where no child is traced. The medium stacks (media, child_media)
- * exist only in variants with FEATURE_REFRACTION: the host passes null buffers otherwise. */
+ * exist only in variants with FEATURE_REFRACTION: the host passes null buffers otherwise.
+ * When gbuffer is not null (AOVs asked for), the camera ray of each pixel's G-buffer sample (gbuffer_sample_index,
+ * camera.h's camera_gbuffer_sample) also writes its primary hit to gbuffer[pixel] (gbuffer.h). */
+#include "gbuffer.h"
 #include "shade.h"
 
 __kernel void shade_surface(uint first, uint count, __global const Ray* rays, __global const PathState* paths,
                             __global const MediumStack* media, __global const Hit* hits, SceneConstants sc,
                             __global float4* local_radiance, __global ShadowRay* shadow_rays, __global Ray* child_rays,
-                            __global PathState* child_paths, __global MediumStack* child_media, __global uint* counters, SHADING_DATA_PARAMS, SCENE_GEOMETRY_PARAMS) {
+                            __global PathState* child_paths, __global MediumStack* child_media, __global uint* counters,
+                            SHADING_DATA_PARAMS, SCENE_GEOMETRY_PARAMS, __global GBufferSample* gbuffer,
+                            uint gbuffer_sample_index) {
   uint i = get_global_id(0);
   if (i >= count) return;
+  SceneGeometry g = scene_geometry(SCENE_GEOMETRY_ARGS);
+  ShadingData sd = shading_data(SHADING_DATA_ARGS);
+  PathState path = paths[first + i];
   MediumStack medium = FEATURE(FEATURE_REFRACTION) ? media[first + i] : air_medium();
-  float3 c = shade_surface_point(scene_geometry(SCENE_GEOMETRY_ARGS), shading_data(SHADING_DATA_ARGS), sc,
-                                 rays[first + i], hits[i], paths[first + i], medium, &shadow_rays[i * sc.shadow_slots],
-                                 &child_rays[2 * i], &child_paths[2 * i], &child_media[2 * i], counters);
+  Ray ray = rays[first + i];
+  Hit hit = hits[i];
+  if (gbuffer && writes_gbuffer(path, medium, gbuffer_sample_index)) gbuffer[path.pixel] = gbuffer_sample(g, sd, ray, hit);
+  float3 c = shade_surface_point(g, sd, sc, ray, hit, path, medium, &shadow_rays[i * sc.shadow_slots], &child_rays[2 * i],
+                                 &child_paths[2 * i], &child_media[2 * i], counters);
   local_radiance[i] = (float4)(c, 0.0f);
 }

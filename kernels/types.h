@@ -263,6 +263,18 @@ typedef struct Camera {
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */
 #define SAMPLING_JITTERED 1u /* one uniformly random point in each cell of that grid (stratified) */
 
+/* The primary hit of one camera ray (the G-buffer, or AOVs, of `raytree render --aov`; kernels/gbuffer.h writes
+ * it). A miss has depth +inf, position, normal and albedo 0, and object = material = prim = NO_INDEX. */
+typedef struct GBufferSample {
+  float4 position; /* xyz the hit point, w the depth: the distance along the camera ray */
+  float4 normal;   /* xyz the unit shading normal, turned toward the camera; w unused */
+  float4 albedo;   /* rgb the object colour Od at the hit (texture, checker or plain colour); w unused */
+  uint object;     /* index into the scene's objects */
+  uint material;
+  uint prim;       /* the primitive reference (kind and index, as Hit::prim) */
+  uint pad;
+} GBufferSample;
+
 /* Scene-wide constants every shading stage needs. */
 typedef struct SceneConstants {
   float4 background; /* rgb radiance of rays that miss */
@@ -281,12 +293,13 @@ typedef struct SceneConstants {
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh2Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
-      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) OFFSET(SdfNode, params) \
+      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample) OFFSET(SdfNode, params) \
       OFFSET(SdfNode, op) OFFSET(SdfNode, k) OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
       OFFSET(PathState, pixel) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh2Node, hi_x) OFFSET(Bvh2Node, count)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
-      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows)
+      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) \
+      OFFSET(GBufferSample, albedo) OFFSET(GBufferSample, object) OFFSET(GBufferSample, prim)
 
 #ifndef __OPENCL_C_VERSION__
 #include <cstddef>
@@ -310,6 +323,7 @@ RT_CHECK_LAYOUT(SdfNode, 80);
 RT_CHECK_LAYOUT(SdfObject, 48);
 static_assert(offsetof(SdfNode, params) == 48 && offsetof(SdfNode, op) == 64 && offsetof(SdfNode, k) == 72, "SdfNode fields");
 static_assert(offsetof(SdfObject, first) == 32 && offsetof(SdfObject, object) == 44, "SdfObject fields");
+RT_CHECK_LAYOUT(GBufferSample, 64);
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");
 static_assert(offsetof(Camera, width) == 64, "Camera fields");
@@ -317,6 +331,7 @@ static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, sample) ==
 static_assert(offsetof(MediumStack, count) == 16, "MediumStack fields");
 static_assert(offsetof(ShadowRay, radiance) == 32, "ShadowRay fields");
 static_assert(offsetof(SceneConstants, num_lights) == 32, "SceneConstants fields");
+static_assert(offsetof(GBufferSample, object) == 48 && offsetof(GBufferSample, prim) == 56, "GBufferSample fields");
 #endif
 
 #endif /* RAYTREE_TYPES_H */
