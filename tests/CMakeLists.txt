@@ -11,6 +11,8 @@ add_executable(raytree_tests
   kernels/shade_test.cpp
   kernels/surface_test.cpp
   host/bench_test.cpp
+  host/gbuffer_test.cpp
+  host/pick_test.cpp
   host/cli_test.cpp
   host/default_camera_test.cpp
   host/faults_test.cpp
