@@ -10,6 +10,10 @@
 
 #include "../test_util.h"
 
+#include <nlohmann/json.hpp>
+
+#include "image_io.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -217,6 +221,56 @@ TEST_F(Cli, CastReadsBinaryRaysAndRejectsBadRayFiles) {
   EXPECT_FALSE(fs::exists(dir_ / "h2.txt"));
   std::ofstream(dir_ / "seven.txt") << "0 0 0 0 0 1 0\n";
   EXPECT_EQ(run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "seven.txt").string() + " -o " + (dir_ / "h3.txt").string()).code, 2);
+}
+
+TEST_F(Cli, PickPrintsWhatEachPixelSees) {
+  // Whitted's scene at 640x480: pixel (320, 400) sees the checkered floor (object 0, the plane), (10, 10) the sky.
+  Result r = run("pick " + scenes("whitted.json") + " 320 400 10 10");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("320 400: object 0 \"floor\", plane 0, material 0 \"checker\", point ", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("\n10 10: miss\n"), std::string::npos) << r.out;
+  std::ofstream(dir_ / "pixels.txt") << "320 400\n# sky\n10 10\n";
+  for (const char* backend : {"opencl", "embree"}) {
+    r = run("pick " + scenes("whitted.json") + " --pixels " + (dir_ / "pixels.txt").string() + " --json --backend " + backend);
+    ASSERT_EQ(r.code, 0) << r.out;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j.size(), 2u) << backend;
+    EXPECT_EQ(j[0]["object"]["name"], "floor") << backend;
+    EXPECT_EQ(j[0]["primitive"]["kind"], "plane") << backend;
+    EXPECT_NEAR(j[0]["point"][1].get<double>(), 0.0, 1e-6) << backend;
+    EXPECT_EQ(j[1]["hit"], false) << backend;
+  }
+  r = run("pick " + scenes("whitted.json") + " 640 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("pixel (640, 0) is outside the 640x480 image"), std::string::npos) << r.out;
+  EXPECT_EQ(run("pick " + scenes("whitted.json") + " 10 10 --width 8 --height 8").code, 2);
+  EXPECT_EQ(run("pick " + scenes("whitted.json") + " 10").code, 2);
+  EXPECT_EQ(run("pick " + scenes("whitted.json") + " 10 ten").code, 2);
+  EXPECT_EQ(run("pick " + scenes("whitted.json")).code, 2);
+}
+
+TEST_F(Cli, RenderWritesAovs) {
+  fs::path exr = dir_ / "a.exr", png = dir_ / "b.png";
+  Result r = run("render " + scenes("whitted.json") + " -o " + exr.string() +
+                 " --width 32 --height 24 --aov depth,position,normal,albedo,object,material --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  int w = 0, h = 0;
+  raytree::Channels ch = raytree::read_channels(exr.string(), &w, &h);
+  EXPECT_EQ(w, 32);
+  std::vector<std::string> names = ch.names;
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"B", "G", "N.X", "N.Y", "N.Z", "P.X", "P.Y", "P.Z", "R", "Z", "albedo.B",
+                                             "albedo.G", "albedo.R", "materialId", "objectId"}));
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --aov object,depth --quiet --backend embree");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_TRUE(fs::exists(dir_ / "b.depth.exr"));
+  EXPECT_TRUE(fs::exists(dir_ / "b.object.exr"));
+  EXPECT_FALSE(fs::exists(dir_ / "b.normal.exr"));
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --aov depth,colour");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--aov: unknown AOV 'colour'"), std::string::npos) << r.out;
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aov depth --aa adaptive").code, 2);
 }
 
 }  // namespace
