@@ -141,32 +141,35 @@ TEST(GBuffer, SupersamplingTakesTheCentreSample) {
   }
 }
 
-// OpenCL against Embree on Whitted's scene (checker, glass, mirror): the same primitive at all but a few silhouette
-// pixels, and there the same depth, normal and albedo to float rounding.
+// OpenCL against Embree on Whitted's scene (checker, glass, mirror) and the teapot (triangles with Phong normals):
+// the same primitive at all but a few silhouette pixels, and there the same depth, normal and albedo to float
+// rounding (Embree's triangle test rounds differently from the kernels').
 TEST(GBuffer, OpenClMatchesEmbree) {
-  Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/whitted.json");
-  RenderOptions o;
-  o.width = 64, o.height = 48;
-  GBuffer a = render_gbuffer(render_opencl, s, o), b = render_gbuffer(render_embree, s, o);
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  size_t other_prim = 0, differ = 0, hits = 0;
-  for (size_t i = 0; i < a.samples.size(); ++i) {
-    const GBufferSample &p = a.samples[i], &q = b.samples[i];
-    if (p.prim != q.prim || p.object != q.object || p.material != q.material) {
-      ++other_prim;
-      continue;
+  for (const char* file : {"whitted.json", "teapot.json"}) {
+    Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/" + file);
+    RenderOptions o;
+    o.width = 64, o.height = 48;
+    GBuffer a = render_gbuffer(render_opencl, s, o), b = render_gbuffer(render_embree, s, o);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    size_t other_object = 0, differ = 0, hits = 0;
+    for (size_t i = 0; i < a.samples.size(); ++i) {
+      const GBufferSample &p = a.samples[i], &q = b.samples[i];
+      if (p.object != q.object || p.material != q.material || (p.prim == PRIM_NONE) != (q.prim == PRIM_NONE)) {
+        ++other_object;
+        continue;
+      }
+      if (p.prim == PRIM_NONE) continue;
+      ++hits;
+      bool same = std::fabs(p.position.w - q.position.w) <= 1e-4f * q.position.w &&
+                  glm::length(xyz(p.normal) - xyz(q.normal)) <= 1e-3f && glm::length(xyz(p.albedo) - xyz(q.albedo)) <= 1e-5f;
+      differ += !same;
     }
-    if (p.prim == PRIM_NONE) continue;
-    ++hits;
-    bool same = std::fabs(p.position.w - q.position.w) <= 1e-4f * q.position.w &&
-                glm::length(xyz(p.normal) - xyz(q.normal)) <= 1e-4f && glm::length(xyz(p.albedo) - xyz(q.albedo)) <= 1e-5f;
-    differ += !same;
+    std::printf("OpenCL vs Embree AOVs, 64x48 %s: %zu pixels see another object, %zu of %zu hits differ\n", file,
+                other_object, differ, hits);
+    EXPECT_GT(hits, 1000u) << file;
+    EXPECT_LE(other_object, 3u) << file;  // 0.1% of the pixels
+    EXPECT_LE(differ, 3u) << file;
   }
-  std::printf("OpenCL vs Embree AOVs, 64x48 whitted.json: %zu pixels hit another primitive, %zu of %zu differ\n",
-              other_prim, differ, hits);
-  EXPECT_GT(hits, 2000u);
-  EXPECT_LE(other_prim, 3u);  // 0.1% of the pixels
-  EXPECT_LE(differ, 3u);
 }
 
 TEST(GBuffer, AdaptiveSamplingIsRefused) {
