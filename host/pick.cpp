@@ -12,6 +12,7 @@
 #include "errors.h"
 #include "host_shading.h"
 #include "render.h"
+#include "run_limits.h"
 
 namespace raytree {
 namespace {
@@ -49,6 +50,7 @@ std::string pick_line(const Scene& scene, const Pick& p) {
 }  // namespace
 
 std::vector<PixelCoord> read_pixels(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the pixels file");
   std::vector<PixelCoord> pixels;
