@@ -1,5 +1,5 @@
 // gbuffer_test.cpp: the primary-hit AOVs (render --aov) against analytic answers on both backends (the depth of a
-// plane facing the camera, a sphere's normals, albedo and ids), OpenCL against Embree on a shipped scene, the
+// plane facing the camera, a sphere's normals, albedo and ids), OpenCL against Embree on shipped scenes, the
 // supersampling rule (the centre sample), the AOV channels and files, and bad AOV names.
 #include <gtest/gtest.h>
 
@@ -141,11 +141,11 @@ TEST(GBuffer, SupersamplingTakesTheCentreSample) {
   }
 }
 
-// OpenCL against Embree on Whitted's scene (checker, glass, mirror) and the teapot (triangles with Phong normals):
-// the same primitive at all but a few silhouette pixels, and there the same depth, normal and albedo to float
-// rounding (Embree's triangle test rounds differently from the kernels').
+// OpenCL against Embree on Whitted's scene (checker, glass, mirror), the teapot (triangles with Phong normals) and
+// the SDF scene (sphere-traced CSG, gradient normals): the same object at all but a few silhouette pixels, and there
+// the same depth, normal and albedo to float rounding (Embree's triangle test rounds differently from the kernels').
 TEST(GBuffer, OpenClMatchesEmbree) {
-  for (const char* file : {"whitted.json", "teapot.json"}) {
+  for (const char* file : {"whitted.json", "teapot.json", "sdf_csg.json"}) {
     Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/" + file);
     RenderOptions o;
     o.width = 64, o.height = 48;

@@ -117,5 +117,20 @@ TEST_F(PickScene, PixelsOutsideTheImageAndBadPixelFiles) {
   test::expect_input_error([&] { read_pixels(dir.path("none.txt")); }, {"none.txt", "cannot open"});
 }
 
+// SDF objects are primitives like the others: kind "sdf", their object's name (scenes/sdf_csg.json at 64x48: the
+// centre pixel sees the glass blob, sdf object 1).
+TEST(Pick, SdfObjects) {
+  Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/sdf_csg.json");
+  PickOptions o;
+  o.width = 64, o.height = 48;
+  for (const char* backend : {"opencl", "embree"}) {
+    o.backend = backend;
+    std::vector<Pick> p = pick_pixels(s, {{32, 24}}, o);
+    EXPECT_EQ(p[0].hit.prim, (PRIM_SDF << PRIM_KIND_SHIFT) | 1u) << backend;
+    EXPECT_EQ(object_name(s, p[0].hit.object), "glass blob") << backend;
+    EXPECT_NE(format_picks(s, p, false).find(", sdf 1, material "), std::string::npos) << backend;
+  }
+}
+
 }  // namespace
 }  // namespace raytree
