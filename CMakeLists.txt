@@ -87,8 +87,10 @@ add_library(raytree_core STATIC
   host/device_scene.cpp
   host/embree_device.cpp
   host/embree_scene.cpp
+  host/gbuffer.cpp
   host/image_io.cpp
   host/opencl.cpp
+  host/pick.cpp
   host/program_loader.cpp
   host/progress.cpp
   host/render_common.cpp

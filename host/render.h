@@ -12,6 +12,7 @@
 namespace raytree {
 
 struct RayRecorder;
+struct GBuffer;
 
 // Adaptive supersampling (host/adaptive.h), instead of the n x n grid when `on`.
 struct AdaptiveSampling {
@@ -45,6 +46,7 @@ struct RenderOptions {
   float filter_radius = 0.0f;   // pixels; 0: the scene's, else the filter's default
   AdaptiveSampling adaptive;
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
+  GBuffer* gbuffer = nullptr;  // where to write the primary-hit AOVs (host/gbuffer.h), if wanted; grid sampling only
 };
 
 // The rays of one render_embree by kind, for replay benchmarks (host/bench.h). Each list is in pixel order
@@ -123,6 +125,9 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
 inline float render_min_weight(const Scene& scene, const RenderOptions& o) {
   return o.min_weight >= 0.0f ? o.min_weight : scene.ray_tree.min_weight;
 }
+
+// Throws InputError if the options ask for a G-buffer that the render cannot give (adaptive sampling).
+void check_gbuffer_options(const RenderOptions& o);
 
 // All textures of a scene in one texel buffer, as the kernels read them (kernels/surface.h).
 struct TextureBuffers {
