@@ -40,12 +40,14 @@ target_compile_definitions(raytree_tests PRIVATE
   RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")
 add_dependencies(raytree_tests raytree)
 
-# A private kernel cache per build tree; a fixed per-test timeout, four times as long under the sanitizers
-# (tests/sanitize.sh), whose host code runs several times slower.
+# A private kernel cache per build tree (tests/sanitize.sh points it at build/'s, whose programs are the same,
+# so the sanitizer run does not rebuild every kernel through an instrumented process); a fixed per-test timeout,
+# four times as long under the sanitizers, whose host code runs several times slower.
+set(RAYTREE_TEST_CACHE "${CMAKE_BINARY_DIR}/test-cache" CACHE PATH "XDG_CACHE_HOME of the tests (the kernel binary cache)")
 set(RAYTREE_TEST_TIMEOUT 300)
 if(RAYTREE_SANITIZE)
   set(RAYTREE_TEST_TIMEOUT 1200)
 endif()
 gtest_discover_tests(raytree_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT ${RAYTREE_TEST_TIMEOUT} ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
+  PROPERTIES TIMEOUT ${RAYTREE_TEST_TIMEOUT} ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")

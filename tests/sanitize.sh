@@ -15,7 +15,9 @@ if [[ "${1:-}" == --quick ]]; then
 fi
 sup=$PWD/tests/sanitizers
 mkdir -p build-asan
-{ cmake -S . -B build-asan -DRAYTREE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo &&
+cache=()  # the normal build's kernel binary cache, if there is one: the same programs, built without ASan
+[[ -d build/test-cache ]] && cache=(-DRAYTREE_TEST_CACHE="$PWD/build/test-cache")
+{ cmake -S . -B build-asan -DRAYTREE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "${cache[@]}" &&
   cmake --build build-asan -j2 --target raytree raytree_tests; } > build-asan/build.log 2>&1 || { tail -50 build-asan/build.log; exit 1; }
 
 # The OpenCL runtime loads PoCL (and PoCL its LLVM) into the process, uninstrumented; see tests/sanitizers/.
