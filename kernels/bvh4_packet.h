@@ -17,7 +17,9 @@
 
 #include "bvh4.h"
 
-#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE)
+/* Packets exist in float32 kernels with the robust (watertight) triangle test only: RT_PACKETS says so. */
+#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE) && !defined(RT_NAIVE_INTERSECT)
+#define RT_PACKETS 1
 
 /* The packet's rays in lanes, and the lanes' answers so far. */
 typedef struct Packet {
@@ -306,5 +308,5 @@ INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int 
   packet_store(&p, n, hits);
 }
 
-#endif /* __OPENCL_C_VERSION__ && !RT_DOUBLE */
+#endif /* RT_PACKETS */
 #endif /* RAYTREE_BVH4_PACKET_H */

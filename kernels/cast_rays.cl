@@ -10,7 +10,7 @@ __kernel void cast_rays(uint count, uint any_hit, __global const Ray* rays, __gl
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[i], (int)any_hit);
 }
 
-#ifndef RT_DOUBLE
+#ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void cast_rays_packet(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits,
                                SCENE_GEOMETRY_PARAMS) {
   uint first = get_global_id(0) * PACKET_SIZE;

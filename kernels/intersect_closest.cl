@@ -11,7 +11,7 @@ __kernel void intersect_closest(uint first, uint count, __global const Ray* rays
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);
 }
 
-#ifndef RT_DOUBLE /* packets are float32 only (bvh4_packet.h) */
+#ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
                                        SCENE_GEOMETRY_PARAMS) {
   uint base = get_global_id(0) * PACKET_SIZE;

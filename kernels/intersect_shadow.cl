@@ -17,7 +17,7 @@ __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __gl
   shadow_rays[i].radiance *= (float4)(t, 0.0f);
 }
 
-#ifndef RT_DOUBLE /* packets are float32 only (bvh4_packet.h) */
+#ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay* shadow_rays, __global uint* counters,
                                       SCENE_GEOMETRY_PARAMS) {
   uint p = get_global_id(0), items = count / slots;
