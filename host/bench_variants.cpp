@@ -1,3 +1,4 @@
+// bench_variants.cpp: see bench_variants.h.
 #include "bench_variants.h"
 
 #include <algorithm>
