@@ -196,44 +196,34 @@ void EmbreeScene::attach_triangles(const EmbreeDevice& device) {
     rtcReleaseGeometry(g);
   }
 
-void EmbreeScene::attach_watertight_triangles(const EmbreeDevice& device) {
+void EmbreeScene::attach_user_geometry(const EmbreeDevice& device, size_t count, void* data, RTCBoundsFunction bounds,
+                                       RTCIntersectFunctionN intersect, RTCOccludedFunctionN occluded, unsigned id) {
   RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(g, unsigned(s_.triangles.size()));
-  rtcSetGeometryUserData(g, const_cast<Triangle*>(s_.triangles.data()));
-  rtcSetGeometryBoundsFunction(g, triangle_bounds, nullptr);
-  rtcSetGeometryIntersectFunction(g, triangle_intersect);
-  rtcSetGeometryOccludedFunction(g, triangle_occluded);
+  rtcSetGeometryUserPrimitiveCount(g, unsigned(count));
+  rtcSetGeometryUserData(g, data);
+  rtcSetGeometryBoundsFunction(g, bounds, nullptr);
+  rtcSetGeometryIntersectFunction(g, intersect);
+  rtcSetGeometryOccludedFunction(g, occluded);
   rtcCommitGeometry(g);
-  rtcAttachGeometryByID(scene_, g, kTriangleGeom);
+  rtcAttachGeometryByID(scene_, g, id);
   rtcReleaseGeometry(g);
 }
 
+void EmbreeScene::attach_watertight_triangles(const EmbreeDevice& device) {
+  attach_user_geometry(device, s_.triangles.size(), const_cast<Triangle*>(s_.triangles.data()), triangle_bounds,
+                       triangle_intersect, triangle_occluded, kTriangleGeom);
+}
+
 void EmbreeScene::attach_spheres(const EmbreeDevice& device) {
-    const Scene& scene = s_;
-    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(g, unsigned(scene.spheres.size()));
-    rtcSetGeometryUserData(g, const_cast<Sphere*>(scene.spheres.data()));
-    rtcSetGeometryBoundsFunction(g, sphere_bounds, nullptr);
-    rtcSetGeometryIntersectFunction(g, sphere_intersect);
-    rtcSetGeometryOccludedFunction(g, sphere_occluded);
-    rtcCommitGeometry(g);
-    rtcAttachGeometryByID(scene_, g, kSphereGeom);
-    rtcReleaseGeometry(g);
+  attach_user_geometry(device, s_.spheres.size(), const_cast<Sphere*>(s_.spheres.data()), sphere_bounds, sphere_intersect,
+                       sphere_occluded, kSphereGeom);
 }
 
 void EmbreeScene::attach_sdfs(const EmbreeDevice& device) {
   sdf_user_ = std::make_unique<SdfUser>();
   sdf_user_->objects = s_.sdf_objects.data();
   sdf_user_->nodes = s_.sdf_nodes.data();
-  RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(g, unsigned(s_.sdf_objects.size()));
-  rtcSetGeometryUserData(g, sdf_user_.get());
-  rtcSetGeometryBoundsFunction(g, sdf_bounds, nullptr);
-  rtcSetGeometryIntersectFunction(g, sdf_intersect);
-  rtcSetGeometryOccludedFunction(g, sdf_occluded);
-  rtcCommitGeometry(g);
-  rtcAttachGeometryByID(scene_, g, kSdfGeom);
-  rtcReleaseGeometry(g);
+  attach_user_geometry(device, s_.sdf_objects.size(), sdf_user_.get(), sdf_bounds, sdf_intersect, sdf_occluded, kSdfGeom);
 }
 
 namespace {

@@ -53,6 +53,9 @@ class EmbreeScene {
                   RTCIntersectContextFlags flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT) const;
 
  private:
+  // A user geometry of `count` primitives with these callbacks, attached under geometry id `id`.
+  void attach_user_geometry(const EmbreeDevice& device, size_t count, void* data, RTCBoundsFunction bounds,
+                            RTCIntersectFunctionN intersect, RTCOccludedFunctionN occluded, unsigned id);
   void attach_triangles(const EmbreeDevice& device);
   void attach_watertight_triangles(const EmbreeDevice& device);
   void attach_spheres(const EmbreeDevice& device);

@@ -3,7 +3,6 @@
 // loader and by `raytree render` (exit 2).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include "../test_util.h"
 #include "sdf_build.h"
@@ -138,16 +137,9 @@ TEST(SceneJsonSdf, BadTreesNameTheFileAndTheJsonPath) {
 TEST(SceneJsonSdf, RenderExitsWith2AndThePath) {
   test::TempDir dir("cli-sdf-bad");
   std::string path = dir.write("bad.json", scene_with(bad_trees()[0].object));
-  std::string cmd = std::string(RAYTREE_EXE) + " render " + path + " -o " + dir.path("x.png") + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  int status = pclose(p);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 2) << out;
-  EXPECT_NE(out.find("bad.json: /objects/0/sdf/op: unknown op \"xor\""), std::string::npos) << out;
+  test::CliResult r = test::run_raytree("render " + path + " -o " + dir.path("x.png"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("bad.json: /objects/0/sdf/op: unknown op \"xor\""), std::string::npos) << r.out;
 }
 
 }  // namespace
