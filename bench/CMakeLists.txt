@@ -12,3 +12,8 @@ target_link_libraries(raytree_robustness PRIVATE raytree_core)
 # The gallery's contact sheet (bench/gallery.sh).
 add_executable(raytree_contact_sheet contact_sheet.cpp)
 target_link_libraries(raytree_contact_sheet PRIVATE PkgConfig::OIIO)
+
+# Adaptive supersampling against uniform sampling, with and without ray cones (README.md, "Benchmarks").
+add_executable(raytree_adaptive_report adaptive_report.cpp)
+target_link_libraries(raytree_adaptive_report PRIVATE raytree_core)
+target_compile_definitions(raytree_adaptive_report PRIVATE RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")

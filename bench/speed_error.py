@@ -14,10 +14,11 @@ BASE = ["--spp", "16", "--aa", "regular"]
 CONFIGS = (
     [("spp regular", str(n), ["--spp", str(n), "--aa", "regular"]) for n in (1, 4, 16, 64)]
     + [("spp jittered", str(n), ["--spp", str(n), "--aa", "jittered"]) for n in (4, 16, 64)]
-    + [("adaptive", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "3", "--aa-threshold", str(t)])
-       for t in (0.02, 0.05, 0.1, 0.2, 0.4)]
-    + [("adaptive+c+n", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "3", "--aa-threshold", str(t),
-                                     "--aa-centre", "--aa-neighbours"]) for t in (0.02, 0.05, 0.1, 0.2, 0.4)]
+    + [("adaptive+n", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "2", "--aa-threshold", str(t),
+                                   "--aa-neighbours"]) for t in (0.03, 0.06, 0.1, 0.2, 0.4)]
+    + [("adaptive+c+n", "t=%g" % t, ["--spp", "16", "--aa", "adaptive", "--aa-depth", "2", "--aa-threshold", str(t),
+                                     "--aa-centre", "--aa-neighbours"]) for t in (0.03, 0.06, 0.1, 0.2, 0.4)]
+    + [("texture filter", "none", BASE + ["--texture-filter", "none"])]
     + [("depth limit", str(d), BASE + ["--depth", str(d)]) for d in (0, 1, 2, 3, 8)]
     + [("weight cutoff", str(w), BASE + ["--min-weight", str(w)]) for w in (0.3, 0.1, 0.03, 0.01, 0.0)]
     + [("precision", "double", BASE + ["--precision", "double"])]

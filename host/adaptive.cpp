@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "../kernels/random.h"
 #include "errors.h"
 #include "image_io.h"
 
@@ -21,8 +22,9 @@ struct Square {
 // The traced lattice points (step 1 / 2^depth pixel): each is asked for once and traced in the next pass.
 class Lattice {
  public:
-  Lattice(int width, int depth, const TracePoints& trace, RenderStats& stats)
-      : step(uint64_t(1) << depth), columns_(uint64_t(width) * step + 1), trace_(trace), stats_(stats) {}
+  // footprint: the side, in pixels, of the square every point's ray cone stands for (kernels/cone.h).
+  Lattice(int width, int depth, float footprint, const TracePoints& trace, RenderStats& stats)
+      : step(uint64_t(1) << depth), columns_(uint64_t(width) * step + 1), footprint_(footprint), trace_(trace), stats_(stats) {}
 
   bool known(uint64_t x, uint64_t y) const { return value_.count(key(x, y)) != 0; }
   float3 at(uint64_t x, uint64_t y) const { return value_.at(key(x, y)); }
@@ -31,7 +33,7 @@ class Lattice {
   bool want(uint64_t x, uint64_t y) {
     if (!value_.emplace(key(x, y), make_float3(0, 0, 0)).second) return false;
     keys_.push_back(key(x, y));
-    points_.push_back(make_float4(float(x) / float(step), float(y) / float(step), 0, 0));
+    points_.push_back(make_float4(float(x) / float(step), float(y) / float(step), footprint_, 0));
     return true;
   }
 
@@ -49,6 +51,7 @@ class Lattice {
  private:
   uint64_t key(uint64_t x, uint64_t y) const { return y * columns_ + x; }
   uint64_t columns_;
+  float footprint_;
   const TracePoints& trace_;
   RenderStats& stats_;
   std::unordered_map<uint64_t, float3> value_;
@@ -142,9 +145,14 @@ class Charges {
 
 }  // namespace
 
+float adaptive_footprint(const AdaptiveSampling& a) {
+  if (a.max_samples > 0) return 1.0f / float(sample_grid_side(uint(a.max_samples)));
+  return 1.0f / float(1 << std::clamp(a.depth, 0, 8));
+}
+
 Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace, RenderStats& stats) {
   if (a.depth < 0 || a.depth > 8) throw InputError("the adaptive depth must be from 0 to 8");
-  Lattice lat(width, a.depth, trace, stats);
+  Lattice lat(width, a.depth, adaptive_footprint(a), trace, stats);
   const uint64_t step = lat.step, columns = uint64_t(width) * step + 1;
   const int cap = a.max_samples > 0 ? a.max_samples : 1 << 28;
   Charges charges(width, height, step);

@@ -27,6 +27,13 @@ namespace raytree {
 // backend keys its random numbers on the point's index within the call.
 using TracePoints = std::function<std::vector<float3>(const std::vector<float4>& points)>;
 
+// Every point's ray cone (kernels/cone.h) is that of a sample of the densest uniform grid the cap allows: it stands for
+// a square 1 / n pixel wide, n x n being the cap rounded to a square (1 / 2^depth without a cap). So where adaptive
+// sampling splits as far as the cap, it filters textures as uniform sampling at the cap does, and texture detail
+// finer than that (a checkered floor towards the horizon) is averaged out instead of aliasing into contrast that
+// would make it split. Larger cones (the spacing of the level a point is made at) blur what finer leaves resolve.
+float adaptive_footprint(const AdaptiveSampling& a);
+
 // The adaptively supersampled image of width x height pixels; fills stats' samples per pixel (mean: camera rays
 // per pixel; max: the largest share of one pixel, rounded up) and counts the points traced as primary rays.
 Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace, RenderStats& stats);

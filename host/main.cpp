@@ -122,7 +122,7 @@ struct RenderArgs {
   int width = 0, height = 0, depth = -1;
   float min_weight = -1.0f;
   std::string kernel = "specialized", aa, aov, aa_contrast = "linear", filter, precision = "float", intersect = "robust";
-  std::string traversal = "packets";
+  std::string traversal = "packets", texture_filter = "cone";
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
@@ -176,6 +176,7 @@ int cmd_render(const RenderArgs& a) {
   }
   if (!a.filter.empty()) o.filter = a.filter == "tent" ? int(FILTER_TENT) : a.filter == "gaussian" ? int(FILTER_GAUSSIAN) : int(FILTER_BOX);
   o.filter_radius = a.filter_radius;
+  o.ray_cones = a.texture_filter == "cone";
   o.double_precision = a.precision == "double";
   o.naive_intersection = a.intersect == "naive";
   o.light_samples = a.light_samples;
@@ -342,6 +343,9 @@ int main(int argc, char** argv) {
                      "adaptive: what the threshold compares: linear (radiance, default) or display (clamped, sRGB-encoded)")
       ->check(CLI::IsMember({"linear", "display"}));
   render->add_flag("--aa-neighbours", ra.aa_neighbours, "adaptive: split a pixel also where one of its 8 neighbours exceeds the threshold");
+  render->add_option("--texture-filter", ra.texture_filter,
+                     "checker antialiasing: cone (box-filtered over each sample's ray cone, default) or none (point-sampled)")
+      ->check(CLI::IsMember({"cone", "none"}));
   render->add_option("--filter", ra.filter, "reconstruction filter: box, tent or gaussian (default: the scene's, else box)")
       ->check(CLI::IsMember({"box", "tent", "gaussian"}));
   render->add_option("--filter-radius", ra.filter_radius,

@@ -45,6 +45,7 @@ struct RenderOptions {
   int filter = -1;              // FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN; -1: the scene's
   float filter_radius = 0.0f;   // pixels; 0: the scene's, else the filter's default
   AdaptiveSampling adaptive;
+  bool ray_cones = true;  // texture antialiasing: each sample's ray cone box-filters the checker (kernels/cone.h)
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
   GBuffer* gbuffer = nullptr;  // where to write the primary-hit AOVs (host/gbuffer.h), if wanted; grid sampling only
 };

@@ -83,6 +83,7 @@ Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int 
   Camera cam = make_camera(scene.camera, width, height);
   cam.spp = uint(render_spp(scene, o));
   cam.sampling = render_sampling(scene, o);
+  cam.cone = o.ray_cones ? 1.0f : 0.0f;
   return cam;
 }
 

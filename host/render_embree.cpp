@@ -138,7 +138,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       tbb::parallel_for(size_t(0), points.size(), size_t(256), [&](size_t begin) {
         PixelTracer tracer{rtc, scene, g, sd, sc, std::vector<ShadowRay>(std::max<size_t>(1, sc.shadow_slots)), {}};
         for (size_t i = begin; i < std::min(points.size(), begin + 256); ++i)
-          out[i] = tracer.trace(camera_ray(cam, points[i].x, points[i].y), camera_sample_path(cam, uint(i), 0u));
+          out[i] = tracer.trace(camera_ray(cam, points[i].x, points[i].y), camera_point_path(cam, uint(i), points[i]));
         std::lock_guard<std::mutex> lock(mutex);
         for (int k = 0; k < NUM_COUNTERS; ++k) counters[k] += tracer.counters[k];
       });
@@ -155,7 +155,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
         float3 c = make_float3(0, 0, 0);
         GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
         for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
-          float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_sample_path(cam, pixel, s),
+          float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_grid_path(cam, uint(x), uint(y), s),
                                   s == aov_sample ? aov : nullptr);
           if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
           c += v;

@@ -46,16 +46,41 @@ INLINE uint camera_gbuffer_sample(Camera cam) {
   return (n / 2u) * n + n / 2u;
 }
 
-/* The path state of a camera sample: weight 1 / spp (the box filter), depth 0 (in air: ray_tree.h air_medium). */
-INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s) {
+/* The spread of the ray cone (cone.h) of a camera ray through image point (x, y) whose sample stands for a square of
+ * `footprint` pixels on a side: the angle that square subtends at the eye (times cam.cone, 0 for no cones). */
+INLINE float camera_cone_spread(Camera cam, float x, float y, float footprint) {
+  float3 d = to_float3(cam.corner) + x * to_float3(cam.du) + y * to_float3(cam.dv);
+  return cam.cone * footprint * length(to_float3(cam.du)) / length(d);
+}
+
+/* The side of one grid sample's share of its pixel: 1 / n for an n x n grid. */
+INLINE float camera_sample_footprint(Camera cam) { return 1.0f / (float)sample_grid_side(camera_spp(cam)); }
+
+/* The path state of a camera sample: weight 1 / spp (the box filter), depth 0 (in air: ray_tree.h air_medium), a
+ * cone of width 0 and the given spread (camera_cone_spread). */
+INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s, float spread) {
   PathState p;
   float w = 1.0f / (float)camera_spp(cam);
-  p.weight = make_float4(w, w, w, 0.0f);
+  p.weight = make_float4(w, w, w, spread);
   p.pixel = pixel;
   p.depth = 0;
   p.kind = RAY_CAMERA;
+  p.cone_width = 0.0f;
   p.sample = s;
   return p;
+}
+
+/* The path state of the camera ray through image point p (xy; z the side in pixels of the square it stands for),
+ * the index-th of a point list (adaptive supersampling): `pixel` is that index. */
+INLINE PathState camera_point_path(Camera cam, uint index, float4 p) {
+  return camera_sample_path(cam, index, 0u, camera_cone_spread(cam, p.x, p.y, p.z));
+}
+
+/* The path state of camera sample s of pixel (x, y), whose ray is camera_sample_ray's. */
+INLINE PathState camera_grid_path(Camera cam, uint x, uint y, uint s) {
+  float4 o = camera_sample_offset(cam, x, y, s);
+  float spread = camera_cone_spread(cam, (float)x + o.x, (float)y + o.y, camera_sample_footprint(cam));
+  return camera_sample_path(cam, y * cam.width + x, s, spread);
 }
 
 /* Camera rays may go in CAMERA_TILE x CAMERA_TILE pixel tiles: bands of CAMERA_TILE rows top to bottom,

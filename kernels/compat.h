@@ -60,6 +60,7 @@ typedef float4 real4;
 #define COUNT_MAX(counters, k, n) ((counters)[k] = std::max((counters)[k], (uint)(n)))
 
 typedef uint32_t uint;
+typedef uint16_t ushort;
 
 struct alignas(16) float4 {
   float x, y, z, w;
@@ -119,6 +120,7 @@ inline float4 fmin(float4 a, float4 b) {
 inline float4 fmax(float4 a, float4 b) {
   return make_float4(std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z), std::fmax(a.w, b.w));
 }
+inline float3 sqrt(float3 a) { return make_float3(std::sqrt(a.x), std::sqrt(a.y), std::sqrt(a.z)); }
 inline float3 fabs(float3 a) { return make_float3(std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)); }
 inline float3 exp(float3 a) { return make_float3(std::exp(a.x), std::exp(a.y), std::exp(a.z)); }
 #define M_PI_F 3.14159265358979323846f

@@ -14,18 +14,19 @@ __kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, uin
   if (tiled) pixel = tile_order_pixel(pixel, cam.width, cam.height);
   uint x = pixel % cam.width, y = pixel / cam.width;
   rays[i] = camera_sample_ray(cam, x, y, s);
-  paths[i] = camera_sample_path(cam, pixel, s);
+  paths[i] = camera_grid_path(cam, x, y, s);
   if (FEATURE(FEATURE_REFRACTION)) media[i] = air_medium();
 }
 
-/* generate_point_rays: the camera rays through image points points[first, first + count) (xy; adaptive
- * supersampling, host/adaptive.h), unit weight; item i's "pixel" is its point's index, first + i. */
+/* generate_point_rays: the camera rays through image points points[first, first + count) (xy; z the side in pixels
+ * of the square the point stands for, its ray cone's footprint; adaptive supersampling, host/adaptive.h), unit
+ * weight; item i's "pixel" is its point's index, first + i. */
 __kernel void generate_point_rays(Camera cam, uint first, uint count, __global const float4* points, __global Ray* rays,
                                   __global PathState* paths, __global MediumStack* media) {
   uint i = get_global_id(0);
   if (i >= count) return;
   float4 p = points[first + i];
   rays[i] = camera_ray(cam, p.x, p.y);
-  paths[i] = camera_sample_path(cam, first + i, 0u);
+  paths[i] = camera_point_path(cam, first + i, p);
   if (FEATURE(FEATURE_REFRACTION)) media[i] = air_medium();
 }

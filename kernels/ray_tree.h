@@ -20,6 +20,7 @@
 
 #include "intersect.h"
 #include "refraction.h"
+#include "surface.h"
 
 #define MAX_PASSES 8 /* pass-through crossings allowed in a row before a ray is dropped */
 
@@ -128,19 +129,23 @@ INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, M
   COUNT(counters, kind == RAY_REFLECTION ? COUNTER_REFLECTION : COUNTER_REFRACTION);
 }
 
-INLINE PathState child_state(PathState p, float3 weight) {
-  p.weight = make_float4(weight.x, weight.y, weight.z, 0.0f);
+/* A child's state: its weight, one level deeper, with a cone of width w at its origin and the given spread. */
+INLINE PathState child_state(PathState p, float3 weight, float w, float spread) {
+  p.weight = make_float4(weight.x, weight.y, weight.z, spread);
   p.depth += 1;
+  p.cone_width = w;
   return p;
 }
 
-/* The ray continuing straight through a surface that is no interface (nested dielectrics). */
-INLINE void emit_pass_through(float3 p, float3 ng, float3 d, Interface f, PathState s, float3 weight, GLOBAL Ray* r,
+/* The ray continuing straight through a surface that is no interface (nested dielectrics); its cone goes on. */
+INLINE void emit_pass_through(SurfacePoint sp, Interface f, PathState s, float3 weight, GLOBAL Ray* r,
                               GLOBAL PathState* out, GLOBAL MediumStack* out_medium, GLOBAL uint* counters) {
   MediumStack m = f.beyond;
   if (m.passes + 1 > MAX_PASSES) return;
   m.passes += 1;
-  s.weight = make_float4(weight.x, weight.y, weight.z, 0.0f);
+  s.weight = make_float4(weight.x, weight.y, weight.z, s.weight.w);
+  s.cone_width = sp.cone;
+  float3 p = sp.p, ng = sp.ng, d = sp.dir;
   float3 o = offset_ray(p, -ng);
   r->org = make_float4(o.x, o.y, o.z, 0.0f);
   r->dir = make_float4(d.x, d.y, d.z, RT_INFINITY);
@@ -149,12 +154,15 @@ INLINE void emit_pass_through(float3 p, float3 ng, float3 d, Interface f, PathSt
   COUNT(counters, COUNTER_REFRACTION);
 }
 
-/* Reflection and refraction children of a hit on material m at p (ng: geometric normal facing the incoming
- * unit direction d; n: shading normal on the same side), for a ray with state `path` in `medium` and arriving weight. */
-INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, GLOBAL const Material* m, uint material,
-                           float3 od, float3 p, float3 ng, float3 n, float3 d, int front, PathState path,
-                           MediumStack medium, float3 weight, GLOBAL Ray* child_rays, GLOBAL PathState* child_paths,
-                           GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
+/* Reflection and refraction children of a hit sp on material m (sp.ng: geometric normal facing the incoming unit
+ * direction sp.dir; sp.n: shading normal on the same side), for a ray with state `path` in `medium` and arriving
+ * weight. The children's cones start with the width at the hit, their spread bent by the curvature (cone.h). */
+INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, GLOBAL const Material* m, float3 od,
+                           SurfacePoint sp, PathState path, MediumStack medium, float3 weight, GLOBAL Ray* child_rays,
+                           GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
+  uint material = sp.material;
+  float3 p = sp.p, ng = sp.ng, n = sp.n, d = sp.dir;
+  int front = sp.front;
   float cos_i = fmin(1.0f, fmax(0.0f, -dot(d, n)));
   float3 kr = to_float3(m->kr), kt = to_float3(m->kt);
   float3 wr = kr, wt = make_float3(0.0f, 0.0f, 0.0f);
@@ -187,14 +195,17 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
   float3 r = reflect_dir(d, n);
   if (dot(r, ng) <= 0.0f) r = reflect_dir(d, ng);
   if (FEATURE(FEATURE_REFLECTION) && max3(wr) > 0.0f)
-    emit_child(sc, offset_ray(p, ng), r, child_state(path, weight * wr), medium, RAY_REFLECTION, &child_rays[0],
-               &child_paths[0], &child_media[0], counters);
+    emit_child(sc, offset_ray(p, ng), r,
+               child_state(path, weight * wr, sp.cone, reflected_spread(path.weight.w, sp.cone, sp.curvature)), medium,
+               RAY_REFLECTION, &child_rays[0], &child_paths[0], &child_media[0], counters);
   if (FEATURE(FEATURE_REFRACTION) && max3(wt) > 0.0f) {
     float3 t = refract_dir(d, n, n1, n2, cos_t);
     if (dot(t, ng) >= 0.0f) t = refract_dir(d, ng, n1, n2, refracted_cos(fmin(1.0f, -dot(d, ng)), n1, n2));
     if (isfinite3(t) && dot(t, ng) < 0.0f)
-      emit_child(sc, offset_ray(p, -ng), t, child_state(path, weight * wt), beyond, RAY_REFRACTION, &child_rays[1],
-                 &child_paths[1], &child_media[1], counters);
+      emit_child(sc, offset_ray(p, -ng), t,
+                 child_state(path, weight * wt, sp.cone,
+                             refracted_spread(path.weight.w, sp.cone, sp.curvature, n1, n2, cos_i, fmax(cos_t, 0.0f))),
+                 beyond, RAY_REFRACTION, &child_rays[1], &child_paths[1], &child_media[1], counters);
   }
 }
 

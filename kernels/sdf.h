@@ -97,6 +97,18 @@ INLINE float3 sdf_normal(GLOBAL const SdfNode* n, uint count, float3 p, float h)
   return l > 0.0f && isfinite3(g) ? g / l : make_float3(0.0f, 0.0f, 0.0f);
 }
 
+/* The mean curvature (1 / R for a sphere, outward-convex positive) at a point p on the surface, over the scale h:
+ * half the Laplacian of the distance, from its values at the tetrahedron's corners h away
+ * (sum f(p + h k_i) - 4 f(p) = 2 h^2 laplacian, the k_i being (+-1, +-1, +-1) with an even number of minus signs). */
+INLINE float sdf_curvature(GLOBAL const SdfNode* n, uint count, float3 p, float h) {
+  float3 k0 = make_float3(1.0f, -1.0f, -1.0f), k1 = make_float3(-1.0f, -1.0f, 1.0f);
+  float3 k2 = make_float3(-1.0f, 1.0f, -1.0f), k3 = make_float3(1.0f, 1.0f, 1.0f);
+  float sum = sdf_eval(n, count, p + h * k0) + sdf_eval(n, count, p + h * k1) + sdf_eval(n, count, p + h * k2) +
+              sdf_eval(n, count, p + h * k3) - 4.0f * sdf_eval(n, count, p);
+  float c = sum / (4.0f * h * h);
+  return c == c && fabs(c) < 1e30f ? c : 0.0f; /* finite */
+}
+
 /* The hit epsilon at distance s (world units) from the ray origin. */
 INLINE float sdf_epsilon(GLOBAL const SdfObject* obj, float s) { return fmax(obj->lo.w, s * SDF_CONE); }
 

@@ -212,7 +212,7 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
                               SurfacePoint sp, float3 eye, float3 v, float3 weight, PathState path,
                               GLOBAL ShadowRay* shadow_out, GLOBAL uint* counters) {
   uint slot = 0;
-  uint key = path.sample + 1024u * (3u * path.depth + path.kind); /* spp <= 1024: one key per ray of the tree */
+  uint key = path.sample + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one key per ray of the tree */
   for (uint j = 0; j < sc.num_lights; ++j) {
     GLOBAL const Light* L = &sd.lights[j];
     uint n = FEATURE(FEATURE_AREA_LIGHTS) ? light_samples(L) : 1u;
@@ -239,7 +239,7 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
     kill_ray(&child_rays[0]);
     kill_ray(&child_rays[1]);
   }
-  COUNT(counters, COUNTER_DEPTH_BASE + min(path.depth, (uint)MAX_TREE_DEPTH));
+  COUNT(counters, COUNTER_DEPTH_BASE + min((uint)path.depth, (uint)MAX_TREE_DEPTH));
   float3 d = normalize(to_float3(ray.dir));
   float dist = hit.prim == PRIM_NONE ? RT_INFINITY : hit.t * length(to_float3(ray.dir));
   float3 weight = to_float3(path.weight) * medium_transmittance(sd.materials, medium, dist);
@@ -253,16 +253,20 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
     Interface f = dielectric_interface(sd.materials, medium, sp.material, sp.front);
     if (f.pass) {
       for (uint j = 0; j < sc.shadow_slots; ++j) kill_shadow_ray(&shadow_out[j]);
-      emit_pass_through(sp.p, sp.ng, d, f, path, weight, &child_rays[1], &child_paths[1], &child_media[1], counters);
+      sp.cone = cone_width_at(path, dist);
+      emit_pass_through(sp, f, path, weight, &child_rays[1], &child_paths[1], &child_media[1], counters);
       return make_float3(0.0f, 0.0f, 0.0f);
     }
   }
+  sp.cone = cone_width_at(path, dist);
   float3 od = material_color(sd, m, sp);
   float3 eye = to_float3(ray.org);
   light_shadow_rays(g, sd, sc, m, od, sp, eye, -d, weight, path, shadow_out, counters);
-  if (spawns)
-    spawn_children(sd.materials, sc, m, sp.material, od, sp.p, sp.ng, sp.n, d, sp.front, path, medium, weight,
-                   child_rays, child_paths, child_media, counters);
+  if (spawns) {
+    if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && hit.prim >> PRIM_KIND_SHIFT == PRIM_SDF)
+      sp.curvature = sdf_surface_curvature(g, hit.prim & PRIM_INDEX_MASK, sp, sp.cone); /* bends the children's cones */
+    spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
+  }
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);
 }
 

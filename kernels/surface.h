@@ -9,6 +9,7 @@
 #define RAYTREE_SURFACE_H
 
 #include "bvh4.h"
+#include "cone.h"
 
 /* Everything shading reads besides the geometry. */
 typedef struct ShadingData {
@@ -45,6 +46,9 @@ typedef struct SurfacePoint {
   uint shading; /* SHADING_* */
   uint triangle; /* the triangle's index, or NO_INDEX */
   int front;     /* 1 when the ray hit the side the primitive's normal points to */
+  float3 dir;      /* the ray's unit direction */
+  float cone;      /* the width of the ray's cone at the hit (cone.h), world units; 0 samples textures at the point */
+  float curvature; /* 1 / R toward the ray (negative where concave: a sphere seen from inside); 0 where flat or unknown */
 } SurfacePoint;
 
 INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hit, SurfacePoint* sp) {
@@ -83,6 +87,16 @@ INLINE void sdf_surface(SceneGeometry g, uint index, float3 o, float3 d, Hit hit
   sp->object = obj->object;
 }
 
+/* The curvature of an SDF object's surface at sp, toward the ray, over the scale of the cone's width w (at least
+ * a hundredth of the object's smallest extent, where rounding does not swamp the second differences). */
+INLINE float sdf_surface_curvature(SceneGeometry g, uint index, SurfacePoint sp, float w) {
+  GLOBAL const SdfObject* obj = &g.sdf_objects[index];
+  float3 size = to_float3(obj->hi) - to_float3(obj->lo);
+  float h = fmax(w, 0.01f * fmin(size.x, fmin(size.y, size.z)));
+  float c = sdf_curvature(g.sdf_nodes + obj->first, obj->count, sp.p, h);
+  return sp.front ? c : -c;
+}
+
 INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit hit) {
   SurfacePoint sp;
   uint kind = hit.prim >> PRIM_KIND_SHIFT, index = hit.prim & PRIM_INDEX_MASK;
@@ -91,6 +105,9 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
   sp.bary = make_float3(1.0f, 0.0f, 0.0f);
   sp.shading = SHADING_FLAT;
   sp.triangle = NO_INDEX;
+  sp.dir = normalize(d);
+  sp.cone = 0.0f;
+  sp.curvature = 0.0f;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
     triangle_surface(g, sd, index, hit, &sp);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
@@ -105,6 +122,7 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
     }
     sp.material = s->material;
     sp.object = s->object;
+    sp.curvature = 1.0f / s->center_radius.w; /* turned negative below if the ray is inside */
   } else if (FEATURE(FEATURE_SDF) && kind == PRIM_SDF) {
     sdf_surface(g, index, o, d, hit, &sp);
   } else {
@@ -116,7 +134,7 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
     sp.object = pl->object;
   }
   sp.front = dot(sp.ng, d) < 0.0f;
-  if (!sp.front) sp.ng = -sp.ng;
+  if (!sp.front) sp.ng = -sp.ng, sp.curvature = -sp.curvature;
   if (dot(sp.n, sp.ng) < 0.0f) sp.n = -sp.n;
   return sp;
 }
@@ -143,15 +161,17 @@ INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v) {
 
 /* The object colour at the point: the texture (times color) if there is one, else the solid checker or
  * the plain colour. The checker cell is taken half a cell behind the surface, so a plane lying exactly on
- * a cell boundary gets one stable colour instead of rounding noise. */
+ * a cell boundary gets one stable colour instead of rounding noise; it is box-filtered over the footprint of the
+ * ray's cone (cone.h), so it is the colour at the point when sp.cone is 0. Textures are sampled at the point. */
 INLINE float3 material_color(ShadingData sd, GLOBAL const Material* m, SurfacePoint sp) {
   float3 od = to_float3(m->color);
   if (!FEATURE(FEATURE_SURFACE_DETAIL)) return od;
   if (m->texture != NO_INDEX) return od * sample_texture(sd, m->texture, sp.u, sp.v);
   if (m->pattern == PATTERN_CHECKER) {
     float3 q = (sp.p - (0.5f * m->pattern_scale) * sp.ng) / m->pattern_scale;
-    int parity = (int)floor(q.x) + (int)floor(q.y) + (int)floor(q.z);
-    if (parity & 1) od = to_float3(m->color2);
+    float3 h = cone_footprint(sp.cone / m->pattern_scale, sp.dir, sp.ng);
+    float share = filtered_checker(q, h);
+    od = od * (1.0f - share) + to_float3(m->color2) * share; /* exactly either colour at share 0 or 1 */
   }
   return od;
 }

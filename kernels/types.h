@@ -1,6 +1,6 @@
 /* types.h: every type shared by the host (C++) and the kernels (OpenCL C). There is no second copy.
  *
- * All fields are 4-byte scalars or float4/uint4, so the layout is the same under both compilers; the host
+ * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes), so the layout is the same under both compilers; the host
  * checks sizes and offsets with static_asserts below and tests/kernels/layout_test.cpp checks the device's
  * view. Elements refer to each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
 #ifndef RAYTREE_TYPES_H
@@ -57,13 +57,14 @@ typedef struct Hit {
 #define MEDIUM_STACK_SIZE 4
 
 /* What a ray of the ray tree carries besides its geometry: the weight of its contribution to its pixel,
- * its depth, its kind and the camera sample it descends from. */
+ * its depth, its kind, its ray cone (kernels/cone.h) and the camera sample it descends from. */
 typedef struct PathState {
-  float4 weight;  /* rgb throughput; w unused */
-  uint pixel;     /* index into the frame buffer: y * width + x */
-  uint depth;     /* 0 for camera rays; children of a depth-d ray have depth d + 1 */
-  uint kind;      /* RAY_CAMERA, RAY_REFLECTION or RAY_REFRACTION */
-  uint sample;    /* the camera sample of its pixel it descends from (the random-number key, kernels/random.h) */
+  float4 weight;    /* rgb throughput; w the ray cone's spread angle (radians; the width grows by it per unit length) */
+  uint pixel;       /* index into the frame buffer: y * width + x */
+  ushort depth;     /* 0 for camera rays; children of a depth-d ray have depth d + 1 */
+  ushort kind;      /* RAY_CAMERA, RAY_REFLECTION or RAY_REFRACTION */
+  float cone_width; /* the ray cone's width at the ray's origin (world units) */
+  uint sample;      /* the camera sample of its pixel it descends from (the random-number key, kernels/random.h) */
 } PathState;
 
 /* The dielectrics a ray is inside (material indices, innermost last; see ray_tree.h) and the surfaces it has
@@ -264,6 +265,8 @@ typedef struct Camera {
   uint width, height;
   uint spp;      /* camera samples per pixel: a square n x n; 0 means 1 */
   uint sampling; /* SAMPLING_REGULAR or SAMPLING_JITTERED */
+  float cone;    /* ray cones (kernels/cone.h): 1 gives each sample the cone of its share of the pixel; 0 none */
+  uint pad0, pad1, pad2;
 } Camera;
 
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */
@@ -315,10 +318,10 @@ typedef struct SceneConstants {
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
       SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample) OFFSET(SdfNode, params) \
       OFFSET(SdfNode, op) OFFSET(SdfNode, k) OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
-      OFFSET(PathState, pixel) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)       \
+      OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)       \
       OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
       OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
-      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) OFFSET(Filter, alpha) \
+      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(Camera, cone) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) OFFSET(Filter, alpha) \
       OFFSET(GBufferSample, albedo) OFFSET(GBufferSample, object) OFFSET(GBufferSample, prim)
 
 #ifndef __OPENCL_C_VERSION__
@@ -338,7 +341,7 @@ RT_CHECK_LAYOUT(Material, 144);
 RT_CHECK_LAYOUT(TriangleAttributes, 80);
 RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
-RT_CHECK_LAYOUT(Camera, 80);
+RT_CHECK_LAYOUT(Camera, 96);
 RT_CHECK_LAYOUT(Filter, 16);
 RT_CHECK_LAYOUT(SceneConstants, 64);
 RT_CHECK_LAYOUT(SdfNode, 80);
@@ -348,8 +351,10 @@ static_assert(offsetof(SdfObject, first) == 32 && offsetof(SdfObject, object) ==
 RT_CHECK_LAYOUT(GBufferSample, 64);
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");
-static_assert(offsetof(Camera, width) == 64, "Camera fields");
-static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, sample) == 28, "PathState fields");
+static_assert(offsetof(Camera, width) == 64 && offsetof(Camera, cone) == 80, "Camera fields");
+static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, kind) == 22 && offsetof(PathState, cone_width) == 24 &&
+                  offsetof(PathState, sample) == 28,
+              "PathState fields");
 static_assert(offsetof(MediumStack, count) == 16, "MediumStack fields");
 static_assert(offsetof(ShadowRay, radiance) == 32, "ShadowRay fields");
 static_assert(offsetof(SceneConstants, num_lights) == 32, "SceneConstants fields");

@@ -6,6 +6,7 @@ add_executable(raytree_tests
   robustness_cases.cpp
   kernels/bvh4_packet_test.cpp
   kernels/camera_test.cpp
+  kernels/cone_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp

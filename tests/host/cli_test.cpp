@@ -85,6 +85,14 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
   r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --spp 4 --filter gaussian --filter-radius 2 --quiet");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter mitchell").code, 2);
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --texture-filter mipmap").code, 2);
+  {  // point-sampled checks differ from cone-filtered ones (the floor towards the horizon)
+    std::filesystem::path none = png.parent_path() / "none.exr", cone = png.parent_path() / "cone.exr";
+    std::string common = " --width 32 --height 24 --quiet --texture-filter ";
+    ASSERT_EQ(run("render " + scenes("whitted.json") + " -o " + none.string() + common + "none").code, 0);
+    ASSERT_EQ(run("render " + scenes("whitted.json") + " -o " + cone.string() + common + "cone").code, 0);
+    EXPECT_GT(raytree::test::share_of_pixels_differing(raytree::read_image(none.string()), raytree::read_image(cone.string())), 0.02);
+  }
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter tent --filter-radius 20").code, 2);
   r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --aa adaptive --filter tent --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
