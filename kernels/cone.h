@@ -4,9 +4,10 @@
  *
  * Each ray of the tree carries a cone: its width at the ray's origin (PathState.cone_width) and its spread angle
  * (PathState.weight.w), so at distance t its width is |width + spread t|. A camera sample's cone starts at the eye
- * with width 0 and the angle its share of the pixel subtends (camera.h: the sample spacing, 1 / n of a pixel for an
- * n x n grid; an adaptive lattice point's spacing). A mirror reflection or a refraction starts its child's cone
- * with the width at the hit and bends its spread by the surface's curvature (spheres; flat for the others): a
+ * with width 0 and the angle its share of the pixel subtends (camera.h: 1 / n of a pixel for a sample of an n x n
+ * grid; host/adaptive.h for adaptive samples). A mirror reflection or a refraction starts its child's cone with
+ * the width at the hit and bends its spread by the surface's curvature (spheres, and SDF objects through the
+ * Laplacian of their distance, sdf.h; planes and meshes are taken as flat): a
  * convex mirror spreads it by 2 w / R, a refracting surface scales the spread by eta and adds
  * (eta cos_i - cos_t) w / R (the derivative of the refracted direction with respect to the normal).
  *
@@ -62,13 +63,6 @@ INLINE float reflected_spread(float spread, float w, float k) { return spread + 
 INLINE float refracted_spread(float spread, float w, float k, float n1, float n2, float cos_i, float cos_t) {
   float eta = n1 / n2;
   return eta * spread + (eta * cos_i - cos_t) * k * w;
-}
-
-/* A child's path state gets the cone of width w at its origin and the given spread. */
-INLINE PathState with_cone(PathState p, float w, float spread) {
-  p.cone_width = w;
-  p.weight.w = spread;
-  return p;
 }
 
 #endif /* RAYTREE_CONE_H */

@@ -1,8 +1,8 @@
 /* types.h: every type shared by the host (C++) and the kernels (OpenCL C). There is no second copy.
  *
- * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes), so the layout is the same under both compilers; the host
- * checks sizes and offsets with static_asserts below and tests/kernels/layout_test.cpp checks the device's
- * view. Elements refer to each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
+ * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes), so the
+ * layout is the same under both compilers; the host checks sizes and offsets with static_asserts below and
+ * tests/kernels/layout_test.cpp checks the device's view. Elements refer to each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
 #ifndef RAYTREE_TYPES_H
 #define RAYTREE_TYPES_H
 
