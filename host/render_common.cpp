@@ -102,11 +102,40 @@ void check_gbuffer_options(const RenderOptions& o) {
     throw InputError("--aov cannot be combined with --aa adaptive (its samples are not tied to pixels); use --aa regular or jittered");
 }
 
+namespace {
+
+// The next mip level of a w x h level at `src`: max(1, w / 2) x max(1, h / 2), each texel the mean of the source
+// texels it covers (x from x * w / w2 to (x + 1) * w / w2, so at odd sizes every source texel is counted once).
+std::vector<float4> half_level(const float4* src, int w, int h, int& w2, int& h2) {
+  w2 = std::max(1, w / 2), h2 = std::max(1, h / 2);
+  std::vector<float4> out(size_t(w2) * size_t(h2));
+  for (int y = 0; y < h2; ++y)
+    for (int x = 0; x < w2; ++x) {
+      int x0 = x * w / w2, x1 = (x + 1) * w / w2, y0 = y * h / h2, y1 = (y + 1) * h / h2;
+      float4 sum = make_float4(0, 0, 0, 0);
+      for (int j = y0; j < y1; ++j)
+        for (int i = x0; i < x1; ++i) sum = sum + src[size_t(j) * size_t(w) + size_t(i)];
+      out[size_t(y) * size_t(w2) + size_t(x)] = sum * (1.0f / float((x1 - x0) * (y1 - y0)));
+    }
+  return out;
+}
+
+}  // namespace
+
 TextureBuffers texture_buffers(const Scene& scene) {
   TextureBuffers b;
   for (const TextureImage& t : scene.textures) {
-    b.info.push_back(TextureInfo{uint(b.texels.size()), uint(t.width), uint(t.height), 0});
+    TextureInfo info{uint(b.texels.size()), uint(t.width), uint(t.height), 1};
     b.texels.insert(b.texels.end(), t.texels.begin(), t.texels.end());
+    int w = t.width, h = t.height;
+    while (w > 1 || h > 1) {  // the mip chain, level after level (kernels/surface.h: texture_level)
+      int w2 = 0, h2 = 0;
+      std::vector<float4> next = half_level(&b.texels[b.texels.size() - size_t(w) * size_t(h)], w, h, w2, h2);
+      b.texels.insert(b.texels.end(), next.begin(), next.end());
+      w = w2, h = h2;
+      ++info.levels;
+    }
+    b.info.push_back(info);
   }
   return b;
 }

@@ -137,6 +137,7 @@ using std::fmin;
 using std::floor;
 using std::pow;
 using std::sqrt;
+using std::log2;
 inline float clamp(float x, float lo, float hi) { return std::fmin(std::fmax(x, lo), hi); }
 inline float mix(float a, float b, float t) { return a + (b - a) * t; }
 inline bool signbit(float x) { return std::signbit(x); }

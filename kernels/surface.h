@@ -49,6 +49,7 @@ typedef struct SurfacePoint {
   float3 dir;      /* the ray's unit direction */
   float cone;      /* the width of the ray's cone at the hit (cone.h), world units; 0 samples textures at the point */
   float curvature; /* 1 / R toward the ray (negative where concave: a sphere seen from inside); 0 where flat or unknown */
+  float uv_density; /* texture coordinates per world unit at the point (the square root of the uv area over the area) */
 } SurfacePoint;
 
 INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hit, SurfacePoint* sp) {
@@ -65,6 +66,9 @@ INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hi
   GLOBAL const TriangleAttributes* a = &sd.attributes[tri->attributes];
   sp->u = sp->bary.x * a->uv01.x + sp->bary.y * a->uv01.z + sp->bary.z * a->uv2.x;
   sp->v = sp->bary.x * a->uv01.y + sp->bary.y * a->uv01.w + sp->bary.z * a->uv2.y;
+  float uv_area = fabs((a->uv01.z - a->uv01.x) * (a->uv2.y - a->uv01.y) - (a->uv2.x - a->uv01.x) * (a->uv01.w - a->uv01.y));
+  float area = length(cross(p1 - p0, p2 - p0));
+  sp->uv_density = area > 0.0f ? sqrt(uv_area / area) : 0.0f;
   if (tri->shading == SHADING_FLAT) return;
   float3 n = sp->bary.x * to_float3(a->n0) + sp->bary.y * to_float3(a->n1) + sp->bary.z * to_float3(a->n2);
   if (dot(n, n) > 0.0f && isfinite3(n)) {
@@ -108,6 +112,7 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
   sp.dir = normalize(d);
   sp.cone = 0.0f;
   sp.curvature = 0.0f;
+  sp.uv_density = 0.0f;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
     triangle_surface(g, sd, index, hit, &sp);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
@@ -119,6 +124,9 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
     if (FEATURE(FEATURE_SURFACE_DETAIL)) {
       sp.u = 0.5f + atan2(sp.ng.z, sp.ng.x) * (0.5f / M_PI_F);
       sp.v = 0.5f + asin(clamp(sp.ng.y, -1.0f, 1.0f)) * (1.0f / M_PI_F);
+      /* du/ds = 1 / (2 pi R cos(latitude)), dv/ds = 1 / (pi R): their geometric mean */
+      float cos_lat = sqrt(fmax(1.0f - sp.ng.y * sp.ng.y, 1e-6f));
+      sp.uv_density = 1.0f / (M_PI_F * s->center_radius.w * sqrt(2.0f * cos_lat));
     }
     sp.material = s->material;
     sp.object = s->object;
@@ -139,6 +147,16 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
   return sp;
 }
 
+/* Mip level `level` of texture t (types.h: the levels follow the image in the texel buffer), as a TextureInfo. */
+INLINE TextureInfo texture_level(TextureInfo t, uint level) {
+  for (uint l = 0; l < level; ++l) {
+    t.offset += t.width * t.height;
+    t.width = max(1u, t.width / 2u);
+    t.height = max(1u, t.height / 2u);
+  }
+  return t;
+}
+
 INLINE float4 texel(ShadingData sd, TextureInfo t, int x, int y) {
   x %= (int)t.width;
   y %= (int)t.height;
@@ -147,9 +165,8 @@ INLINE float4 texel(ShadingData sd, TextureInfo t, int x, int y) {
   return sd.texels[t.offset + (uint)y * t.width + (uint)x];
 }
 
-/* Bilinear, repeating lookup; v = 0 is the bottom row. */
-INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v) {
-  TextureInfo t = sd.textures[index];
+/* Bilinear, repeating lookup in one level; v = 0 is the bottom row. */
+INLINE float3 sample_level(ShadingData sd, TextureInfo t, float u, float v) {
   float x = (u - floor(u)) * (float)t.width - 0.5f, y = (1.0f - (v - floor(v))) * (float)t.height - 0.5f;
   float fx = floor(x), fy = floor(y);
   int x0 = (int)fx, y0 = (int)fy;
@@ -159,14 +176,38 @@ INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v) {
   return to_float3(top * (1.0f - ay) + bottom * ay);
 }
 
+/* The texture at (u, v) for a footprint `texels` texels of the image wide: bilinear in the image up to one texel,
+ * trilinear between the two mip levels around log2(texels) beyond (the coarsest level at most). */
+INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v, float texels) {
+  TextureInfo t = sd.textures[index];
+  float lod = texels > 1.0f ? fmin(log2(texels), (float)(t.levels - 1u)) : 0.0f;
+  if (!(lod > 0.0f)) return sample_level(sd, t, u, v);
+  uint l0 = (uint)lod;
+  float f = lod - (float)l0;
+  float3 a = sample_level(sd, texture_level(t, l0), u, v);
+  if (f <= 0.0f || l0 + 1u >= t.levels) return a;
+  return a * (1.0f - f) + sample_level(sd, texture_level(t, l0 + 1u), u, v) * f;
+}
+
+/* The width, in texels of texture `index`'s image, of the footprint of the ray's cone at sp (cone.h): the cone's
+ * width stretched by 1 / |cos| along the surface (the footprint's long axis), times the texture coordinates per
+ * world unit there (sp.uv_density) and the image's size. 0 when there is no cone. */
+INLINE float texture_footprint(ShadingData sd, uint index, SurfacePoint sp) {
+  if (!(sp.cone > 0.0f)) return 0.0f;
+  TextureInfo t = sd.textures[index];
+  float along = sp.cone / fmax(fabs(dot(sp.dir, sp.ng)), 1e-3f);
+  return along * sp.uv_density * sqrt((float)t.width * (float)t.height);
+}
+
 /* The object colour at the point: the texture (times color) if there is one, else the solid checker or
  * the plain colour. The checker cell is taken half a cell behind the surface, so a plane lying exactly on
  * a cell boundary gets one stable colour instead of rounding noise; it is box-filtered over the footprint of the
- * ray's cone (cone.h), so it is the colour at the point when sp.cone is 0. Textures are sampled at the point. */
+ * ray's cone (cone.h), so it is the colour at the point when sp.cone is 0. Textures take the mip level of that
+ * footprint (sample_texture). */
 INLINE float3 material_color(ShadingData sd, GLOBAL const Material* m, SurfacePoint sp) {
   float3 od = to_float3(m->color);
   if (!FEATURE(FEATURE_SURFACE_DETAIL)) return od;
-  if (m->texture != NO_INDEX) return od * sample_texture(sd, m->texture, sp.u, sp.v);
+  if (m->texture != NO_INDEX) return od * sample_texture(sd, m->texture, sp.u, sp.v, texture_footprint(sd, m->texture, sp));
   if (m->pattern == PATTERN_CHECKER) {
     float3 q = (sp.p - (0.5f * m->pattern_scale) * sp.ng) / m->pattern_scale;
     float3 h = cone_footprint(sp.cone / m->pattern_scale, sp.dir, sp.ng);

@@ -192,9 +192,10 @@ typedef struct SdfObject {
   uint object;
 } SdfObject;
 
-/* A texture in the texel buffer: texels[offset + y * width + x], linear rgb, row 0 at the top. */
+/* A texture in the texel buffer: texels[offset + y * width + x], linear rgb, row 0 at the top; then its mip levels,
+ * each max(1, w / 2) x max(1, h / 2) of the one before, down to 1 x 1 (levels in all, the image included). */
 typedef struct TextureInfo {
-  uint offset, width, height, pad;
+  uint offset, width, height, levels;
 } TextureInfo;
 
 #define SPECULAR_PHONG 0u /* (r.v)^n */

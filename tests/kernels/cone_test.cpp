@@ -129,11 +129,9 @@ double rmse(const Image& a, const Image& b) {
   return std::sqrt(sum / double(a.rgb.size()));
 }
 
-// On the Whitted scene (a checkered floor to the horizon, seen directly, in a mirror and through glass), cones
-// bring one sample per pixel and sixteen much closer to the converged image (256 samples, either filter) than
-// point-sampled checks, on both backends alike.
-TEST(Cone, ConesAntialiasTheCheckeredFloor) {
-  Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/whitted.json");
+// At 96x72, 1 and 16 samples per pixel with cones are much closer to the converged image (256 samples with
+// point-sampled textures) than without (RMSE below 0.75 times), and OpenCL and Embree agree on them.
+void expect_cones_to_antialias(const Scene& s) {
   RenderOptions o;
   o.width = 96;
   o.height = 72;
@@ -152,6 +150,51 @@ TEST(Cone, ConesAntialiasTheCheckeredFloor) {
     EXPECT_LE(test::share_of_pixels_differing(render_opencl(s, o), cones), 0.01) << spp << " spp, OpenCL vs Embree";
   }
 }
+
+// The Whitted scene: a checkered floor to the horizon, seen directly, in a mirror and through glass.
+TEST(Cone, ConesAntialiasTheCheckeredFloor) {
+  expect_cones_to_antialias(test::load_render_ready(std::string(RAYTREE_SCENES) + "/whitted.json"));
+}
+
+// A floor of two triangles to the horizon, textured with one-texel black and white checks (8 x 8 texels per world
+// unit), lit by the ambient term alone (so a pixel is its texture's mean over the pixel), seen from 0.5 above.
+Scene textured_floor() {
+  Scene s;
+  s.camera.position = glm::vec3(0, 0.5f, 0);
+  s.camera.look_at = glm::vec3(0, 0.3f, -10);
+  s.camera.fov_deg = 40.0f;
+  s.ambient = glm::vec3(1.0f);
+  Material m = test::matte({1, 1, 1}, 1.0f, 0.0f);
+  m.texture = 0;
+  uint mi = test::add_material(s, m, "floor");
+  TextureImage t;
+  t.width = t.height = 8;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) t.texels.push_back((x + y) % 2 ? make_float4(1, 1, 1, 0) : make_float4(0, 0, 0, 0));
+  s.textures.push_back(t);
+  float4 c[4] = {make_float4(-50, 0, 0, 0), make_float4(50, 0, 0, 0), make_float4(50, 0, -100, 0), make_float4(-50, 0, -100, 0)};
+  float uv[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
+  for (int k : {0, 1}) {
+    int i0 = 0, i1 = k == 0 ? 1 : 2, i2 = k == 0 ? 2 : 3;
+    TriangleAttributes a{};
+    a.n0 = a.n1 = a.n2 = make_float4(0, 1, 0, 0);
+    a.uv01 = make_float4(uv[i0][0], uv[i0][1], uv[i1][0], uv[i1][1]);
+    a.uv2 = make_float4(uv[i2][0], uv[i2][1], 0, 0);
+    s.triangle_attributes.push_back(a);
+    Triangle tri{};
+    tri.v0 = c[i0], tri.v1 = c[i1], tri.v2 = c[i2];
+    tri.material = mi;
+    tri.object = 0;
+    tri.shading = SHADING_FLAT;
+    tri.attributes = uint(s.triangle_attributes.size() - 1);
+    s.triangles.push_back(tri);
+  }
+  s.object_names.push_back("floor");
+  return s;
+}
+
+// Mip levels chosen by the cones: far texels average out instead of aliasing.
+TEST(Cone, ConesPickMipLevelsOfTextures) { expect_cones_to_antialias(textured_floor()); }
 
 }  // namespace
 }  // namespace raytree
