@@ -37,6 +37,8 @@ std::string case_name(const ::testing::TestParamInfo<AdaptiveCase>& i) {
          (c.neighbours ? "_neighbours" : "") + (c.display ? "_display" : "");
 }
 
+void PrintTo(const AdaptiveCase& c, std::ostream* os) { *os << case_name({c, 0}); }
+
 // Every image with the renderer's defaults (ray cones on), on the Embree path: the reference is 16 x 16 regular
 // samples per pixel, which share no sample position with the 4 x 4 grid or the adaptive lattice (a 12 x 12 grid
 // would hold the 4 x 4 one, and flatter uniform sampling's error by a fifth).
