@@ -180,7 +180,7 @@ INLINE float3 sample_level(ShadingData sd, TextureInfo t, float u, float v) {
  * trilinear between the two mip levels around log2(texels) beyond (the coarsest level at most). */
 INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v, float texels) {
   TextureInfo t = sd.textures[index];
-  float lod = texels > 1.0f ? fmin(log2(texels), (float)(t.levels - 1u)) : 0.0f;
+  float lod = texels > 1.0f && t.levels > 1u ? fmin(log2(texels), (float)(t.levels - 1u)) : 0.0f;
   if (!(lod > 0.0f)) return sample_level(sd, t, u, v);
   uint l0 = (uint)lod;
   float f = lod - (float)l0;

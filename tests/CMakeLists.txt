@@ -1,4 +1,5 @@
-# One test binary, discovered test by test by ctest. Tests that render use images of 128x128 or less.
+# One test binary, discovered test by test by ctest. Tests that render use images of 128x128 or less, but the
+# adaptive-sampling target (tests/host/adaptive_test.cpp: the Whitted scene at 320x240, about 10 s; it says why).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
