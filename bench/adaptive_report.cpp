@@ -5,24 +5,18 @@
 // and the RMSE (linear radiance, every channel of every pixel) against the reference, as a ratio to the RMSE of 16
 // regular samples with the same cone setting. A report, not a test. Usage:
 //   raytree_adaptive_report [--scene FILE.json ...] [WxH ...]   (default: whitted.json and teapot.json at 320x240)
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "image_io.h"
 #include "render.h"
 #include "scene.h"
 
 using namespace raytree;
 
 namespace {
-
-double rmse(const Image& a, const Image& b) {
-  double sum = 0.0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) sum += double(a.rgb[i] - b.rgb[i]) * double(a.rgb[i] - b.rgb[i]);
-  return std::sqrt(sum / double(a.rgb.size()));
-}
 
 struct Setting {
   const char* name;
@@ -49,15 +43,15 @@ void report(const std::string& path, int w, int h) {
   o.ray_cones = false;
   Image point_reference = render_embree(s, o);
   std::printf("%s %dx%d: reference 256 regular spp with cones (without cones it differs by RMSE %.5f)\n", path.c_str(), w,
-              h, rmse(reference, point_reference));
+              h, image_rmse(reference, point_reference));
   for (bool cones : {true, false}) {
     o = RenderOptions{};
     o.width = w, o.height = h, o.ray_cones = cones;
     o.spp = 16;
     Image uniform = render_embree(s, o);
-    double base = rmse(uniform, reference);
+    double base = image_rmse(uniform, reference);
     o.sampling = SAMPLING_JITTERED;
-    double jittered = rmse(render_embree(s, o), reference);
+    double jittered = image_rmse(render_embree(s, o), reference);
     std::printf("  cones %-3s  regular 16: RMSE %.5f | jittered 16: RMSE %.5f (%.2fx)\n", cones ? "on" : "off", base, jittered,
                 jittered / base);
     for (const Setting& st : kSettings) {
@@ -72,7 +66,7 @@ void report(const std::string& path, int w, int h) {
       a.adaptive.perceptual = st.display;
       a.adaptive.max_samples = 16;
       RenderStats stats;
-      double e = rmse(render_embree(s, a, &stats), reference);
+      double e = image_rmse(render_embree(s, a, &stats), reference);
       std::printf("  cones %-3s  adaptive %-19s: mean spp %5.2f max %2d  RMSE %.5f  ratio %.3f\n", cones ? "on" : "off", st.name,
                   stats.samples_per_pixel_mean, stats.samples_per_pixel_max, e, e / base);
     }

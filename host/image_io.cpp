@@ -2,6 +2,7 @@
 #include "image_io.h"
 
 #include <OpenImageIO/imageio.h>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -103,6 +104,13 @@ Image read_image(const std::string& path) {
       img.rgb[3 * i + size_t(c)] = srgb ? srgb_decode(v) : v;
     }
   return img;
+}
+
+double image_rmse(const Image& a, const Image& b) {
+  if (a.rgb.size() != b.rgb.size()) throw RuntimeError("image_rmse: the images differ in size");
+  double sum = 0.0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += double(a.rgb[i] - b.rgb[i]) * double(a.rgb[i] - b.rgb[i]);
+  return std::sqrt(sum / double(std::max<size_t>(1, a.rgb.size())));
 }
 
 }  // namespace raytree

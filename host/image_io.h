@@ -33,4 +33,7 @@ Channels read_channels(const std::string& path, int* width, int* height);
 // Reads an image as linear RGB (PNG is sRGB-decoded). Throws InputError if it cannot.
 Image read_image(const std::string& path);
 
+// The root-mean-square difference of two images of the same size, over every channel of every pixel (linear values).
+double image_rmse(const Image& a, const Image& b);
+
 }  // namespace raytree

@@ -10,13 +10,6 @@
 namespace raytree {
 namespace {
 
-// The RMSE over every channel of every pixel, in linear radiance.
-double rmse(const Image& a, const Image& b) {
-  double sum = 0.0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) sum += double(a.rgb[i] - b.rgb[i]) * double(a.rgb[i] - b.rgb[i]);
-  return std::sqrt(sum / double(a.rgb.size()));
-}
-
 struct AdaptiveCase {
   const char* scene;
   int width, height;
@@ -62,10 +55,10 @@ TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
   o.adaptive.max_samples = 16;
   RenderStats st;
   Image adaptive = render_embree(s, o, &st);
-  double ratio = rmse(adaptive, reference) / rmse(uniform, reference);
+  double ratio = image_rmse(adaptive, reference) / image_rmse(uniform, reference);
   std::cout << case_name({c, 0}) << ": samples per pixel mean " << std::setprecision(3) << st.samples_per_pixel_mean
-            << " max " << st.samples_per_pixel_max << "; RMSE " << rmse(adaptive, reference) << " against "
-            << rmse(uniform, reference) << " for 16 uniform (ratio " << ratio << ")\n";
+            << " max " << st.samples_per_pixel_max << "; RMSE " << image_rmse(adaptive, reference) << " against "
+            << image_rmse(uniform, reference) << " for 16 uniform (ratio " << ratio << ")\n";
   EXPECT_LE(st.samples_per_pixel_mean, c.max_mean_spp);
   EXPECT_LE(st.samples_per_pixel_max, 16);
   EXPECT_LE(ratio, c.max_rmse_ratio);

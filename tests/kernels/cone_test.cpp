@@ -123,12 +123,6 @@ TEST(Cone, ShadingHandsTheConeToTheReflectedRay) {
   EXPECT_NEAR(child_paths[0].weight.w, 0.001f + 2.0f * 0.008f / 2.0f, 1e-6f);
 }
 
-double rmse(const Image& a, const Image& b) {
-  double sum = 0.0;
-  for (size_t i = 0; i < a.rgb.size(); ++i) sum += double(a.rgb[i] - b.rgb[i]) * double(a.rgb[i] - b.rgb[i]);
-  return std::sqrt(sum / double(a.rgb.size()));
-}
-
 // At 96x72, 1 and 16 samples per pixel with cones are much closer to the converged image (256 samples with
 // point-sampled textures) than without (RMSE below 0.75 times), and OpenCL and Embree agree on them.
 void expect_cones_to_antialias(const Scene& s) {
@@ -141,10 +135,10 @@ void expect_cones_to_antialias(const Scene& s) {
   for (int spp : {1, 16}) {
     o.spp = spp;
     o.ray_cones = false;
-    double none = rmse(render_embree(s, o), reference);
+    double none = image_rmse(render_embree(s, o), reference);
     o.ray_cones = true;
     Image cones = render_embree(s, o);
-    double with = rmse(cones, reference);
+    double with = image_rmse(cones, reference);
     std::cout << spp << " spp: RMSE " << with << " with cones, " << none << " without\n";
     EXPECT_LT(with, 0.75 * none) << spp << " spp";
     EXPECT_LE(test::share_of_pixels_differing(render_opencl(s, o), cones), 0.01) << spp << " spp, OpenCL vs Embree";
