@@ -308,5 +308,18 @@ INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int 
   packet_store(&p, n, hits);
 }
 
+/* A packet kernel's work-item: the rays rays[base, base + PACKET_SIZE) that lie below count, traced as one packet,
+ * their hits into hits[base, ...). (The caller offsets rays to its queue's range.) */
+INLINE void intersect_packet_item(SceneGeometry g, GLOBAL const Ray* rays, GLOBAL Hit* hits, uint base, uint count,
+                                  int any_hit) {
+  if (base >= count) return;
+  uint n = min((uint)PACKET_SIZE, count - base);
+  Ray r[PACKET_SIZE];
+  Hit h[PACKET_SIZE];
+  for (uint k = 0; k < n; ++k) r[k] = rays[base + k];
+  intersect_bvh4_packet(g, r, n, any_hit, h);
+  for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
+}
+
 #endif /* RT_PACKETS */
 #endif /* RAYTREE_BVH4_PACKET_H */

@@ -13,13 +13,7 @@ __kernel void cast_rays(uint count, uint any_hit, __global const Ray* rays, __gl
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void cast_rays_packet(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits,
                                SCENE_GEOMETRY_PARAMS) {
-  uint first = get_global_id(0) * PACKET_SIZE;
-  if (first >= count) return;
-  uint n = min((uint)PACKET_SIZE, count - first);
-  Ray r[PACKET_SIZE];
-  Hit h[PACKET_SIZE];
-  for (uint k = 0; k < n; ++k) r[k] = rays[first + k];
-  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, (int)any_hit, h);
-  for (uint k = 0; k < n; ++k) hits[first + k] = h[k];
+  intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays, hits, get_global_id(0) * PACKET_SIZE, count,
+                        (int)any_hit);
 }
 #endif

@@ -14,13 +14,6 @@ __kernel void intersect_closest(uint first, uint count, __global const Ray* rays
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
                                        SCENE_GEOMETRY_PARAMS) {
-  uint base = get_global_id(0) * PACKET_SIZE;
-  if (base >= count) return;
-  uint n = min((uint)PACKET_SIZE, count - base);
-  Ray r[PACKET_SIZE];
-  Hit h[PACKET_SIZE];
-  for (uint k = 0; k < n; ++k) r[k] = rays[first + base + k];
-  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 0, h);
-  for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
+  intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays + first, hits, get_global_id(0) * PACKET_SIZE, count, 0);
 }
 #endif
