@@ -10,6 +10,18 @@ namespace {
 
 constexpr unsigned kTriangleGeom = 0, kSphereGeom = 1, kSdfGeom = 2;
 
+// Records a user geometry's hit of lane i at distance t, with the primitive's own (u, v).
+void report_hit(const RTCIntersectFunctionNArguments* args, unsigned i, float t, float u, float v) {
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+  RTCRayN_tfar(ray, args->N, i) = t;
+  RTCHitN_u(hit, args->N, i) = u;
+  RTCHitN_v(hit, args->N, i) = v;
+  RTCHitN_primID(hit, args->N, i) = args->primID;
+  RTCHitN_geomID(hit, args->N, i) = args->geomID;
+  RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+}
+
 void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   const Sphere& s = static_cast<const Sphere*>(args->geometryUserPtr)[args->primID];
   float r = s.center_radius.w;
@@ -23,19 +35,13 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     float3 o = make_float3(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
     float3 d = make_float3(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
     float t;
     if (!ray_sphere(o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), to_float3(s.center_radius),
                     s.center_radius.w, &t))
       continue;
-    RTCRayN_tfar(ray, args->N, i) = t;
-    RTCHitN_u(hit, args->N, i) = 0.0f;
-    RTCHitN_v(hit, args->N, i) = 0.0f;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    report_hit(args, i, t, 0.0f, 0.0f);
   }
 }
 
@@ -82,15 +88,9 @@ void triangle_intersect(const RTCIntersectFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     float t, u, v;
     if (!triangle_lane(tri, ray, args->N, i, &t, &u, &v)) continue;
-    RTCRayN_tfar(ray, args->N, i) = t;
-    RTCHitN_u(hit, args->N, i) = u;
-    RTCHitN_v(hit, args->N, i) = v;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    report_hit(args, i, t, u, v);
   }
 }
 
@@ -123,15 +123,9 @@ void sdf_intersect(const RTCIntersectFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     SdfMarch m = sdf_lane(user, args->primID, ray, args->N, i);
     if (!m.hit) continue;
-    RTCRayN_tfar(ray, args->N, i) = m.t;
-    RTCHitN_u(hit, args->N, i) = 0.0f;
-    RTCHitN_v(hit, args->N, i) = 0.0f;
-    RTCHitN_primID(hit, args->N, i) = args->primID;
-    RTCHitN_geomID(hit, args->N, i) = args->geomID;
-    RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    report_hit(args, i, m.t, 0.0f, 0.0f);
   }
 }
 
