@@ -66,11 +66,10 @@ void print_device_memory(const RenderStats& st, const Scene& s) {
   if (st.geometry_bytes == 0) return;
   size_t prims = std::max<size_t>(1, s.triangles.size() + s.spheres.size());
   size_t attributes = s.triangle_attributes.size() * sizeof(TriangleAttributes);
-  size_t texels = s.textures.empty() ? 0 : texture_buffers(s).texels.size() * sizeof(float4);  // with the mip chains
   const double mib = 1048576.0;
   std::printf("device memory: geometry %.2f MiB (%.1f bytes per triangle or sphere), triangle attributes %.2f MiB, "
               "textures %.2f MiB\n", double(st.geometry_bytes) / mib, double(st.geometry_bytes) / double(prims),
-              double(attributes) / mib, double(texels) / mib);
+              double(attributes) / mib, double(st.texture_bytes) / mib);
 }
 
 const char* light_type_name(uint type) {

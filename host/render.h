@@ -89,6 +89,7 @@ struct RenderStats {
   double kernel_build_ms = 0.0;  // building or loading the programs
   size_t bvh_nodes = 0;
   size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
+  size_t texture_bytes = 0;   // OpenCL: device memory of the texels, mip levels included (texture_buffers)
   void add_stage(const std::string& name, double ms);
   void add_counters(const uint* counters);  // NUM_COUNTERS device or host counters (kernels/types.h)
   // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.

@@ -186,6 +186,7 @@ class Wavefront {
     TextureBuffers tex = texture_buffers(scene_);
     textures_ = upload_buffer(cl_, tex.info, "texture descriptors");
     texels_ = upload_buffer(cl_, tex.texels, "texels");
+    stats_.texture_bytes = tex.texels.size() * sizeof(float4);
     cl_.queue.finish();
     stats_.upload_ms = geometry_.upload_ms + ms_since(t0);
   }
