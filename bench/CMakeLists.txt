@@ -1,12 +1,15 @@
 # Benchmarks: not part of ctest. Run build/bench/raytree_bench (see README.md, "Benchmarks").
 find_package(benchmark REQUIRED)
 add_executable(raytree_bench render_bench.cpp)
-target_link_libraries(raytree_bench PRIVATE raytree_core benchmark::benchmark)
+raytree_use_view(raytree_bench app)
+target_link_libraries(raytree_bench PRIVATE raytree_app benchmark::benchmark)
 target_compile_definitions(raytree_bench PRIVATE RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")
 
 # The numerical hard cases on every backend, and what robustness costs (README.md, "Benchmarks").
 add_executable(raytree_robustness robustness_report.cpp ${CMAKE_SOURCE_DIR}/tests/robustness_cases.cpp)
-target_link_libraries(raytree_robustness PRIVATE raytree_core)
+raytree_use_view(raytree_robustness app)
+target_include_directories(raytree_robustness PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(raytree_robustness PRIVATE raytree_app)
 
 # Specialized against generic kernels (README.md, "Benchmarks").
 # The gallery's contact sheet (bench/gallery.sh).
@@ -15,5 +18,6 @@ target_link_libraries(raytree_contact_sheet PRIVATE PkgConfig::OIIO)
 
 # Adaptive supersampling against uniform sampling, with and without ray cones (README.md, "Benchmarks").
 add_executable(raytree_adaptive_report adaptive_report.cpp)
-target_link_libraries(raytree_adaptive_report PRIVATE raytree_core)
+raytree_use_view(raytree_adaptive_report app)
+target_link_libraries(raytree_adaptive_report PRIVATE raytree_app)
 target_compile_definitions(raytree_adaptive_report PRIVATE RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")

@@ -10,9 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "image_io.h"
-#include "render.h"
-#include "scene.h"
+#include "render/image_io.h"
+#include "render/render.h"
+#include "scene/scene.h"
+#include "embree/render_embree.h"
 
 using namespace raytree;
 

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <map>
 
-#include "render.h"
+#include "render/render.h"
+#include "opencl/render_opencl.h"
+#include "embree/render_embree.h"
 
 using namespace raytree;
 

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <sstream>
 
-#include "../kernels/camera.h"
-#include "../tests/robustness_cases.h"
-#include "cast.h"
+#include "kernels/camera.h"
+#include "robustness_cases.h"
+#include "query/cast.h"
 
 using namespace raytree;
 

@@ -5,7 +5,7 @@
  * Each ray of the tree carries a cone: its width at the ray's origin (PathState.cone_width) and its spread angle
  * (PathState.weight.w), so at distance t its width is |width + spread t|. A camera sample's cone starts at the eye
  * with width 0 and the angle its share of the pixel subtends (camera.h: 1 / n of a pixel for a sample of an n x n
- * grid; host/adaptive.h for adaptive samples). A mirror reflection or a refraction starts its child's cone with
+ * grid; host/render/adaptive.h for adaptive samples). A mirror reflection or a refraction starts its child's cone with
  * the width at the hit and bends its spread by the surface's curvature (spheres, and SDF objects through the
  * Laplacian of their distance, sdf.h; planes and meshes are taken as flat): a
  * convex mirror spreads it by 2 w / R, a refracting surface scales the spread by eta and adds

@@ -1,5 +1,5 @@
 /* filter.h: pixel reconstruction from camera samples, the same code on both backends (kernels/reconstruct.cl
- * and host/render_embree.cpp). Each pixel gathers the samples of the pixels around it whose filter weight
+ * and host/embree/render_embree.cpp). Each pixel gathers the samples of the pixels around it whose filter weight
  * (types.h, Filter) may be non-zero, in a fixed order (rows, then columns, then samples), and divides by the sum
  * of the weights, so a constant image stays constant under every filter, at the image borders too, and the
  * result is the same bit for bit run after run. No sample is written by two pixels: there is no splatting. */

@@ -19,7 +19,7 @@ __kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, uin
 }
 
 /* generate_point_rays: the camera rays through image points points[first, first + count) (xy; z the side in pixels
- * of the square the point stands for, its ray cone's footprint; adaptive supersampling, host/adaptive.h), unit
+ * of the square the point stands for, its ray cone's footprint; adaptive supersampling, host/render/adaptive.h), unit
  * weight; item i's "pixel" is its point's index, first + i. */
 __kernel void generate_point_rays(Camera cam, uint first, uint count, __global const float4* points, __global Ray* rays,
                                   __global PathState* paths, __global MediumStack* media) {

@@ -4,7 +4,7 @@
  *
  * Guarantees:
  * - The evaluator is iterative, with a fixed operand stack of SDF_STACK_SIZE; the host refuses trees that need
- *   more (host/sdf_build.h), and a malformed list cannot write outside the stack.
+ *   more (host/scene/sdf_build.h), and a malformed list cannot write outside the stack.
  * - A march only runs between the ray's entry into the object's bounds and its exit (or tmax), in at most
  *   SDF_MAX_STEPS evaluations; hitting the cap is a defined miss (SdfMarch.capped).
  * - Steps are distance / lipschitz, times omega = SDF_OMEGA while the unbounding spheres of consecutive

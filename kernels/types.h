@@ -11,7 +11,7 @@
 #define NO_INDEX 0xffffffffu
 
 /* Scene features: the kernels are compiled with -DRT_FEATURES=<mask> holding only what a scene uses
- * (host/scene_features.h derives it), so the code for everything else folds away; without the option (the generic
+ * (host/scene/scene_features.h derives it), so the code for everything else folds away; without the option (the generic
  * variant, and the host) every feature is on. FEATURE(f) is a compile-time constant. */
 #define FEATURE_TRIANGLES (1u << 0)
 #define FEATURE_SPHERES (1u << 1)

@@ -1,8 +1,9 @@
 # One test binary, discovered test by test by ctest. Tests that render use images of 128x128 or less, but the
-# adaptive-sampling target (tests/host/adaptive_test.cpp: the Whitted scene at 320x240, about 10 s; it says why).
+# adaptive-sampling target (tests/host/render/adaptive_test.cpp: the Whitted scene at 320x240, about 10 s; it says why).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# tests/ mirrors the code: tests/kernels/ for kernels/, tests/host/FOLDER/ for host/FOLDER/.
 add_executable(raytree_tests
   robustness_cases.cpp
   kernels/bvh4_packet_test.cpp
@@ -14,29 +15,32 @@ add_executable(raytree_tests
   kernels/sdf_test.cpp
   kernels/shade_test.cpp
   kernels/surface_test.cpp
-  host/bench_test.cpp
-  host/gbuffer_test.cpp
-  host/pick_test.cpp
-  host/cli_test.cpp
-  host/default_camera_test.cpp
-  host/faults_test.cpp
-  host/many_spheres_test.cpp
-  host/mesh_normals_test.cpp
-  host/mesh_obj_test.cpp
-  host/mesh_ply_test.cpp
-  host/program_loader_test.cpp
-  host/render_test.cpp
-  host/robustness_test.cpp
-  host/sampling_test.cpp
-  host/scene_gltf_test.cpp
-  host/scene_features_test.cpp
-  host/scene_json_test.cpp
-  host/scene_json_sdf_test.cpp
-  host/sdf_render_test.cpp
-  host/scene_nff_test.cpp
-  host/filter_test.cpp
-  host/adaptive_test.cpp)
-target_link_libraries(raytree_tests PRIVATE raytree_core GTest::gtest_main)
+  host/app/bench_test.cpp
+  host/app/cli_test.cpp
+  host/opencl/faults_test.cpp
+  host/opencl/program_loader_test.cpp
+  host/query/pick_test.cpp
+  host/query/robustness_test.cpp
+  host/render/adaptive_test.cpp
+  host/render/filter_test.cpp
+  host/render/gbuffer_test.cpp
+  host/render/many_spheres_test.cpp
+  host/render/render_test.cpp
+  host/render/sampling_test.cpp
+  host/render/sdf_render_test.cpp
+  host/scene/default_camera_test.cpp
+  host/scene/mesh_normals_test.cpp
+  host/scene/mesh_obj_test.cpp
+  host/scene/mesh_ply_test.cpp
+  host/scene/scene_features_test.cpp
+  host/scene/scene_gltf_test.cpp
+  host/scene/scene_json_sdf_test.cpp
+  host/scene/scene_json_test.cpp
+  host/scene/scene_nff_test.cpp
+  )
+raytree_use_view(raytree_tests app)
+target_include_directories(raytree_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(raytree_tests PRIVATE raytree_app GTest::gtest_main)
 target_compile_definitions(raytree_tests PRIVATE
   RAYTREE_EXE="$<TARGET_FILE:raytree>"
   RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")

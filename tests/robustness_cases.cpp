@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "../kernels/intersect.h"
+#include "kernels/intersect.h"
 
 namespace raytree::robustness {
 namespace {

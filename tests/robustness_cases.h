@@ -1,5 +1,5 @@
 // robustness_cases.h: the numerical hard cases of ../shared/ROBUSTNESS.md as data: a scene, rays, and
-// the rule that says which answers are wrong. The tests (tests/host/robustness_test.cpp) require zero
+// the rule that says which answers are wrong. The tests (tests/host/query/robustness_test.cpp) require zero
 // failures on every backend; bench/robustness_report.cpp prints failures and errors against float64.
 #pragma once
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cast.h"
-#include "scene.h"
+#include "query/cast.h"
+#include "scene/scene.h"
 
 namespace raytree::robustness {
 

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "errors.h"
+#include "util/errors.h"
 
-#include "image_io.h"
-#include "render.h"
-#include "scene.h"
+#include "render/image_io.h"
+#include "render/render.h"
+#include "scene/scene.h"
 
 namespace raytree::test {
 

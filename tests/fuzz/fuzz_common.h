@@ -18,9 +18,9 @@
 #include <string>
 #include <unistd.h>
 
-#include "errors.h"
-#include "scene.h"
-#include "scene_features.h"
+#include "util/errors.h"
+#include "scene/scene.h"
+#include "scene/scene_features.h"
 
 namespace raytree::fuzz {
 

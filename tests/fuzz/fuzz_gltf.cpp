@@ -1,4 +1,4 @@
-// fuzz_gltf.cpp: libFuzzer target for glTF 2.0 scenes (host/scene_gltf.cpp): scene.glb if the input starts
+// fuzz_gltf.cpp: libFuzzer target for glTF 2.0 scenes (host/scene/scene_gltf.cpp): scene.glb if the input starts
 // with the GLB magic "glTF", else scene.gltf (buffers and images then come as data: URIs).
 #include "fuzz_common.h"
 

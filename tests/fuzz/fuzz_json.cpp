@@ -1,4 +1,4 @@
-// fuzz_json.cpp: libFuzzer target for JSON scenes (host/scene_json.cpp). The input is scene.json; the meshes of
+// fuzz_json.cpp: libFuzzer target for JSON scenes (host/scene/scene_json.cpp). The input is scene.json; the meshes of
 // scenes/ (.obj, .mtl) lie beside it, so that scenes naming them load their meshes too.
 #include "fuzz_common.h"
 

@@ -1,4 +1,4 @@
-// fuzz_nff.cpp: libFuzzer target for NFF scenes (host/scene_nff.cpp).
+// fuzz_nff.cpp: libFuzzer target for NFF scenes (host/scene/scene_nff.cpp).
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {

@@ -1,4 +1,4 @@
-// fuzz_obj.cpp: libFuzzer target for OBJ meshes with their MTL file (host/mesh_obj.cpp), loaded as a bare mesh
+// fuzz_obj.cpp: libFuzzer target for OBJ meshes with their MTL file (host/scene/mesh_obj.cpp), loaded as a bare mesh
 // scene. The input is the OBJ text, then optionally a NUL byte and the text of mesh.mtl (which the OBJ names
 // with "mtllib mesh.mtl"); an input that starts with the gzip magic is mesh.obj.gz.
 #include "fuzz_common.h"

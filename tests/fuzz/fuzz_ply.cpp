@@ -1,4 +1,4 @@
-// fuzz_ply.cpp: libFuzzer target for PLY meshes, ascii and binary (host/mesh_ply.cpp), loaded as a bare mesh
+// fuzz_ply.cpp: libFuzzer target for PLY meshes, ascii and binary (host/scene/mesh_ply.cpp), loaded as a bare mesh
 // scene; an input that starts with the gzip magic is mesh.ply.gz.
 #include "fuzz_common.h"
 

@@ -1,7 +1,7 @@
-// fuzz_rays.cpp: libFuzzer target for the ray files of `raytree cast` (host/ray_file.cpp): an input with a NUL
+// fuzz_rays.cpp: libFuzzer target for the ray files of `raytree cast` (host/scene/ray_file.cpp): an input with a NUL
 // byte is rays.bin (binary float32), any other rays.txt (text).
 #include "fuzz_common.h"
-#include "ray_file.h"
+#include "scene/ray_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace raytree::fuzz;

@@ -5,9 +5,9 @@
 // bit for bit; on a different primitive only at an exact tie of t.
 #include <gtest/gtest.h>
 
-#include "../test_util.h"
-#include "cast.h"
-#include "render.h"
+#include "test_util.h"
+#include "opencl/ray_caster.h"
+#include "render/render.h"
 
 namespace raytree {
 namespace {

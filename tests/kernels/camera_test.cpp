@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "../../kernels/camera.h"
+#include "kernels/camera.h"
 
 namespace raytree {
 namespace {

@@ -4,10 +4,12 @@
 
 #include <random>
 
-#include "../../kernels/camera.h"
-#include "../../kernels/shade.h"
-#include "../test_util.h"
-#include "host_shading.h"
+#include "kernels/camera.h"
+#include "kernels/shade.h"
+#include "test_util.h"
+#include "render/host_shading.h"
+#include "opencl/render_opencl.h"
+#include "embree/render_embree.h"
 
 namespace raytree {
 namespace {

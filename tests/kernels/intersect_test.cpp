@@ -2,9 +2,9 @@
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
-#include "../../kernels/bvh4.h"
-#include "../test_util.h"
-#include "bvh4_build.h"
+#include "kernels/bvh4.h"
+#include "test_util.h"
+#include "bvh/bvh4_build.h"
 
 namespace raytree {
 namespace {

@@ -2,9 +2,9 @@
 // analytic answers (kernels/refraction.h, kernels/ray_tree.h, kernels/shade.h), on the host.
 #include <gtest/gtest.h>
 
-#include "../../kernels/shade.h"
-#include "../test_util.h"
-#include "bvh4_build.h"
+#include "kernels/shade.h"
+#include "test_util.h"
+#include "bvh/bvh4_build.h"
 
 namespace raytree {
 namespace {

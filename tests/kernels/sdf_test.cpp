@@ -6,8 +6,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <random>
 
-#include "../../kernels/sdf.h"
-#include "sdf_build.h"
+#include "kernels/sdf.h"
+#include "scene/sdf_build.h"
 
 namespace raytree {
 namespace {

@@ -1,8 +1,8 @@
 // shade_test.cpp: the local model of kernels/shade.h against values computed by hand.
 #include <gtest/gtest.h>
 
-#include "../../kernels/shade.h"
-#include "../test_util.h"
+#include "kernels/shade.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {

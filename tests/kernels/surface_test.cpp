@@ -2,8 +2,8 @@
 // normal never lights the back of a surface (kernels/surface.h, kernels/shade.h), on the host.
 #include <gtest/gtest.h>
 
-#include "../../kernels/shade.h"
-#include "../test_util.h"
+#include "kernels/shade.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {

@@ -1,0 +1,88 @@
+# host/: one library per folder, and the rule of the folders made a build error. A folder may include only
+# itself, the folders it depends on (directly or through another) and kernels/: each target compiles against an
+# include view (build/include/TARGET/) holding links to exactly those folders, so an upward #include does not
+# compile, and it links only the libraries it depends on. host/README.md draws the same graph.
+#
+#   util  <-  scene  <-  bvh  <-  render  <-  opencl, embree  <-  query  <-  app
+#
+# raytree_module(NAME [SOURCES...] DEPS folder... LIBS target...): the library raytree_NAME of host/NAME/.
+function(raytree_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;LIBS" ${ARGN})
+  set(view ${CMAKE_BINARY_DIR}/include/${name})
+  set(folders ${name})
+  foreach(d ${M_DEPS})
+    get_property(closure GLOBAL PROPERTY RAYTREE_FOLDERS_${d})
+    list(APPEND folders ${closure})
+  endforeach()
+  list(REMOVE_DUPLICATES folders)
+  set_property(GLOBAL PROPERTY RAYTREE_FOLDERS_${name} ${folders})
+  file(REMOVE_RECURSE ${view})
+  file(MAKE_DIRECTORY ${view})
+  file(CREATE_LINK ${CMAKE_SOURCE_DIR}/kernels ${view}/kernels SYMBOLIC)
+  foreach(f ${folders})
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${view}/${f} SYMBOLIC)
+  endforeach()
+  add_library(raytree_${name} STATIC ${M_SOURCES})
+  target_include_directories(raytree_${name} PRIVATE ${view})
+  set(deps)
+  foreach(d ${M_DEPS})
+    list(APPEND deps raytree_${d})
+  endforeach()
+  target_link_libraries(raytree_${name} PUBLIC ${deps} ${M_LIBS})
+endfunction()
+
+# raytree_use_view(TARGET FOLDER): TARGET (a test or benchmark executable) may include what FOLDER may.
+function(raytree_use_view target folder)
+  target_include_directories(${target} PRIVATE ${CMAKE_BINARY_DIR}/include/${folder})
+endfunction()
+
+raytree_module(util
+  SOURCES util/atomic_file.cpp util/file_bytes.cpp util/progress.cpp util/run_limits.cpp
+  LIBS ZLIB::ZLIB)
+# The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone.
+raytree_module(scene
+  SOURCES scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp scene/scene.cpp
+          scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
+          scene/scene_nff.cpp scene/sdf_build.cpp
+  DEPS util
+  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF glm::glm)
+if(RAYTREE_FUZZ)
+  return()
+endif()
+
+raytree_module(bvh SOURCES bvh/bvh4_build.cpp bvh/embree_device.cpp DEPS scene LIBS embree TBB::tbb)
+raytree_module(render
+  SOURCES render/adaptive.cpp render/gbuffer.cpp render/image_io.cpp render/ray_query.cpp render/render_common.cpp
+  DEPS bvh
+  LIBS PkgConfig::OIIO)
+
+# The kernel sources travel inside the binary.
+file(GLOB KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
+set(KERNEL_CPP ${CMAKE_BINARY_DIR}/kernel_sources.cpp)
+string(REPLACE ";" "|" KERNEL_FILES_ARG "${KERNEL_FILES}")
+add_custom_command(
+  OUTPUT ${KERNEL_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${KERNEL_CPP} "-DFILES=${KERNEL_FILES_ARG}" -P ${CMAKE_CURRENT_SOURCE_DIR}/opencl/embed_kernels.cmake
+  DEPENDS ${KERNEL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/opencl/embed_kernels.cmake
+  COMMENT "Embedding kernels/"
+  VERBATIM)
+raytree_module(opencl
+  SOURCES opencl/device_scene.cpp opencl/opencl.cpp opencl/program_loader.cpp opencl/ray_caster.cpp
+          opencl/render_opencl.cpp ${KERNEL_CPP}
+  DEPS render
+  LIBS OpenCL::OpenCL)
+raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
+raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
+raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp DEPS query LIBS CLI11::CLI11)
+
+# `raytree bench` finds ../shared/scenes beside the source tree too, and names the commit it measured (the
+# source tree's HEAD at run time; this configure-time one if git cannot tell then).
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE RAYTREE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_source_files_properties(app/bench.cpp PROPERTIES COMPILE_DEFINITIONS
+  "RAYTREE_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\";RAYTREE_GIT_COMMIT=\"${RAYTREE_GIT_COMMIT}\"")
+
+add_executable(raytree app/main.cpp)
+raytree_use_view(raytree app)
+target_link_libraries(raytree PRIVATE raytree_app)
+set_target_properties(raytree PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

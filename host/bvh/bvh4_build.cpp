@@ -1,0 +1,202 @@
+// bvh4_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
+// callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
+// Embree builds the 4-wide tree itself (maxBranchingFactor 4). Then a depth-first flatten into Bvh4Node /
+// prim_refs, each leaf folded into its parent's child reference.
+#include "bvh/bvh4_build.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "kernels/bvh4.h"
+#include "util/errors.h"
+
+namespace raytree {
+namespace {
+
+struct BuildNode {
+  bool leaf;
+};
+struct InnerNode : BuildNode {
+  unsigned count;
+  RTCBounds bounds[4];
+  BuildNode* children[4];
+};
+struct LeafNode : BuildNode {
+  unsigned count;
+  unsigned refs[1];  // count entries, allocated in place
+};
+
+void* create_node(RTCThreadLocalAllocator alloc, unsigned int, void*) {
+  auto* n = static_cast<InnerNode*>(rtcThreadLocalAlloc(alloc, sizeof(InnerNode), 16));
+  n->leaf = false;
+  n->count = 0;
+  return n;
+}
+
+void set_children(void* node, void** children, unsigned int count, void*) {
+  auto* n = static_cast<InnerNode*>(node);
+  n->count = std::min(count, 4u);
+  for (unsigned i = 0; i < n->count; ++i) n->children[i] = static_cast<BuildNode*>(children[i]);
+}
+
+void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
+  for (unsigned i = 0; i < count && i < 4; ++i) static_cast<InnerNode*>(node)->bounds[i] = *bounds[i];
+}
+
+void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
+  size_t bytes = sizeof(LeafNode) + sizeof(unsigned) * (count ? count - 1 : 0);
+  auto* n = static_cast<LeafNode*>(rtcThreadLocalAlloc(alloc, bytes, 16));
+  n->leaf = true;
+  n->count = unsigned(count);
+  for (size_t i = 0; i < count; ++i) n->refs[i] = (prims[i].geomID << PRIM_KIND_SHIFT) | prims[i].primID;
+  return n;
+}
+
+// Spatial splits: split the primitive's box (conservative for any primitive kind).
+void split_primitive(const RTCBuildPrimitive* prim, unsigned int dim, float pos, RTCBounds* lb, RTCBounds* rb, void*) {
+  lb->lower_x = rb->lower_x = prim->lower_x;
+  lb->lower_y = rb->lower_y = prim->lower_y;
+  lb->lower_z = rb->lower_z = prim->lower_z;
+  lb->upper_x = rb->upper_x = prim->upper_x;
+  lb->upper_y = rb->upper_y = prim->upper_y;
+  lb->upper_z = rb->upper_z = prim->upper_z;
+  (&lb->upper_x)[dim] = pos;
+  (&rb->lower_x)[dim] = pos;
+}
+
+RTCBuildPrimitive make_prim(uint kind, uint index, glm::vec3 lo, glm::vec3 hi) {
+  RTCBuildPrimitive p{};
+  p.lower_x = lo.x, p.lower_y = lo.y, p.lower_z = lo.z, p.geomID = kind;
+  p.upper_x = hi.x, p.upper_y = hi.y, p.upper_z = hi.z, p.primID = index;
+  return p;
+}
+
+glm::vec3 v3(float4 v) { return glm::vec3(v.x, v.y, v.z); }
+
+std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
+  std::vector<RTCBuildPrimitive> prims;
+  prims.reserve(scene.triangles.size() + scene.spheres.size());
+  for (size_t i = 0; i < scene.triangles.size(); ++i) {
+    const Triangle& t = scene.triangles[i];
+    glm::vec3 a = v3(t.v0), b = v3(t.v1), c = v3(t.v2);
+    prims.push_back(make_prim(PRIM_TRIANGLE, uint(i), glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c))));
+  }
+  for (size_t i = 0; i < scene.spheres.size(); ++i) {
+    glm::vec3 c = v3(scene.spheres[i].center_radius);
+    float r = scene.spheres[i].center_radius.w;
+    prims.push_back(make_prim(PRIM_SPHERE, uint(i), c - glm::vec3(r), c + glm::vec3(r)));
+  }
+  for (size_t i = 0; i < scene.sdf_objects.size(); ++i)
+    prims.push_back(make_prim(PRIM_SDF, uint(i), v3(scene.sdf_objects[i].lo), v3(scene.sdf_objects[i].hi)));
+  return prims;
+}
+
+void set_lane(float4& v, int c, float x) { (&v.x)[c] = x; }
+
+void set_child_bounds(Bvh4Node& dst, int c, const RTCBounds& b) {
+  set_lane(dst.lo_x, c, b.lower_x), set_lane(dst.lo_y, c, b.lower_y), set_lane(dst.lo_z, c, b.lower_z);
+  set_lane(dst.hi_x, c, b.upper_x), set_lane(dst.hi_y, c, b.upper_y), set_lane(dst.hi_z, c, b.upper_z);
+}
+
+struct Flattener {
+  Bvh4& out;
+  // A child reference to the subtree n (a leaf: its references appended to prim_refs).
+  uint reference(const BuildNode* n, int depth) {
+    out.depth = std::max(out.depth, depth);
+    if (!n->leaf) return node(static_cast<const InnerNode*>(n), depth);
+    auto* leaf = static_cast<const LeafNode*>(n);
+    if (leaf->count == 0 || leaf->count > BVH4_MAX_LEAF) throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
+    uint first = uint(out.prim_refs.size());
+    if (first + leaf->count > BVH4_FIRST_MASK) throw RuntimeError("too many BVH primitive references for the Bvh4 layout");
+    out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
+    return BVH4_LEAF | ((leaf->count - 1) << BVH4_COUNT_SHIFT) | first;
+  }
+  uint node(const InnerNode* n, int depth) {
+    uint index = uint(out.nodes.size());
+    out.nodes.push_back(Bvh4Node{});
+    uint child[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    for (unsigned c = 0; c < n->count; ++c) {
+      child[c] = reference(n->children[c], depth + 1);
+      set_child_bounds(out.nodes[index], int(c), n->bounds[c]);
+    }
+    out.nodes[index].child = uint4{child[0], child[1], child[2], child[3]};
+    return index;
+  }
+  // The root is always an inner node (node 0), even when the whole tree is one leaf.
+  void root(const BuildNode* n, const RTCBounds& bounds) {
+    if (!n->leaf) {
+      node(static_cast<const InnerNode*>(n), 0);
+      return;
+    }
+    out.nodes.push_back(Bvh4Node{});
+    out.nodes[0].child = uint4{NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    uint leaf = reference(n, 1);
+    out.nodes[0].child.x = leaf;
+    set_child_bounds(out.nodes[0], 0, bounds);
+  }
+};
+
+RTCBounds root_bounds(const std::vector<RTCBuildPrimitive>& prims) {
+  RTCBounds b{INFINITY, INFINITY, INFINITY, 0, -INFINITY, -INFINITY, -INFINITY, 0};
+  for (const RTCBuildPrimitive& p : prims) {
+    b.lower_x = std::min(b.lower_x, p.lower_x), b.upper_x = std::max(b.upper_x, p.upper_x);
+    b.lower_y = std::min(b.lower_y, p.lower_y), b.upper_y = std::max(b.upper_y, p.upper_y);
+    b.lower_z = std::min(b.lower_z, p.lower_z), b.upper_z = std::max(b.upper_z, p.upper_z);
+  }
+  return b;
+}
+
+}  // namespace
+
+Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality) {
+  Bvh4 out;
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<RTCBuildPrimitive> prims = scene_primitives(scene);
+  if (prims.empty()) return out;
+  RTCBounds bounds = root_bounds(prims);
+  size_t count = prims.size();
+  // Spatial splits need spare capacity in the primitive array (Embree's bvh_builder tutorial).
+  if (quality == BuildQuality::high) prims.resize(2 * count);
+
+  RTCBVH bvh = rtcNewBVH(device.get());
+  RTCBuildArguments args = rtcDefaultBuildArguments();
+  args.byteSize = sizeof(args);
+  args.buildQuality = quality == BuildQuality::low ? RTC_BUILD_QUALITY_LOW
+                      : quality == BuildQuality::high ? RTC_BUILD_QUALITY_HIGH
+                                                      : RTC_BUILD_QUALITY_MEDIUM;
+  args.maxBranchingFactor = 4;
+  args.maxDepth = BVH4_MAX_DEPTH - 8;
+  args.sahBlockSize = 1;
+  args.minLeafSize = 1;
+  args.maxLeafSize = 4;
+  args.traversalCost = 1.0f;
+  args.intersectionCost = 1.0f;
+  args.bvh = bvh;
+  args.primitives = prims.data();
+  args.primitiveCount = count;
+  args.primitiveArrayCapacity = prims.size();
+  args.createNode = create_node;
+  args.setNodeChildren = set_children;
+  args.setNodeBounds = set_bounds;
+  args.createLeaf = create_leaf;
+  args.splitPrimitive = split_primitive;
+  void* root = rtcBuildBVH(&args);
+  device.check("rtcBuildBVH");
+  if (!root) {
+    rtcReleaseBVH(bvh);
+    throw RuntimeError("rtcBuildBVH returned no tree");
+  }
+  auto t1 = std::chrono::steady_clock::now();
+
+  out.nodes.reserve(count / 2 + 1);
+  Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
+  rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
+  if (out.depth > BVH4_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
+  auto t2 = std::chrono::steady_clock::now();
+  out.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  out.flatten_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  return out;
+}
+
+}  // namespace raytree

@@ -1,0 +1,25 @@
+// bvh4_build.h: the "Bvh4" layout (kernels/types.h: Bvh4Node) built with Embree's rtcBuildBVH (SAH) over
+// every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
+// tested beside the BVH), four children per node (maxBranchingFactor 4), then flattened depth-first into plain
+// arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs.
+#pragma once
+
+#include <vector>
+
+#include "bvh/embree_device.h"
+#include "scene/scene.h"
+
+namespace raytree {
+
+enum class BuildQuality { low, medium, high };  // RTC_BUILD_QUALITY_*; high adds spatial splits
+
+struct Bvh4 {
+  std::vector<Bvh4Node> nodes;   // nodes[0] is the root; empty for a scene without bounded primitives
+  std::vector<uint> prim_refs;   // (kind << PRIM_KIND_SHIFT) | index, referenced by leaves
+  int depth = 0;                 // the longest root-to-leaf path, in edges
+  double build_ms = 0.0, flatten_ms = 0.0;
+};
+
+Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality = BuildQuality::medium);
+
+}  // namespace raytree

@@ -1,0 +1,97 @@
+// device_scene.cpp: see device_scene.h.
+#include "opencl/device_scene.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "util/errors.h"
+
+namespace raytree {
+
+OpenClSession::OpenClSession(const std::string& selector) {
+  doing = "selecting the OpenCL device";
+  device = select_device(selector);
+  try {
+    doing = "creating the OpenCL context";
+    context = cl::Context(device.device);
+    queue = cl::CommandQueue(context, device.device, CL_QUEUE_PROFILING_ENABLE);
+  } catch (const cl::Error& e) {
+    fail(e);
+  }
+}
+
+void OpenClSession::fail(const cl::Error& e) const { throw_cl_error(e, doing + " on '" + device.name + "'"); }
+
+void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
+  if (bytes <= cl.device.max_alloc) return;
+  char msg[320];
+  std::snprintf(msg, sizeof msg, "the scene does not fit '%s': its %s need %.1f MiB in one buffer, and the device's largest allocation (CL_DEVICE_MAX_MEM_ALLOC_SIZE) is %.1f MiB",
+                cl.device.name.c_str(), what, double(bytes) / 1048576.0, double(cl.device.max_alloc) / 1048576.0);
+  throw RuntimeError(msg);
+}
+
+// The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
+static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, const Scene& scene) {
+  if (bytes <= cl.device.global_mem / 2) return;
+  const double mib = 1048576.0;
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, primitive references %.3g, "
+                "triangles %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of global memory",
+                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
+                double(bvh.prim_refs.size() * sizeof(uint)) / mib, double(scene.triangles.size() * sizeof(Triangle)) / mib,
+                double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
+  throw RuntimeError(msg);
+}
+
+cl_uint DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
+  k.setArg(i++, nodes);
+  k.setArg(i++, num_nodes);
+  k.setArg(i++, prim_refs);
+  k.setArg(i++, triangles);
+  k.setArg(i++, spheres);
+  k.setArg(i++, planes);
+  k.setArg(i++, num_planes);
+  k.setArg(i++, sdf_objects);
+  k.setArg(i++, sdf_nodes);
+  k.setArg(i++, sdf_counters);
+  return i;
+}
+
+void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c) {
+  cl.doing = "reading the sphere-tracing counters";
+  cl.queue.enqueueReadBuffer(g.sdf_counters, CL_TRUE, 0, NUM_SDF_COUNTERS * sizeof(uint), c);
+  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
+}
+
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality) {
+  EmbreeDevice embree;
+  Bvh4 bvh = build_bvh4(embree, scene, quality);
+  DeviceGeometry g;
+  g.build_ms = bvh.build_ms;
+  g.flatten_ms = bvh.flatten_ms;
+  g.bvh_depth = bvh.depth;
+  g.num_nodes = uint(bvh.nodes.size());
+  g.num_planes = uint(scene.planes.size());
+  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.prim_refs.size() * sizeof(uint) +
+            scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
+            scene.planes.size() * sizeof(Plane) + scene.sdf_objects.size() * sizeof(SdfObject) +
+            scene.sdf_nodes.size() * sizeof(SdfNode);
+  check_fits(cl, g.bytes, bvh, scene);
+  auto t0 = std::chrono::steady_clock::now();
+  g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
+  g.prim_refs = upload_buffer(cl, bvh.prim_refs, "BVH primitive references");
+  g.triangles = upload_buffer(cl, scene.triangles, "triangles");
+  g.spheres = upload_buffer(cl, scene.spheres, "spheres");
+  g.planes = upload_buffer(cl, scene.planes, "planes");
+  g.sdf_objects = upload_buffer(cl, scene.sdf_objects, "SDF objects");
+  g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
+  g.sdf_counters = cl::Buffer(cl.context, CL_MEM_READ_WRITE, NUM_SDF_COUNTERS * sizeof(uint));
+  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
+  cl.doing = "uploading the geometry";
+  cl.queue.finish();
+  g.upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return g;
+}
+
+}  // namespace raytree

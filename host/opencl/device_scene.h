@@ -1,0 +1,58 @@
+// device_scene.h: what every OpenCL user of a scene needs: the selected device with its context and
+// profiling queue, buffers uploaded from host vectors, and the scene's geometry on the device (the BVH
+// built by build_bvh4 and the primitives), ready to bind as the kernels' SCENE_GEOMETRY_PARAMS.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bvh/bvh4_build.h"
+#include "opencl/opencl.h"
+
+namespace raytree {
+
+struct OpenClSession {
+  DeviceInfo device;
+  cl::Context context;
+  cl::CommandQueue queue;  // in order, with profiling
+  std::string doing;       // what is being done, for error messages
+  explicit OpenClSession(const std::string& selector);
+  // Rethrows an OpenCL error as a RuntimeError naming the error, what was being done and the device.
+  [[noreturn]] void fail(const cl::Error& e) const;
+  std::string describe() const { return device.name + " (" + device.platform_name + ", " + device.driver + ")"; }
+};
+
+// Throws RuntimeError naming the buffer, its size and the device's limit if one allocation cannot hold it
+// (such buffers are not split across allocations yet).
+void check_allocation(const OpenClSession& cl, size_t bytes, const char* what);
+
+// A read-only buffer holding v (at least one element: OpenCL has no empty buffers).
+template <class T>
+cl::Buffer upload_buffer(OpenClSession& cl, const std::vector<T>& v, const char* what) {
+  cl.doing = std::string("uploading ") + what;
+  check_allocation(cl, v.size() * sizeof(T), what);
+  cl::Buffer b(cl.context, CL_MEM_READ_ONLY, std::max<size_t>(1, v.size()) * sizeof(T));
+  if (!v.empty()) cl.queue.enqueueWriteBuffer(b, CL_FALSE, 0, v.size() * sizeof(T), v.data());
+  return b;
+}
+
+struct DeviceGeometry {
+  cl::Buffer nodes, prim_refs, triangles, spheres, planes, sdf_objects, sdf_nodes;
+  cl::Buffer sdf_counters;  // NUM_SDF_COUNTERS, zeroed at upload (kernels/types.h: COUNTER_SDF_*)
+  uint num_nodes = 0, num_planes = 0;
+  int bvh_depth = 0;
+  double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
+  size_t bytes = 0;  // device memory of the geometry
+  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh4.h) of k from argument index `first` on; returns the
+  // index of the argument after them.
+  cl_uint set_args(cl::Kernel& k, cl_uint first) const;
+};
+
+// Builds the BVH and uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size
+// if they exceed the device's global memory or one of them its largest allocation.
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality);
+
+// Reads the geometry's sphere-tracing counters into c[NUM_SDF_COUNTERS] and zeroes them on the device.
+void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c);
+
+}  // namespace raytree

@@ -1,0 +1,34 @@
+// ray_caster.h: the OpenCL side of ray queries (kernels/cast_rays.cl): closest or any hit of arbitrary rays on one
+// device, in float32 or float64.
+#pragma once
+
+#include <vector>
+
+#include "opencl/device_scene.h"
+#include "render/ray_query.h"
+
+namespace raytree {
+
+// The OpenCL side of cast_rays, set up once (device session, the cast_rays program, the scene's geometry on
+// the device) and then cast any number of times: a benchmark replays the same rays without rebuilding.
+class RayCaster {
+ public:
+  RayCaster(const Scene& scene, const CastOptions& options);
+  // One Hit per ray, as cast_rays; any_hit overrides the options'. stats->kernel_ms is the kernel's own time
+  // (event profiling), stats->total_ms includes the upload and read-back. packets: trace PACKET_SIZE
+  // consecutive rays together (cast_rays_packet; the same hit distances), unless float64 or naive.
+  std::vector<Hit> cast(const std::vector<Ray>& rays, bool any_hit, CastStats* stats = nullptr, bool packets = false);
+  const DeviceGeometry& geometry() const { return geometry_; }
+  const DeviceInfo& device() const { return cl_.device; }
+  std::string describe() const;
+
+ private:
+  std::vector<Hit> cast_all(const std::vector<Ray>& rays, bool any_hit, CastStats& st, bool packets);
+
+  OpenClSession cl_;
+  bool double_precision_, naive_;
+  cl::Kernel kernel_, packet_kernel_;  // packet_kernel_: null in float64 and naive builds
+  DeviceGeometry geometry_;
+};
+
+}  // namespace raytree

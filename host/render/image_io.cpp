@@ -1,0 +1,116 @@
+// image_io.cpp: see image_io.h.
+#include "render/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+#include "util/errors.h"
+
+namespace fs = std::filesystem;
+
+namespace raytree {
+
+static std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower((unsigned char)c));
+  return e;
+}
+
+void check_output_path(const std::string& path) {
+  std::string e = lower_ext(path);
+  if (e != ".png" && e != ".exr" && e != ".hdr")
+    throw InputError(path + ": unsupported output format '" + e + "' (expected .png, .exr or .hdr)");
+}
+
+// Writes `data` (in `type`, spec's channels interleaved) to a temporary file beside path, then renames it into
+// place; on failure nothing is left behind.
+static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+  fs::path target(path);
+  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string());
+  auto out = OIIO::ImageOutput::create(tmp.string());
+  if (!out) throw RuntimeError(path + ": cannot write image: " + OIIO::geterror());
+  bool ok = out->open(tmp.string(), spec) && out->write_image(type, data) && out->close();
+  std::error_code ec;
+  if (!ok) {
+    std::string err = out->geterror();
+    fs::remove(tmp, ec);
+    throw RuntimeError(path + ": cannot write image: " + (err.empty() ? "unknown error" : err));
+  }
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RuntimeError(path + ": cannot write image: " + ec.message());
+  }
+}
+
+void write_image(const std::string& path, const Image& img) {
+  check_output_path(path);
+  bool png = lower_ext(path) == ".png";
+  OIIO::ImageSpec spec(img.width, img.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (!png) return write_atomically(path, spec, OIIO::TypeDesc::FLOAT, img.rgb.data());
+  std::vector<unsigned char> bytes(img.rgb.size());
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(img.rgb[i]));
+  write_atomically(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+void write_exr_channels(const std::string& path, int width, int height, const Image* image, const Channels& extra) {
+  size_t pixels = size_t(width) * size_t(height), base = image ? 3 : 0, n = base + extra.names.size();
+  OIIO::ImageSpec spec(width, height, int(n), OIIO::TypeDesc::FLOAT);
+  spec.channelnames.clear();
+  if (image) spec.channelnames = {"R", "G", "B"};
+  spec.channelnames.insert(spec.channelnames.end(), extra.names.begin(), extra.names.end());
+  spec.alpha_channel = -1;
+  spec.z_channel = -1;
+  std::vector<float> data(pixels * n);
+  for (size_t i = 0; i < pixels; ++i) {
+    for (size_t c = 0; c < base; ++c) data[i * n + c] = image->rgb[3 * i + c];
+    for (size_t c = 0; c < extra.names.size(); ++c) data[i * n + base + c] = extra.data[i * extra.names.size() + c];
+  }
+  write_atomically(path, spec, OIIO::TypeDesc::FLOAT, data.data());
+}
+
+Channels read_channels(const std::string& path, int* width, int* height) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Channels ch;
+  ch.names = spec.channelnames;
+  ch.data.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, ch.data.data()))
+    throw InputError(path + ": cannot read image: " + in->geterror());
+  *width = spec.width;
+  *height = spec.height;
+  return ch;
+}
+
+Image read_image(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  Image img;
+  img.width = spec.width;
+  img.height = spec.height;
+  std::vector<float> all(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
+    throw InputError(path + ": cannot read image: " + in->geterror());
+  bool srgb = spec.format == OIIO::TypeDesc::UINT8;
+  img.rgb.resize(3 * size_t(img.width) * size_t(img.height));
+  for (size_t i = 0; i < img.rgb.size() / 3; ++i)
+    for (int c = 0; c < 3; ++c) {
+      float v = all[i * size_t(spec.nchannels) + size_t(std::min(c, spec.nchannels - 1))];
+      img.rgb[3 * i + size_t(c)] = srgb ? srgb_decode(v) : v;
+    }
+  return img;
+}
+
+double image_rmse(const Image& a, const Image& b) {
+  if (a.rgb.size() != b.rgb.size()) throw RuntimeError("image_rmse: the images differ in size");
+  double sum = 0.0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) sum += double(a.rgb[i] - b.rgb[i]) * double(a.rgb[i] - b.rgb[i]);
+  return std::sqrt(sum / double(std::max<size_t>(1, a.rgb.size())));
+}
+
+}  // namespace raytree

@@ -1,0 +1,144 @@
+// render.h: what a render takes and gives, for both backends: the OpenCL wavefront (opencl/render_opencl.h) and
+// the Embree reference path (embree/render_embree.h), which shade with the same functions (kernels/shade.h).
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bvh/bvh4_build.h"
+#include "scene/scene.h"
+
+namespace raytree {
+
+struct RayRecorder;
+struct GBuffer;
+
+// Adaptive supersampling (host/render/adaptive.h), instead of the n x n grid when `on`.
+struct AdaptiveSampling {
+  bool on = false;
+  float threshold = 0.1f;  // split where the samples' largest per-channel spread exceeds this
+  int depth = 2;           // at most this many splits deep (squares 1 / 2^depth of a pixel wide), 0 to 8
+  int max_samples = 0;     // the cap on the samples charged to one pixel (shared ones once, see adaptive.h); 0: none
+  bool centre = false;     // also trace each pixel's centre before the first split
+  bool perceptual = false;  // compare display values (clamped, sRGB-encoded) instead of linear radiance
+  bool neighbours = false;  // the first split also where one of the 8 neighbouring pixels exceeds the threshold
+};
+
+struct RenderOptions {
+  int width = 0, height = 0;  // 0: the scene's camera resolution
+  int max_depth = -1;         // the ray tree's depth limit; -1: the scene's
+  float min_weight = -1.0f;   // the ray tree's weight cutoff; < 0: the scene's
+  std::string device;         // OpenCL device selector (see select_device)
+  bool kernel_cache = true;   // the persistent program-binary cache
+  bool generic_kernels = false;  // compile every feature in, not only the scene's (scene_features.h)
+  bool packets = true;           // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
+  bool double_precision = false;    // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
+  bool naive_intersection = false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
+  std::string extra_build_options;  // appended to the kernels' build options (benchmarks: a nonce for cold builds)
+  bool progress = false;      // a progress line on stderr for renders longer than about a second
+  BuildQuality bvh_quality = BuildQuality::medium;
+  size_t max_batch_pixels = 0;  // 0: sized from the device's memory
+  int spp = 0;                  // camera samples per pixel, a square; 0: the scene's (Scene::sampling)
+  int sampling = -1;            // SAMPLING_REGULAR or SAMPLING_JITTERED; -1: the scene's
+  int light_samples = 0;        // shadow rays per area or line light (light_sample_count); 0: each light's own
+  int filter = -1;              // FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN; -1: the scene's
+  float filter_radius = 0.0f;   // pixels; 0: the scene's, else the filter's default
+  AdaptiveSampling adaptive;
+  bool ray_cones = true;  // texture antialiasing: each sample's ray cone box-filters the checker (kernels/cone.h)
+  RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
+  GBuffer* gbuffer = nullptr;  // where to write the primary-hit AOVs (host/render/gbuffer.h), if wanted; grid sampling only
+};
+
+// The rays of one render_embree by kind, for replay benchmarks (host/app/bench.h). Each list is in pixel order
+// (row by row; within a pixel, its tree depth first), the same run after run, and holds as many rays as
+// RenderStats counts: camera rays as primary, pass-through continuations (nested dielectrics) as
+// refraction. camera_shadow[c * shadow_slots + j] is the shadow ray in slot j (kernels/shade.h) from the hit of
+// camera ray c (pixel by pixel, spp per pixel), dead (dir.w < 0) where there is none: the coherent shadow rays
+// of a 4x4 tile; it is left empty for renders of more than 1 spp.
+enum RecordedKind { RECORDED_PRIMARY, RECORDED_SHADOW, RECORDED_REFLECTION, RECORDED_REFRACTION, NUM_RECORDED_KINDS };
+
+struct RayRecorder {
+  std::vector<Ray> kind[NUM_RECORDED_KINDS];
+  std::vector<Ray> camera_shadow;
+  void append(const RayRecorder& other);
+};
+
+// A linear RGB image; pixel (x, y) is at rgb[3 * (y * width + x)], (0, 0) top-left.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgb;
+  float* at(int x, int y) { return &rgb[3 * (size_t(y) * size_t(width) + size_t(x))]; }
+  const float* at(int x, int y) const { return &rgb[3 * (size_t(y) * size_t(width) + size_t(x))]; }
+};
+
+struct RenderStats {
+  std::string backend, device;
+  unsigned long long primary_rays = 0, shadow_rays = 0, reflection_rays = 0, refraction_rays = 0;
+  unsigned long long cut_by_weight = 0, cut_by_depth = 0, total_internal = 0;
+  std::vector<unsigned long long> shadow_rays_per_light;  // live shadow rays toward light j (the last counts the rest)
+  double samples_per_pixel_mean = 0.0;
+  int samples_per_pixel_max = 0;
+  std::vector<unsigned long long> rays_per_depth;  // rays shaded at each depth of the tree
+  int max_depth = 0;
+  float min_weight = 0.0f;
+  std::vector<std::pair<std::string, double>> stage_ms;  // per wavefront stage, summed over batches
+  double bvh_build_ms = 0.0, bvh_flatten_ms = 0.0, upload_ms = 0.0, render_ms = 0.0;
+  int batches = 0, bvh_depth = 0;
+  uint features = 0;          // the kernel variant's FEATURE_* mask
+  double kernel_build_ms = 0.0;  // building or loading the programs
+  size_t bvh_nodes = 0;
+  size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
+  size_t texture_bytes = 0;   // OpenCL: device memory of the texels, mip levels included (texture_buffers)
+  void add_stage(const std::string& name, double ms);
+  void add_counters(const uint* counters);  // NUM_COUNTERS device or host counters (kernels/types.h)
+  // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.
+  unsigned long long sdf_marches = 0, sdf_steps = 0, sdf_max_steps = 0, sdf_capped = 0;
+  void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
+  unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
+};
+
+
+// The lights of a render: the scene's, with the options' light sample count applied (light_sample_count).
+std::vector<Light> render_lights(const Scene& scene, const RenderOptions& o);
+
+// The camera samples per pixel of a render (a square from 1 to kMaxSpp) and their placement; adaptive renders
+// trace one camera ray per point they ask for.
+int render_spp(const Scene& scene, const RenderOptions& o);
+uint render_sampling(const Scene& scene, const RenderOptions& o);
+
+// The reconstruction filter of a render (kernels/filter.h), and whether it needs one frame slot per camera sample
+// and the reconstruct stage (every filter but the one-pixel box, which sums each pixel's samples in place).
+// Adaptive renders take only the one-pixel box.
+Filter render_filter(const Scene& scene, const RenderOptions& o);
+inline bool filter_gathers(const Filter& f) { return !(f.type == FILTER_BOX && f.radius == 0.5f); }
+
+// The device camera of a render of width x height pixels: make_camera with the render's sampling.
+Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int height);
+
+// The scene constants of a render: the scene's, with the options' depth limit, the shadow slots of
+// render_lights, and the weight cutoff divided by spp (a camera sample starts at weight 1 / spp, so the ray
+// tree of each sample is the one a single sample would have).
+SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
+
+// The weight cutoff of a render, per camera sample: the options', else the scene's.
+inline float render_min_weight(const Scene& scene, const RenderOptions& o) {
+  return o.min_weight >= 0.0f ? o.min_weight : scene.ray_tree.min_weight;
+}
+
+// Throws InputError if the options ask for a G-buffer that the render cannot give (adaptive sampling).
+void check_gbuffer_options(const RenderOptions& o);
+
+// All textures of a scene in one texel buffer, as the kernels read them (kernels/surface.h).
+struct TextureBuffers {
+  std::vector<TextureInfo> info;
+  std::vector<float4> texels;
+};
+TextureBuffers texture_buffers(const Scene& scene);
+
+// The resolution a render will use.
+inline std::pair<int, int> render_size(const Scene& scene, const RenderOptions& o) {
+  return {o.width > 0 ? o.width : scene.camera.width, o.height > 0 ? o.height : scene.camera.height};
+}
+
+}  // namespace raytree

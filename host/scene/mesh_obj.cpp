@@ -1,0 +1,178 @@
+// mesh_obj.cpp: Wavefront OBJ/MTL meshes through tinyobjloader (Debian's libtinyobjloader-dev), which
+// parses the files and triangulates polygons; this file maps them onto raytree's triangles and materials.
+// MTL mapping: Od = Kd (kd = 1, or 0 when Kd is black), ka = mean(Ka), ks = mean(Ks), shininess = Ns,
+// emission = Ke. A JSON scene may replace any MTL material by name, or all of them (MeshMaterials).
+// A face whose three corners have vn normals gets them as vertex normals (transformed by the inverse transpose of
+// the mesh transform, normalised) and SHADING_PHONG; one whose corners have vt coordinates gets those as its
+// texture coordinates. A face with texture coordinates but no normals keeps flat shading (its attributes hold the
+// face normal).
+// The file is read into memory first, through zlib when its name ends in .gz (sponza.obj.gz), and parsed from
+// there; its mtllib files are looked up in the OBJ file's directory, and one that is missing is a warning (its
+// faces get the "default" material), as are tinyobjloader's other complaints.
+#include <cmath>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <iostream>
+#include <sstream>
+#include <tiny_obj_loader.h>
+
+#include "util/errors.h"
+#include "util/file_bytes.h"
+#include "scene/scene_loaders.h"
+
+namespace raytree {
+
+static float mean3(const float* v) { return (v[0] + v[1] + v[2]) / 3.0f; }
+
+static Material from_mtl(const tinyobj::material_t& mtl) {
+  Material m = default_material();
+  m.color = make_float4(mtl.diffuse[0], mtl.diffuse[1], mtl.diffuse[2], 0.0f);
+  m.kd = mean3(mtl.diffuse) > 0.0f ? 1.0f : 0.0f;
+  m.ka = mean3(mtl.ambient);
+  m.ks = mean3(mtl.specular);
+  m.shininess = mtl.shininess > 0.0f ? mtl.shininess : 1.0f;
+  m.emission = make_float4(mtl.emission[0], mtl.emission[1], mtl.emission[2], 0.0f);
+  return m;
+}
+
+namespace {
+
+// The vertex normals and texture coordinates of a face, where all three corners have them (vn and vt).
+class FaceAttributes {
+ public:
+  FaceAttributes(const tinyobj::attrib_t& attrib, const glm::mat4& xf, const std::string& path)
+      : attrib_(attrib), normal_xf_(glm::inverse(glm::transpose(glm::mat3(xf)))), path_(path) {}
+
+  // Gives t (whose corners are corners[0..2]) its attributes, if its corners have any.
+  void apply(Scene& scene, Triangle& t, const tinyobj::index_t* corners, size_t face) const {
+    bool normals = true, uvs = true;
+    for (int k = 0; k < 3; ++k) normals = normals && corners[k].normal_index >= 0, uvs = uvs && corners[k].texcoord_index >= 0;
+    if (!normals && !uvs) return;
+    glm::vec3 ng = glm::normalize(glm::cross(to_vec3(t.v1) - to_vec3(t.v0), to_vec3(t.v2) - to_vec3(t.v0)));
+    float4 n[3], uv[3];
+    for (int k = 0; k < 3; ++k) {
+      n[k] = to_float4(normals ? normal(corners[k].normal_index, face, ng) : ng);
+      uv[k] = uvs ? texcoord(corners[k].texcoord_index, face) : make_float4(0, 0, 0, 0);
+    }
+    TriangleAttributes a{};
+    a.n0 = n[0], a.n1 = n[1], a.n2 = n[2];
+    a.uv01 = make_float4(uv[0].x, uv[0].y, uv[1].x, uv[1].y);
+    a.uv2 = make_float4(uv[2].x, uv[2].y, 0.0f, 0.0f);
+    attach_attributes(scene, t, a, normals ? SHADING_PHONG : SHADING_FLAT);
+  }
+
+ private:
+  [[noreturn]] void missing(const char* what, size_t face) const {
+    throw InputError(path_ + ": face " + std::to_string(face + 1) + " refers to a " + what + " that does not exist");
+  }
+  // A unit normal; one that is zero or not finite is replaced by the face normal ng.
+  glm::vec3 normal(int i, size_t face, glm::vec3 ng) const {
+    if (size_t(i) >= attrib_.normals.size() / 3) missing("normal (vn)", face);
+    const float* v = &attrib_.normals[3 * size_t(i)];
+    glm::vec3 n = normal_xf_ * glm::vec3(v[0], v[1], v[2]);
+    float len = glm::length(n);
+    return len > 0.0f && std::isfinite(len) ? n / len : ng;
+  }
+  float4 texcoord(int i, size_t face) const {
+    if (size_t(i) >= attrib_.texcoords.size() / 2) missing("texture coordinate (vt)", face);
+    return make_float4(attrib_.texcoords[2 * size_t(i)], attrib_.texcoords[2 * size_t(i) + 1], 0.0f, 0.0f);
+  }
+
+  const tinyobj::attrib_t& attrib_;
+  glm::mat3 normal_xf_;
+  const std::string& path_;
+};
+
+}  // namespace
+
+namespace {
+
+// What tinyobjloader makes of an OBJ file.
+struct ObjFile {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+};
+
+// tinyobjloader's warnings (a missing MTL file, an unknown usemtl name...) on stderr: the first few lines, then
+// how many more there were.
+void print_obj_warnings(const std::string& path, const std::string& warnings) {
+  const int shown = 3;
+  std::istringstream lines(warnings);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line))
+    if (!line.empty() && count++ < shown) std::cerr << "warning: " << path << ": " << line << "\n";
+  if (count > shown) std::cerr << "warning: " << path << ": " << (count - shown) << " more OBJ/MTL warning(s)\n";
+}
+
+// Parses the OBJ text of the file (gunzipped if its name ends in .gz) with its polygons triangulated, and the
+// MTL files it names from its directory.
+ObjFile parse_obj_file(const std::string& path) {
+  std::istringstream text(read_file_bytes(path));
+  tinyobj::MaterialFileReader mtl_reader(std::filesystem::path(path).parent_path().string());
+  ObjFile obj;
+  std::string warnings, errors;
+  bool ok = tinyobj::LoadObj(&obj.attrib, &obj.shapes, &obj.materials, &warnings, &errors, &text, &mtl_reader,
+                             /*triangulate=*/true, /*default_vcols_fallback=*/true);
+  if (!ok) throw InputError(path + ": cannot read the OBJ mesh: " + errors);
+  print_obj_warnings(path, warnings + errors);  // errors of a successful parse are MTL problems
+  return obj;
+}
+
+}  // namespace
+
+uint append_obj_mesh(Scene& scene, const std::string& path, const glm::mat4& xf, const MeshMaterials& mm) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
+  const ObjFile obj = parse_obj_file(path);
+  const tinyobj::attrib_t& attrib = obj.attrib;
+
+  // Scene materials for the file's MTL materials, unless replaced.
+  std::string stem = std::filesystem::path(path).filename().string();
+  std::vector<uint> material_of;
+  for (const tinyobj::material_t& mtl : obj.materials) {
+    auto mapped = mm.by_mtl_name.find(mtl.name);
+    if (mapped != mm.by_mtl_name.end()) {
+      material_of.push_back(uint(mapped->second));
+      continue;
+    }
+    scene.materials.push_back(from_mtl(mtl));
+    scene.material_names.push_back(stem + ":" + mtl.name);
+    material_of.push_back(uint(scene.materials.size() - 1));
+  }
+  bool needs_fallback = false;
+  for (const tinyobj::shape_t& shape : obj.shapes)
+    for (int id : shape.mesh.material_ids) needs_fallback = needs_fallback || id < 0;
+  for (const tinyobj::shape_t& shape : obj.shapes)
+    needs_fallback = needs_fallback || shape.mesh.material_ids.size() < shape.mesh.num_face_vertices.size();
+  uint fallback = (mm.override_material < 0 && needs_fallback) ? default_material_index(scene) : 0;
+
+  scene.object_names.push_back(stem);
+  uint object = uint(scene.object_names.size() - 1);
+  size_t num_vertices = attrib.vertices.size() / 3;
+  auto vertex = [&](const tinyobj::index_t& idx, size_t face) {
+    if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= num_vertices)
+      throw InputError(path + ": face " + std::to_string(face + 1) + " refers to a vertex that does not exist");
+    const float* p = &attrib.vertices[3 * size_t(idx.vertex_index)];
+    glm::vec4 q = xf * glm::vec4(p[0], p[1], p[2], 1.0f);
+    return make_float4(q.x, q.y, q.z, 0.0f);
+  };
+  FaceAttributes attributes(attrib, xf, path);
+  size_t face_no = 0;
+  for (const tinyobj::shape_t& shape : obj.shapes) {
+    const tinyobj::mesh_t& mesh = shape.mesh;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++face_no) {
+      Triangle t = make_triangle(vertex(mesh.indices[3 * f + 0], face_no), vertex(mesh.indices[3 * f + 1], face_no),
+                                 vertex(mesh.indices[3 * f + 2], face_no), 0, object);
+      int mat = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      if (mm.override_material >= 0) t.material = uint(mm.override_material);
+      else if (mat >= 0 && size_t(mat) < material_of.size()) t.material = material_of[size_t(mat)];
+      else t.material = fallback;
+      attributes.apply(scene, t, &mesh.indices[3 * f], face_no);
+      scene.triangles.push_back(t);
+    }
+  }
+  return object;
+}
+
+}  // namespace raytree

@@ -1,0 +1,61 @@
+// file_bytes.cpp: see file_bytes.h.
+#include "util/file_bytes.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <iterator>
+#include <zlib.h>
+
+#include "util/errors.h"
+#include "util/run_limits.h"
+
+namespace raytree {
+namespace {
+
+std::string read_gzip_file(const std::string& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) throw InputError(path + ": cannot open the file");
+  gzbuffer(f, 1u << 20);
+  std::string data;
+  for (;;) {
+    size_t old = data.size(), chunk = std::max<size_t>(1u << 20, old);
+    if (old > limits().max_input_bytes) {
+      gzclose(f);
+      check_input_size(path, UINT64_MAX, "its decompressed contents");
+    }
+    chunk = size_t(std::min<uint64_t>(chunk, limits().max_input_bytes - old + 1));
+    data.resize(old + chunk);
+    int n = gzread(f, &data[old], unsigned(chunk));
+    data.resize(old + size_t(std::max(n, 0)));
+    if (n <= 0) break;
+  }
+  int err = Z_OK;
+  std::string msg = gzerror(f, &err);
+  gzclose(f);
+  if (err != Z_OK) throw InputError(path + ": cannot decompress the gzip data: " + msg);
+  check_input_size(path, data.size(), "its decompressed contents");
+  return data;
+}
+
+}  // namespace
+
+bool ends_with_ignoring_case(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  size_t start = s.size() - suffix.size();
+  for (size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower((unsigned char)s[start + i]) != suffix[i]) return false;
+  return true;
+}
+
+std::string read_file_bytes(const std::string& path) {
+  check_input_file(path);
+  if (ends_with_ignoring_case(path, ".gz")) return read_gzip_file(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return data;
+}
+
+}  // namespace raytree

@@ -1,0 +1,122 @@
+// mesh_obj_test.cpp: the OBJ loader (host/scene/mesh_obj.cpp) reading gzipped files (.obj.gz) through zlib: the same
+// triangles and MTL materials as the plain file, bare or from a JSON scene; a missing MTL is a warning; a
+// truncated or corrupt .gz is an InputError naming the file.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "test_util.h"
+#include "scene/scene_loaders.h"
+
+namespace raytree {
+namespace {
+
+// A quad (two triangles once triangulated) in a red MTL material and a triangle without a material.
+const char* kObj =
+    "mtllib quad.mtl\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
+    "usemtl red\nf 1 2 3 4\n"
+    "usemtl none\nf 1 2 5\n";
+const char* kMtl = "newmtl red\nKd 1 0 0\n";
+
+void gzip_to(const std::string& path, const std::string& bytes) {
+  gzFile f = gzopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  ASSERT_EQ(gzwrite(f, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
+  ASSERT_EQ(gzclose(f), Z_OK);
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A triangle's corners and material name.
+struct TriangleRecord {
+  glm::vec3 v0, v1, v2;
+  std::string material;
+};
+
+std::vector<TriangleRecord> records(const Scene& s) {
+  std::vector<TriangleRecord> out;
+  for (const Triangle& t : s.triangles)
+    out.push_back({to_vec3(t.v0), to_vec3(t.v1), to_vec3(t.v2), s.material_names[t.material]});
+  return out;
+}
+
+Scene load_mesh(const std::string& path) {
+  Scene s;
+  s.path = path;
+  append_mesh_file(s, path, glm::mat4(1.0f), MeshMaterials{});
+  return s;
+}
+
+class MeshObjGz : public ::testing::Test {
+ protected:
+  test::TempDir dir_{"mesh-obj"};
+};
+
+TEST_F(MeshObjGz, LoadsTheSameTrianglesAsThePlainFile) {
+  dir_.write("quad.mtl", kMtl);
+  std::string plain = dir_.write("quad.obj", kObj);
+  gzip_to(dir_.path("quad.obj.gz"), kObj);
+  gzip_to(dir_.path("upper.OBJ.GZ"), kObj);
+  std::vector<TriangleRecord> expected = records(load_mesh(plain));
+  ASSERT_EQ(expected.size(), 3u);
+  EXPECT_EQ(expected[0].material, "quad.obj:red");  // the MTL was found beside the file
+  EXPECT_EQ(expected[2].material, "default");
+  std::vector<TriangleRecord> gz = records(load_mesh(dir_.path("quad.obj.gz")));
+  ASSERT_EQ(gz.size(), expected.size());
+  for (size_t i = 0; i < gz.size(); ++i) {
+    EXPECT_EQ(gz[i].v0, expected[i].v0) << i;
+    EXPECT_EQ(gz[i].v1, expected[i].v1) << i;
+    EXPECT_EQ(gz[i].v2, expected[i].v2) << i;
+  }
+  EXPECT_EQ(gz[0].material, "quad.obj.gz:red");
+  EXPECT_EQ(gz[2].material, "default");
+  EXPECT_EQ(records(load_mesh(dir_.path("upper.OBJ.GZ"))).size(), 3u);
+}
+
+TEST_F(MeshObjGz, LoadsAsABareSceneAndFromJson) {
+  dir_.write("quad.mtl", kMtl);
+  gzip_to(dir_.path("quad.obj.gz"), kObj);
+  Scene bare = load_scene(dir_.path("quad.obj.gz"));
+  EXPECT_EQ(bare.triangles.size(), 3u);
+  EXPECT_EQ(bare.lights.size(), 1u);  // the default headlight
+  std::string json = dir_.write("s.json", R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
+      "objects": [{"type": "mesh", "file": "quad.obj.gz",
+      "transform": {"translate": [0, 0, 1]}}]})");
+  Scene s = load_scene(json);
+  ASSERT_EQ(s.triangles.size(), 3u);
+  EXPECT_EQ(s.triangles[2].v2.z, 2.0f);
+}
+
+TEST_F(MeshObjGz, AMissingMtlIsAWarningAndTheFacesGetTheDefaultMaterial) {
+  gzip_to(dir_.path("quad.obj.gz"), kObj);  // no quad.mtl beside it
+  testing::internal::CaptureStderr();
+  Scene s = load_mesh(dir_.path("quad.obj.gz"));
+  std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(s.triangles.size(), 3u);
+  for (const Triangle& t : s.triangles) EXPECT_EQ(s.material_names[t.material], "default");
+  EXPECT_NE(err.find("warning: " + dir_.path("quad.obj.gz")), std::string::npos) << err;
+  EXPECT_NE(err.find("quad.mtl"), std::string::npos) << err;
+}
+
+TEST_F(MeshObjGz, ATruncatedOrCorruptGzipIsAnInputErrorNamingTheFile) {
+  std::string whole = dir_.path("whole.obj.gz");
+  gzip_to(whole, kObj);
+  std::string bytes = file_bytes(whole);
+  std::string truncated = dir_.write("truncated.obj.gz", bytes.substr(0, bytes.size() / 2));
+  test::expect_input_error([&] { load_mesh(truncated); }, {truncated, "gzip"}, "truncated");
+  std::string corrupt_bytes = bytes;
+  for (size_t i = 10; i < corrupt_bytes.size(); ++i) corrupt_bytes[i] = char(~corrupt_bytes[i]);
+  std::string corrupt = dir_.write("corrupt.obj.gz", corrupt_bytes);
+  test::expect_input_error([&] { load_mesh(corrupt); }, {corrupt, "gzip"}, "corrupt");
+  test::expect_input_error([&] { load_scene(dir_.path("missing.obj.gz")); }, {"missing.obj.gz", "does not exist"},
+                           "missing");
+}
+
+}  // namespace
+}  // namespace raytree
