@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "embree/render_embree.h"
 #include "render/image_io.h"
 #include "render/render.h"
 #include "scene/scene.h"
-#include "embree/render_embree.h"
 
 using namespace raytree;
 
@@ -26,11 +26,12 @@ struct Setting {
   bool centre, neighbours, display;
 };
 
-const Setting kSettings[] = {{"corners T 0.1", 0.1f, 2, false, false, false},    {"n T 0.1", 0.1f, 2, false, true, false},
-                             {"n T 0.06", 0.06f, 2, false, true, false},         {"n T 0.03", 0.03f, 2, false, true, false},
-                             {"n T 0.06 depth 3", 0.06f, 3, false, true, false}, {"c+n T 0.1", 0.1f, 2, true, true, false},
-                             {"c+n T 0.05", 0.05f, 2, true, true, false},        {"c+n T 0.1 display", 0.1f, 2, true, true, true},
-                             {"c+n T 0.05 display", 0.05f, 2, true, true, true}};
+const Setting kSettings[] = {
+    {"corners T 0.1", 0.1f, 2, false, false, false},    {"n T 0.1", 0.1f, 2, false, true, false},
+    {"n T 0.06", 0.06f, 2, false, true, false},         {"n T 0.03", 0.03f, 2, false, true, false},
+    {"n T 0.06 depth 3", 0.06f, 3, false, true, false}, {"c+n T 0.1", 0.1f, 2, true, true, false},
+    {"c+n T 0.05", 0.05f, 2, true, true, false},        {"c+n T 0.1 display", 0.1f, 2, true, true, true},
+    {"c+n T 0.05 display", 0.05f, 2, true, true, true}};
 
 void report(const std::string& path, int w, int h) {
   Scene s = load_scene(path);
@@ -43,8 +44,8 @@ void report(const std::string& path, int w, int h) {
   Image reference = render_embree(s, o);
   o.ray_cones = false;
   Image point_reference = render_embree(s, o);
-  std::printf("%s %dx%d: reference 256 regular spp with cones (without cones it differs by RMSE %.5f)\n", path.c_str(), w,
-              h, image_rmse(reference, point_reference));
+  std::printf("%s %dx%d: reference 256 regular spp with cones (without cones it differs by RMSE %.5f)\n", path.c_str(),
+              w, h, image_rmse(reference, point_reference));
   for (bool cones : {true, false}) {
     o = RenderOptions{};
     o.width = w, o.height = h, o.ray_cones = cones;
@@ -53,8 +54,8 @@ void report(const std::string& path, int w, int h) {
     double base = image_rmse(uniform, reference);
     o.sampling = SAMPLING_JITTERED;
     double jittered = image_rmse(render_embree(s, o), reference);
-    std::printf("  cones %-3s  regular 16: RMSE %.5f | jittered 16: RMSE %.5f (%.2fx)\n", cones ? "on" : "off", base, jittered,
-                jittered / base);
+    std::printf("  cones %-3s  regular 16: RMSE %.5f | jittered 16: RMSE %.5f (%.2fx)\n", cones ? "on" : "off", base,
+                jittered, jittered / base);
     for (const Setting& st : kSettings) {
       RenderOptions a = o;
       a.sampling = -1;
@@ -68,8 +69,8 @@ void report(const std::string& path, int w, int h) {
       a.adaptive.max_samples = 16;
       RenderStats stats;
       double e = image_rmse(render_embree(s, a, &stats), reference);
-      std::printf("  cones %-3s  adaptive %-19s: mean spp %5.2f max %2d  RMSE %.5f  ratio %.3f\n", cones ? "on" : "off", st.name,
-                  stats.samples_per_pixel_mean, stats.samples_per_pixel_max, e, e / base);
+      std::printf("  cones %-3s  adaptive %-19s: mean spp %5.2f max %2d  RMSE %.5f  ratio %.3f\n", cones ? "on" : "off",
+                  st.name, stats.samples_per_pixel_mean, stats.samples_per_pixel_max, e, e / base);
     }
     std::fflush(stdout);
   }
@@ -92,7 +93,8 @@ int main(int argc, char** argv) {
     }
   }
   if (sizes.empty()) sizes.push_back({320, 240});
-  if (scenes.empty()) scenes = {std::string(RAYTREE_SCENES) + "/whitted.json", std::string(RAYTREE_SCENES) + "/teapot.json"};
+  if (scenes.empty())
+    scenes = {std::string(RAYTREE_SCENES) + "/whitted.json", std::string(RAYTREE_SCENES) + "/teapot.json"};
   try {
     for (auto [w, h] : sizes)
       for (const std::string& scene : scenes) report(scene, w, h);

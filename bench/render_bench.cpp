@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <map>
 
-#include "render/render.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "opencl/render_opencl.h"
+#include "render/render.h"
 
 using namespace raytree;
 
@@ -22,7 +22,9 @@ void bm_render(benchmark::State& state, std::string scene_file, std::string back
   RenderOptions o;
   o.width = 512;
   o.height = 384;
-  auto render = [&](RenderStats* st) { return backend == "opencl" ? render_opencl(scene, o, st) : render_embree(scene, o, st); };
+  auto render = [&](RenderStats* st) {
+    return backend == "opencl" ? render_opencl(scene, o, st) : render_embree(scene, o, st);
+  };
   RenderStats warm;
   render(&warm);
   unsigned long long rays = 0;
@@ -50,8 +52,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const char* s : kScenes) {
       auto cl = medians_.find(std::string("render/") + s + "/opencl");
       auto em = medians_.find(std::string("render/") + s + "/embree");
-      if (cl != medians_.end() && em != medians_.end())
-        std::printf("  %-14s %.2f\n", s, cl->second / em->second);
+      if (cl != medians_.end() && em != medians_.end()) std::printf("  %-14s %.2f\n", s, cl->second / em->second);
     }
   }
 

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "kernels/camera.h"
-#include "robustness_cases.h"
 #include "query/cast.h"
+#include "robustness_cases.h"
 
 using namespace raytree;
 
@@ -27,7 +27,11 @@ std::vector<Variant> variants() {
   f64.double_precision = true;
   em.backend = emw.backend = "embree";
   emw.embree_watertight = true;
-  return {{"opencl-f32", f32}, {"opencl-f32-naive", naive}, {"opencl-f64", f64}, {"embree", em}, {"embree-watertight", emw}};
+  return {{"opencl-f32", f32},
+          {"opencl-f32-naive", naive},
+          {"opencl-f64", f64},
+          {"embree", em},
+          {"embree-watertight", emw}};
 }
 
 // Max and mean relative error of t against the reference, over rays both hit.
@@ -86,7 +90,8 @@ void report_throughput(const std::string& path) {
   std::vector<Ray> rays;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) rays.push_back(camera_ray(cam, float(x) + 0.5f, float(y) + 0.5f));
-  std::printf("\nprimary rays on %s (%zu triangles), %dx%d, median of 5 kernel times:\n", path.c_str(), s.triangles.size(), w, h);
+  std::printf("\nprimary rays on %s (%zu triangles), %dx%d, median of 5 kernel times:\n", path.c_str(),
+              s.triangles.size(), w, h);
   for (const Variant& v : variants()) {
     if (v.options.double_precision) continue;
     std::string device;

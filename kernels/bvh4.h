@@ -28,11 +28,12 @@ typedef struct SceneGeometry {
 } SceneGeometry;
 
 /* The kernel parameters that make a SceneGeometry, in the order scene_geometry() takes them. */
-#define SCENE_GEOMETRY_PARAMS                                                                                \
-  GLOBAL const Bvh4Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles, \
+#define SCENE_GEOMETRY_PARAMS                                                                                         \
+  GLOBAL const Bvh4Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles,       \
       GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes, GLOBAL const SdfObject *sdf_objects, \
       GLOBAL const SdfNode *sdf_nodes, GLOBAL uint *sdf_counters
-#define SCENE_GEOMETRY_ARGS nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes, sdf_objects, sdf_nodes, sdf_counters
+#define SCENE_GEOMETRY_ARGS \
+  nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes, sdf_objects, sdf_nodes, sdf_counters
 
 INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
   SceneGeometry g;
@@ -60,7 +61,8 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
     GLOBAL const Triangle* tri = &g.triangles[index];
-    found = ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
+    found =
+        ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
     float4 s = g.spheres[index].center_radius;
     found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);

@@ -60,7 +60,7 @@ INLINE uint mask_bits(int16 m) {
   uint2 e = c.lo | c.hi;
   return e.x | e.y;
 }
-INLINE int16 bits_mask(uint bits) { return as_int16(((uint16)(bits) & LANE_BITS) != (uint16)(0u)); }
+INLINE int16 bits_mask(uint bits) { return as_int16(((uint16)(bits)&LANE_BITS) != (uint16)(0u)); }
 
 /* Loads rays[0, n) into lanes (lanes from n on are dead) and tests the planes, lane by lane. */
 INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit) {
@@ -141,9 +141,12 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   }
   float16 okx = pick_axis(kx, p->ox, p->oy, p->oz), oky = pick_axis(ky, p->ox, p->oy, p->oz);
   float16 okz = pick_axis(kz, p->ox, p->oy, p->oz);
-  float16 akx = (float16)(comp3(p0, kx)) - okx, aky = (float16)(comp3(p0, ky)) - oky, akz = (float16)(comp3(p0, kz)) - okz;
-  float16 bkx = (float16)(comp3(p1, kx)) - okx, bky = (float16)(comp3(p1, ky)) - oky, bkz = (float16)(comp3(p1, kz)) - okz;
-  float16 ckx = (float16)(comp3(p2, kx)) - okx, cky = (float16)(comp3(p2, ky)) - oky, ckz = (float16)(comp3(p2, kz)) - okz;
+  float16 akx = (float16)(comp3(p0, kx)) - okx, aky = (float16)(comp3(p0, ky)) - oky,
+          akz = (float16)(comp3(p0, kz)) - okz;
+  float16 bkx = (float16)(comp3(p1, kx)) - okx, bky = (float16)(comp3(p1, ky)) - oky,
+          bkz = (float16)(comp3(p1, kz)) - okz;
+  float16 ckx = (float16)(comp3(p2, kx)) - okx, cky = (float16)(comp3(p2, ky)) - oky,
+          ckz = (float16)(comp3(p2, kz)) - okz;
   float16 ax = akx - p->sx * akz, ay = aky - p->sy * akz;
   float16 bx = bkx - p->sx * bkz, by = bky - p->sy * bkz;
   float16 cx = ckx - p->sx * ckz, cy = cky - p->sy * ckz;
@@ -212,10 +215,12 @@ INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, uint
 }
 
 INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) {
-  return (float3)(((GLOBAL const float*)&n->lo_x)[c], ((GLOBAL const float*)&n->lo_y)[c], ((GLOBAL const float*)&n->lo_z)[c]);
+  return (float3)(((GLOBAL const float*)&n->lo_x)[c], ((GLOBAL const float*)&n->lo_y)[c],
+                  ((GLOBAL const float*)&n->lo_z)[c]);
 }
 INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) {
-  return (float3)(((GLOBAL const float*)&n->hi_x)[c], ((GLOBAL const float*)&n->hi_y)[c], ((GLOBAL const float*)&n->hi_z)[c]);
+  return (float3)(((GLOBAL const float*)&n->hi_x)[c], ((GLOBAL const float*)&n->hi_y)[c],
+                  ((GLOBAL const float*)&n->hi_z)[c]);
 }
 
 /* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest

@@ -125,27 +125,43 @@ inline float3 fabs(float3 a) { return make_float3(std::fabs(a.x), std::fabs(a.y)
 inline float3 exp(float3 a) { return make_float3(std::exp(a.x), std::exp(a.y), std::exp(a.z)); }
 #define M_PI_F 3.14159265358979323846f
 using std::asin;
-using std::cos;
-using std::sin;
 using std::atan2;
+using std::cos;
 using std::fabs;
-using std::max;
-using std::nextafter;
-using std::min;
+using std::floor;
 using std::fmax;
 using std::fmin;
-using std::floor;
-using std::pow;
-using std::sqrt;
 using std::log2;
+using std::max;
+using std::min;
+using std::nextafter;
+using std::pow;
+using std::sin;
+using std::sqrt;
 inline float clamp(float x, float lo, float hi) { return std::fmin(std::fmax(x, lo), hi); }
 inline float mix(float a, float b, float t) { return a + (b - a) * t; }
 inline bool signbit(float x) { return std::signbit(x); }
 inline float sign(float x) { return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : 0.0f); }
-inline int as_int(float f) { int i; std::memcpy(&i, &f, 4); return i; }
-inline uint as_uint(float f) { uint i; std::memcpy(&i, &f, 4); return i; }
-inline float as_float(int i) { float f; std::memcpy(&f, &i, 4); return f; }
-inline float as_float(uint i) { float f; std::memcpy(&f, &i, 4); return f; }
+inline int as_int(float f) {
+  int i;
+  std::memcpy(&i, &f, 4);
+  return i;
+}
+inline uint as_uint(float f) {
+  uint i;
+  std::memcpy(&i, &f, 4);
+  return i;
+}
+inline float as_float(int i) {
+  float f;
+  std::memcpy(&f, &i, 4);
+  return f;
+}
+inline float as_float(uint i) {
+  float f;
+  std::memcpy(&f, &i, 4);
+  return f;
+}
 inline int isfinite3(float3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 #endif /* __OPENCL_C_VERSION__ */

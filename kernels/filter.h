@@ -13,7 +13,8 @@ INLINE float filter_1d(Filter f, float d) {
   float a = fabs(d);
   if (a > f.radius) return 0.0f;
   if (f.type == FILTER_TENT) return f.radius - a;
-  if (f.type == FILTER_GAUSSIAN) return fmax(0.0f, (float)exp(-f.alpha * a * a) - (float)exp(-f.alpha * f.radius * f.radius));
+  if (f.type == FILTER_GAUSSIAN)
+    return fmax(0.0f, (float)exp(-f.alpha * a * a) - (float)exp(-f.alpha * f.radius * f.radius));
   return 1.0f;
 }
 

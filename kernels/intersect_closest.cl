@@ -14,6 +14,7 @@ __kernel void intersect_closest(uint first, uint count, __global const Ray* rays
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
 __kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
                                        SCENE_GEOMETRY_PARAMS) {
-  intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays + first, hits, get_global_id(0) * PACKET_SIZE, count, 0);
+  intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays + first, hits, get_global_id(0) * PACKET_SIZE, count,
+                        0);
 }
 #endif

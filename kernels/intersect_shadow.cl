@@ -35,6 +35,7 @@ __kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay
   intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
   for (uint k = 0; k < n; ++k) /* as intersect_shadow: scaled by (1, 1, 1, 0) when unblocked, by 0 when blocked */
     if (r[k].dir.w >= 0.0f)
-      shadow_rays[(base + k) * slots + slot].radiance *= h[k].prim == PRIM_NONE ? (float4)(1.0f, 1.0f, 1.0f, 0.0f) : (float4)(0.0f);
+      shadow_rays[(base + k) * slots + slot].radiance *=
+          h[k].prim == PRIM_NONE ? (float4)(1.0f, 1.0f, 1.0f, 0.0f) : (float4)(0.0f);
 }
 #endif

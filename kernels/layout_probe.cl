@@ -3,9 +3,9 @@
 #include "types.h"
 
 #define PROBE_SIZE(T) out[n++] = (uint)sizeof(T);
-#define PROBE_OFFSET(T, f)                               \
-  {                                                      \
-    T probe_value;                                       \
+#define PROBE_OFFSET(T, f)                                          \
+  {                                                                 \
+    T probe_value;                                                  \
     out[n++] = (uint)((char*)&probe_value.f - (char*)&probe_value); \
   }
 

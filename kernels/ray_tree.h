@@ -189,7 +189,8 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
   } else if (m->fresnel != FRESNEL_NONE) {
     float n_out = FEATURE(FEATURE_REFRACTION) ? medium_ior(materials, medium) : 1.0f;
     float ct = refracted_cos(cos_i, n_out, m->ior);
-    wr = kr * (m->fresnel == FRESNEL_SCHLICK ? fresnel_schlick(cos_i, ct, n_out, m->ior) : fresnel_dielectric(cos_i, ct, n_out, m->ior));
+    wr = kr * (m->fresnel == FRESNEL_SCHLICK ? fresnel_schlick(cos_i, ct, n_out, m->ior)
+                                             : fresnel_dielectric(cos_i, ct, n_out, m->ior));
   }
   /* A shading normal may bend a child to the wrong side of the surface: then the geometric normal decides. */
   float3 r = reflect_dir(d, n);

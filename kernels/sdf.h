@@ -129,8 +129,8 @@ INLINE int sdf_span(float3 o, float3 u, float3 lo, float3 hi, float* s0, float* 
 }
 
 typedef struct SdfMarch {
-  float t;     /* the hit, in units of the ray direction (when hit) */
-  uint steps;  /* distance evaluations */
+  float t;    /* the hit, in units of the ray direction (when hit) */
+  uint steps; /* distance evaluations */
   int hit;
   int capped;  /* ended by SDF_MAX_STEPS: a miss */
   int marched; /* the ray reached the bounds within [tmin, tmax]: a march to count */
@@ -156,7 +156,7 @@ INLINE SdfMarch sdf_march(GLOBAL const SdfNode* nodes, GLOBAL const SdfObject* o
   float inv_lipschitz = obj->hi.w, side = 1.0f, omega = SDF_OMEGA, step = 0.0f, s_prev = s0, r_prev = 0.0f;
   int leaving = 0;
   for (float s = s0; m.steps < SDF_MAX_STEPS;) {
-    if (!(s <= s1)) { /* out of the bounds, or beyond tmax */
+    if (!(s <= s1)) {                             /* out of the bounds, or beyond tmax */
       if (omega > 1.0f && s_prev + r_prev < s1) { /* by an over-relaxed step: the surface may lie between */
         omega = 1.0f;
         s = s_prev + r_prev;

@@ -149,7 +149,8 @@ INLINE uint prim_material(SceneGeometry g, uint ref) {
  * shadows are straight), up to MAX_SHADOW_CROSSINGS surfaces. */
 INLINE float3 shadow_transmittance(SceneGeometry g, GLOBAL const Material* materials, Ray r, uint transmissive) {
   float3 zero = make_float3(0.0f, 0.0f, 0.0f), t = make_float3(1.0f, 1.0f, 1.0f);
-  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive) return intersect_bvh4(g, r, 1).prim == PRIM_NONE ? t : zero;
+  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive)
+    return intersect_bvh4(g, r, 1).prim == PRIM_NONE ? t : zero;
   for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
     Hit h = intersect_bvh4(g, r, 0);
     if (h.prim == PRIM_NONE) return t;
@@ -193,7 +194,8 @@ INLINE int light_shadow_ray(SceneGeometry g, ShadingData sd, GLOBAL const Light*
   float dist = 0.0f;
   float3 c = make_float3(0.0f, 0.0f, 0.0f);
   if (light_incidence(L, q, sp.p, &l, &dist, &ip) && dot(sp.ng, l) > 0.0f)
-    c = FEATURE(FEATURE_SURFACE_DETAIL) && sp.shading == SHADING_GOURAUD ? gouraud_light(g, sd, L, q, m, od, sp, eye) : direct_light(m, od, sp.n, l, v, ip);
+    c = FEATURE(FEATURE_SURFACE_DETAIL) && sp.shading == SHADING_GOURAUD ? gouraud_light(g, sd, L, q, m, od, sp, eye)
+                                                                         : direct_light(m, od, sp.n, l, v, ip);
   c = c * weight;
   if (max3(c) < SHADOW_MIN_RADIANCE) {
     kill_shadow_ray(out);
@@ -212,7 +214,8 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
                               SurfacePoint sp, float3 eye, float3 v, float3 weight, PathState path,
                               GLOBAL ShadowRay* shadow_out, GLOBAL uint* counters) {
   uint slot = 0;
-  uint key = path.sample + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one key per ray of the tree */
+  uint key =
+      path.sample + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one key per ray of the tree */
   for (uint j = 0; j < sc.num_lights; ++j) {
     GLOBAL const Light* L = &sd.lights[j];
     uint n = FEATURE(FEATURE_AREA_LIGHTS) ? light_samples(L) : 1u;
@@ -230,10 +233,12 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
 /* Shades one ray of the tree at its hit (or miss). Returns the radiance that needs no shadow test, writes
  * sc.shadow_slots shadow rays to shadow_out (light_samples(L) per light, dead where it cannot contribute) and up
  * to two children to child_rays/child_paths/child_media ([0] reflection, [1] refraction or pass-through; dead ones
- * have tmax < 0; child_media only with FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the absorption on its way. */
+ * have tmax < 0; child_media only with FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the
+ * absorption on its way. */
 INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstants sc, Ray ray, Hit hit, PathState path,
                                   MediumStack medium, GLOBAL ShadowRay* shadow_out, GLOBAL Ray* child_rays,
-                                  GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
+                                  GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media,
+                                  GLOBAL uint* counters) {
   int spawns = (FEATURE(FEATURE_REFLECTION) || FEATURE(FEATURE_REFRACTION)) && sc.max_depth > 0;
   if (spawns) { /* without secondary rays the child slots do not exist */
     kill_ray(&child_rays[0]);

@@ -20,7 +20,7 @@ typedef struct ShadingData {
   GLOBAL const float4* texels;
 } ShadingData;
 
-#define SHADING_DATA_PARAMS                                                                   \
+#define SHADING_DATA_PARAMS                                                                                  \
   GLOBAL const Material *materials, GLOBAL const Light *lights, GLOBAL const TriangleAttributes *attributes, \
       GLOBAL const TextureInfo *textures, GLOBAL const float4 *texels
 #define SHADING_DATA_ARGS materials, lights, attributes, textures, texels
@@ -36,19 +36,20 @@ INLINE ShadingData shading_data(SHADING_DATA_PARAMS) {
 }
 
 typedef struct SurfacePoint {
-  float3 p;  /* the hit position */
-  float3 ng; /* geometric unit normal, turned to face the incoming ray */
-  float3 n;  /* shading unit normal, on the same side as ng */
+  float3 p;    /* the hit position */
+  float3 ng;   /* geometric unit normal, turned to face the incoming ray */
+  float3 n;    /* shading unit normal, on the same side as ng */
   float3 bary; /* a triangle's barycentrics (weights of v0, v1, v2) */
   float u, v;  /* texture coordinates */
   uint material;
   uint object;
-  uint shading; /* SHADING_* */
+  uint shading;  /* SHADING_* */
   uint triangle; /* the triangle's index, or NO_INDEX */
   int front;     /* 1 when the ray hit the side the primitive's normal points to */
-  float3 dir;      /* the ray's unit direction */
-  float cone;      /* the width of the ray's cone at the hit (cone.h), world units; 0 samples textures at the point */
-  float curvature; /* 1 / R toward the ray (negative where concave: a sphere seen from inside); 0 where flat or unknown */
+  float3 dir;    /* the ray's unit direction */
+  float cone;    /* the width of the ray's cone at the hit (cone.h), world units; 0 samples textures at the point */
+  float
+      curvature; /* 1 / R toward the ray (negative where concave: a sphere seen from inside); 0 where flat or unknown */
   float uv_density; /* texture coordinates per world unit at the point (the square root of the uv area over the area) */
 } SurfacePoint;
 
@@ -66,7 +67,8 @@ INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hi
   GLOBAL const TriangleAttributes* a = &sd.attributes[tri->attributes];
   sp->u = sp->bary.x * a->uv01.x + sp->bary.y * a->uv01.z + sp->bary.z * a->uv2.x;
   sp->v = sp->bary.x * a->uv01.y + sp->bary.y * a->uv01.w + sp->bary.z * a->uv2.y;
-  float uv_area = fabs((a->uv01.z - a->uv01.x) * (a->uv2.y - a->uv01.y) - (a->uv2.x - a->uv01.x) * (a->uv01.w - a->uv01.y));
+  float uv_area =
+      fabs((a->uv01.z - a->uv01.x) * (a->uv2.y - a->uv01.y) - (a->uv2.x - a->uv01.x) * (a->uv01.w - a->uv01.y));
   float area = length(cross(p1 - p0, p2 - p0));
   sp->uv_density = area > 0.0f ? sqrt(uv_area / area) : 0.0f;
   if (tri->shading == SHADING_FLAT) return;
@@ -207,7 +209,8 @@ INLINE float texture_footprint(ShadingData sd, uint index, SurfacePoint sp) {
 INLINE float3 material_color(ShadingData sd, GLOBAL const Material* m, SurfacePoint sp) {
   float3 od = to_float3(m->color);
   if (!FEATURE(FEATURE_SURFACE_DETAIL)) return od;
-  if (m->texture != NO_INDEX) return od * sample_texture(sd, m->texture, sp.u, sp.v, texture_footprint(sd, m->texture, sp));
+  if (m->texture != NO_INDEX)
+    return od * sample_texture(sd, m->texture, sp.u, sp.v, texture_footprint(sd, m->texture, sp));
   if (m->pattern == PATTERN_CHECKER) {
     float3 q = (sp.p - (0.5f * m->pattern_scale) * sp.ng) / m->pattern_scale;
     float3 h = cone_footprint(sp.cone / m->pattern_scale, sp.dir, sp.ng);

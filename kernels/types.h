@@ -2,7 +2,8 @@
  *
  * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes), so the
  * layout is the same under both compilers; the host checks sizes and offsets with static_asserts below and
- * tests/kernels/layout_test.cpp checks the device's view. Elements refer to each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
+ * tests/kernels/layout_test.cpp checks the device's view. Elements refer to each other by uint index; PRIM_NONE /
+ * NO_INDEX mean "none". */
 #ifndef RAYTREE_TYPES_H
 #define RAYTREE_TYPES_H
 
@@ -16,8 +17,8 @@
 #define FEATURE_TRIANGLES (1u << 0)
 #define FEATURE_SPHERES (1u << 1)
 #define FEATURE_PLANES (1u << 2)
-#define FEATURE_REFLECTION (1u << 3)   /* mirror reflection rays */
-#define FEATURE_REFRACTION (1u << 4)   /* dielectrics: refraction, Fresnel, media */
+#define FEATURE_REFLECTION (1u << 3)     /* mirror reflection rays */
+#define FEATURE_REFRACTION (1u << 4)     /* dielectrics: refraction, Fresnel, media */
 #define FEATURE_SURFACE_DETAIL (1u << 5) /* vertex normals (Phong, Gouraud), textures, checkers */
 #define FEATURE_SPOT_LIGHTS (1u << 6)
 #define FEATURE_TRANSMISSIVE_SHADOWS (1u << 7)
@@ -72,7 +73,7 @@ typedef struct PathState {
  * FEATURE_REFRACTION keep it: in a queue of its own beside the path states, so other scenes' rays are lean. */
 typedef struct MediumStack {
   uint media[MEDIUM_STACK_SIZE];
-  uint count;  /* entries used in media[] */
+  uint count; /* entries used in media[] */
   uint passes;
 } MediumStack;
 
@@ -80,13 +81,13 @@ typedef struct MediumStack {
 #define COUNTER_SHADOW 0
 #define COUNTER_REFLECTION 1
 #define COUNTER_REFRACTION 2
-#define COUNTER_CUT_BY_WEIGHT 3 /* child rays not traced: weight below the cutoff */
-#define COUNTER_CUT_BY_DEPTH 4  /* child rays not traced: beyond the depth limit */
+#define COUNTER_CUT_BY_WEIGHT 3  /* child rays not traced: weight below the cutoff */
+#define COUNTER_CUT_BY_DEPTH 4   /* child rays not traced: beyond the depth limit */
 #define COUNTER_TOTAL_INTERNAL 5 /* refractions turned into reflections */
 #define COUNTER_DEPTH_BASE 8     /* + d: rays of depth d shaded (d <= MAX_TREE_DEPTH) */
 #define MAX_TREE_DEPTH 64
 #define COUNTER_LIGHT_BASE (COUNTER_DEPTH_BASE + MAX_TREE_DEPTH + 1) /* + j: live shadow rays toward light j */
-#define MAX_COUNTED_LIGHTS 32 /* lights from the last one on share its counter */
+#define MAX_COUNTED_LIGHTS 32                                        /* lights from the last one on share its counter */
 #define NUM_COUNTERS (COUNTER_LIGHT_BASE + MAX_COUNTED_LIGHTS)
 
 /* Sphere-tracing counters, kept by intersection (SceneGeometry.sdf_counters, a buffer of the geometry): every
@@ -156,13 +157,13 @@ typedef struct Plane {
 } Plane;
 
 /* SDF expression nodes (SdfNode.op): primitives in their own frame, then the operations on two operands. */
-#define SDF_SPHERE 0u        /* params.x radius */
-#define SDF_BOX 1u           /* params.xyz half extents */
-#define SDF_ROUNDED_BOX 2u   /* params.xyz half extents (outer), w edge radius */
-#define SDF_TORUS 3u         /* around the y axis: params.x major radius, y minor radius */
-#define SDF_CYLINDER 4u      /* capped, along y: params.x radius, y half height */
-#define SDF_CAPSULE 5u       /* the segment y in [-h, h] swept by a sphere: params.x radius, y h */
-#define SDF_PLANE 6u         /* the half-space dot(params.xyz, p) <= params.w (unit normal) */
+#define SDF_SPHERE 0u      /* params.x radius */
+#define SDF_BOX 1u         /* params.xyz half extents */
+#define SDF_ROUNDED_BOX 2u /* params.xyz half extents (outer), w edge radius */
+#define SDF_TORUS 3u       /* around the y axis: params.x major radius, y minor radius */
+#define SDF_CYLINDER 4u    /* capped, along y: params.x radius, y half height */
+#define SDF_CAPSULE 5u     /* the segment y in [-h, h] swept by a sphere: params.x radius, y h */
+#define SDF_PLANE 6u       /* the half-space dot(params.xyz, p) <= params.w (unit normal) */
 #define SDF_UNION 8u
 #define SDF_INTERSECTION 9u
 #define SDF_DIFFERENCE 10u   /* a minus b */
@@ -198,12 +199,12 @@ typedef struct TextureInfo {
   uint offset, width, height, levels;
 } TextureInfo;
 
-#define SPECULAR_PHONG 0u /* (r.v)^n */
-#define SPECULAR_BLINN 1u /* (h.n)^n */
+#define SPECULAR_PHONG 0u    /* (r.v)^n */
+#define SPECULAR_BLINN 1u    /* (h.n)^n */
 #define HIGHLIGHT_PLASTIC 0u /* the highlight takes the light's colour */
 #define HIGHLIGHT_METAL 1u   /* the highlight takes the object's colour */
 #define PATTERN_NONE 0u
-#define PATTERN_CHECKER 1u /* 3-D checker of cells pattern_scale wide: color and color2 alternate */
+#define PATTERN_CHECKER 1u    /* 3-D checker of cells pattern_scale wide: color and color2 alternate */
 #define FRESNEL_NONE 0u       /* constant kr and kt, as in Whitted 1980 */
 #define FRESNEL_SCHLICK 1u    /* Schlick's approximation */
 #define FRESNEL_DIELECTRIC 2u /* the exact unpolarised dielectric equations */
@@ -235,15 +236,16 @@ typedef struct Material {
 #define LIGHT_SPOT 2u
 #define LIGHT_QUAD 3u     /* position: a corner; edge1, edge2: its edges; emits toward cross(edge1, edge2) */
 #define LIGHT_TRIANGLE 4u /* position, position + edge1, position + edge2; emits toward cross(edge1, edge2) */
-#define LIGHT_DISC 5u     /* position: the centre; direction: the unit normal it emits toward; edge1, edge2: radius-long
-                           * orthogonal axes in its plane */
-#define LIGHT_LINE 6u     /* the segment from position to position + edge1 */
+#define LIGHT_DISC                                                                                                   \
+  5u                  /* position: the centre; direction: the unit normal it emits toward; edge1, edge2: radius-long \
+                       * orthogonal axes in its plane */
+#define LIGHT_LINE 6u /* the segment from position to position + edge1 */
 
 /* Attenuation is 1 / (kc + kl d + kq d^2) for point, spot and line lights; directional lights have none.
  * Area lights (quad, triangle, disc) emit radiance `intensity` from their front side, with no attenuation
  * but the form factor (kernels/shade.h). Sampled lights (area and line lights) cast `samples` shadow rays
- * (a square number for area lights); the others cast one. A spot light scales by clamp((cos a - cos_outer) / (cos_inner - cos_outer), 0, 1)^falloff, where a is the
- * angle between its axis and the direction to the point. */
+ * (a square number for area lights); the others cast one. A spot light scales by clamp((cos a - cos_outer) / (cos_inner
+ * - cos_outer), 0, 1)^falloff, where a is the angle between its axis and the direction to the point. */
 typedef struct Light {
   float4 position;  /* point, spot */
   float4 direction; /* unit; the direction the light travels (directional, spot axis) */
@@ -252,7 +254,7 @@ typedef struct Light {
   uint type;
   float cos_inner, cos_outer, falloff;
   uint samples; /* shadow rays per shaded point: 1 but for area and line lights */
-  float4 edge1;  /* quad, triangle, disc, line: see LIGHT_*; w unused */
+  float4 edge1; /* quad, triangle, disc, line: see LIGHT_*; w unused */
   float4 edge2;
 } Light;
 
@@ -295,7 +297,7 @@ typedef struct GBufferSample {
   float4 albedo;   /* rgb the object colour Od at the hit (texture, checker or plain colour); w unused */
   uint object;     /* index into the scene's objects */
   uint material;
-  uint prim;       /* the primitive reference (kind and index, as Hit::prim) */
+  uint prim; /* the primitive reference (kind and index, as Hit::prim) */
   uint pad;
 } GBufferSample;
 
@@ -315,15 +317,33 @@ typedef struct SceneConstants {
 
 /* The layout checked on both sides: sizes, and the offsets of fields that follow float4s. The host checks it
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
-#define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                          \
-  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) \
-      SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter) SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample) OFFSET(SdfNode, params) \
-      OFFSET(SdfNode, op) OFFSET(SdfNode, k) OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object) OFFSET(Ray, dir) OFFSET(Hit, prim)          \
-      OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(MediumStack, count) OFFSET(MediumStack, passes) OFFSET(ShadowRay, radiance) OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)       \
-      OFFSET(Triangle, material) OFFSET(Triangle, attributes) OFFSET(TriangleAttributes, uv2) OFFSET(Sphere, material) OFFSET(Plane, material) OFFSET(Material, emission)    \
-      OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) OFFSET(Material, kt) OFFSET(Light, intensity) OFFSET(Light, kc)          \
-      OFFSET(Light, cos_inner) OFFSET(Light, samples) OFFSET(Light, edge2) OFFSET(PathState, sample) OFFSET(Camera, spp) OFFSET(SceneConstants, shadow_slots) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(Camera, cone) OFFSET(SceneConstants, num_lights) OFFSET(SceneConstants, transmissive_shadows) OFFSET(Filter, alpha) \
-      OFFSET(GBufferSample, albedo) OFFSET(GBufferSample, object) OFFSET(GBufferSample, prim)
+/* clang-format off */
+#define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
+  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
+  SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
+  SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
+  OFFSET(Ray, dir)                                                                                          \
+  OFFSET(Hit, prim)                                                                                         \
+  OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(PathState, sample)  \
+  OFFSET(MediumStack, count) OFFSET(MediumStack, passes)                                                    \
+  OFFSET(ShadowRay, radiance)                                                                               \
+  OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)                                                            \
+  OFFSET(Triangle, material) OFFSET(Triangle, attributes)                                                   \
+  OFFSET(TriangleAttributes, uv2)                                                                           \
+  OFFSET(Sphere, material)                                                                                  \
+  OFFSET(Plane, material)                                                                                   \
+  OFFSET(Material, emission) OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) \
+  OFFSET(Material, kt)                                                                                      \
+  OFFSET(Light, intensity) OFFSET(Light, kc) OFFSET(Light, cos_inner) OFFSET(Light, samples)                \
+  OFFSET(Light, edge2)                                                                                      \
+  OFFSET(Camera, spp) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(Camera, cone)                         \
+  OFFSET(Filter, alpha)                                                                                     \
+  OFFSET(SceneConstants, shadow_slots) OFFSET(SceneConstants, num_lights)                                   \
+  OFFSET(SceneConstants, transmissive_shadows)                                                              \
+  OFFSET(SdfNode, params) OFFSET(SdfNode, op) OFFSET(SdfNode, k)                                            \
+  OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object)                                  \
+  OFFSET(GBufferSample, albedo) OFFSET(GBufferSample, object) OFFSET(GBufferSample, prim)
+/* clang-format on */
 
 #ifndef __OPENCL_C_VERSION__
 #include <cstddef>
@@ -347,14 +367,16 @@ RT_CHECK_LAYOUT(Filter, 16);
 RT_CHECK_LAYOUT(SceneConstants, 64);
 RT_CHECK_LAYOUT(SdfNode, 80);
 RT_CHECK_LAYOUT(SdfObject, 48);
-static_assert(offsetof(SdfNode, params) == 48 && offsetof(SdfNode, op) == 64 && offsetof(SdfNode, k) == 72, "SdfNode fields");
+static_assert(offsetof(SdfNode, params) == 48 && offsetof(SdfNode, op) == 64 && offsetof(SdfNode, k) == 72,
+              "SdfNode fields");
 static_assert(offsetof(SdfObject, first) == 32 && offsetof(SdfObject, object) == 44, "SdfObject fields");
 RT_CHECK_LAYOUT(GBufferSample, 64);
 static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
-static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80, "Light fields");
+static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80,
+              "Light fields");
 static_assert(offsetof(Camera, width) == 64 && offsetof(Camera, cone) == 80, "Camera fields");
-static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, kind) == 22 && offsetof(PathState, cone_width) == 24 &&
-                  offsetof(PathState, sample) == 28,
+static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, kind) == 22 &&
+                  offsetof(PathState, cone_width) == 24 && offsetof(PathState, sample) == 28,
               "PathState fields");
 static_assert(offsetof(MediumStack, count) == 16, "MediumStack fields");
 static_assert(offsetof(ShadowRay, radiance) == 32, "ShadowRay fields");

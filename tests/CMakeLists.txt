@@ -57,3 +57,6 @@ endif()
 gtest_discover_tests(raytree_tests
   DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT ${RAYTREE_TEST_TIMEOUT} ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
+
+# Formatting: every source as clang-format and .clang-format make it (tests/format.sh --fix repairs it).
+add_test(NAME Format.Clean COMMAND bash ${CMAKE_SOURCE_DIR}/tests/format.sh)

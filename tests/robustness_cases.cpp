@@ -28,9 +28,12 @@ auto expect_distances(std::vector<float> expected, float rel_tol) {
     for (size_t i = 0; i < hits.size(); ++i) {
       bool hit = hits[i].prim != PRIM_NONE;
       float e = expected[i];
-      if (std::isnan(e)) wrong += hit;
-      else if (std::isinf(e)) wrong += !hit;
-      else wrong += !hit || !(std::fabs(hits[i].t - e) <= rel_tol * std::fmax(1.0f, std::fabs(e)));
+      if (std::isnan(e))
+        wrong += hit;
+      else if (std::isinf(e))
+        wrong += !hit;
+      else
+        wrong += !hit || !(std::fabs(hits[i].t - e) <= rel_tol * std::fmax(1.0f, std::fabs(e)));
     }
     return wrong;
   };
@@ -50,21 +53,25 @@ void add_quad(Scene& s, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
 }
 
 // A UV sphere whose triangles share their vertices bit for bit.
-std::vector<glm::vec3> sphere_mesh(Scene& s, glm::vec3 c, float r, int rings, int segs, std::vector<std::pair<int, int>>& edges) {
+std::vector<glm::vec3> sphere_mesh(Scene& s, glm::vec3 c, float r, int rings, int segs,
+                                   std::vector<std::pair<int, int>>& edges) {
   std::vector<glm::vec3> v;
   v.push_back(c + glm::vec3(0, r, 0));
   for (int i = 1; i < rings; ++i)
     for (int j = 0; j < segs; ++j) {
       double th = M_PI * i / rings, ph = 2 * M_PI * j / segs;
-      v.push_back(c + glm::vec3(float(r * std::sin(th) * std::cos(ph)), float(r * std::cos(th)), float(r * std::sin(th) * std::sin(ph))));
+      v.push_back(c + glm::vec3(float(r * std::sin(th) * std::cos(ph)), float(r * std::cos(th)),
+                                float(r * std::sin(th) * std::sin(ph))));
     }
   v.push_back(c + glm::vec3(0, -r, 0));
   int south = int(v.size()) - 1;
   auto at = [&](int i, int j) { return 1 + (i - 1) * segs + (j % segs); };
   std::map<std::pair<int, int>, int> edge_set;
   auto tri = [&](int a, int b, int d) {
-    s.triangles.push_back(make_triangle(to_float4(v[size_t(a)]), to_float4(v[size_t(b)]), to_float4(v[size_t(d)]), 0, 0));
-    for (auto [p, q] : {std::pair{a, b}, std::pair{b, d}, std::pair{d, a}}) edge_set[{std::min(p, q), std::max(p, q)}] = 1;
+    s.triangles.push_back(
+        make_triangle(to_float4(v[size_t(a)]), to_float4(v[size_t(b)]), to_float4(v[size_t(d)]), 0, 0));
+    for (auto [p, q] : {std::pair{a, b}, std::pair{b, d}, std::pair{d, a}})
+      edge_set[{std::min(p, q), std::max(p, q)}] = 1;
   };
   for (int j = 0; j < segs; ++j) {
     tri(0, at(1, j + 1), at(1, j));
@@ -134,8 +141,8 @@ Case slab_axis_parallel() {
     for (float sign : {1.0f, -1.0f})
       for (float e1 : others)
         for (float e2 : others)
-          for (int k = 1; k < n; ++k)            // on the internal grid planes, where node faces lie
-            for (int m = 1; m < 2 * n; ++m) {    // on grid lines (even m) and between them (odd m)
+          for (int k = 1; k < n; ++k)          // on the internal grid planes, where node faces lie
+            for (int m = 1; m < 2 * n; ++m) {  // on grid lines (even m) and between them (odd m)
               glm::vec3 d, o;
               d[axis] = sign;
               d[(axis + 1) % 3] = e1;
@@ -176,15 +183,16 @@ Case self_intersection(float offset) {
                         {{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}},
                         {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}}, {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}};
   for (auto& f : faces)
-    add_quad(c.scene, corner(f[0][0], f[0][1], f[0][2]), corner(f[1][0], f[1][1], f[1][2]), corner(f[2][0], f[2][1], f[2][2]),
-             corner(f[3][0], f[3][1], f[3][2]));
+    add_quad(c.scene, corner(f[0][0], f[0][1], f[0][2]), corner(f[1][0], f[1][1], f[1][2]),
+             corner(f[2][0], f[2][1], f[2][2]), corner(f[3][0], f[3][1], f[3][2]));
   glm::vec3 light = glm::normalize(glm::vec3(0.0f, 1.0f, 1.0f));  // shadows fall toward -z, 2 s long
   std::vector<float> expected;
   unsigned seed = 11;
   auto shadow_ray = [&](float x, float z, bool shadowed) {
     // The point as shading computes it: barycentric interpolation on the plane triangle under it.
     glm::vec3 target = C + s * glm::vec3(x, 0.0f, z);
-    glm::vec3 a = C + s * glm::vec3(-20.0f + 10.0f * std::floor((x + 20.0f) / 10.0f), 0.0f, -20.0f + 10.0f * std::floor((z + 20.0f) / 10.0f));
+    glm::vec3 a = C + s * glm::vec3(-20.0f + 10.0f * std::floor((x + 20.0f) / 10.0f), 0.0f,
+                                    -20.0f + 10.0f * std::floor((z + 20.0f) / 10.0f));
     glm::vec3 b = a + glm::vec3(0.0f, 0.0f, 10.0f * s), d = a + glm::vec3(10.0f * s, 0.0f, 0.0f);
     float u = (target.z - a.z) / (10.0f * s), v = (target.x - a.x) / (10.0f * s);
     glm::vec3 p = (1.0f - u - v) * a + u * b + v * d;
@@ -215,7 +223,8 @@ double exact_sphere_t(glm::dvec3 o, glm::dvec3 d, glm::dvec3 center, double r) {
   return lo > 0 ? lo : (hi > 0 ? hi : NAN);
 }
 
-Case sphere_case(const std::string& name, glm::vec3 center, float r, glm::vec3 origin, std::vector<glm::vec3> dirs, float rel_tol) {
+Case sphere_case(const std::string& name, glm::vec3 center, float r, glm::vec3 origin, std::vector<glm::vec3> dirs,
+                 float rel_tol) {
   Case c;
   c.name = name;
   c.scene = empty_scene(name);
@@ -246,10 +255,11 @@ Case small_far_sphere() {
 Case huge_near_sphere() {
   std::vector<glm::vec3> dirs;
   for (int i = 0; i < 200; ++i)
-    for (int j = 0; j < 200; ++j) dirs.push_back(glm::vec3(-30.0f + 60.0f * i / 199.0f, -1.0f, -30.0f + 60.0f * j / 199.0f));
+    for (int j = 0; j < 200; ++j)
+      dirs.push_back(glm::vec3(-30.0f + 60.0f * i / 199.0f, -1.0f, -30.0f + 60.0f * j / 199.0f));
   // Hits 1 to ~30 units away on a sphere of radius 1e4: the coordinates' ulp (1e-3) bounds the accuracy.
-  return sphere_case("radius-1e4 sphere seen from 1 unit above", glm::vec3(0.0f, -1e4f, 0.0f), 1e4f, glm::vec3(0.0f, 1.0f, 0.0f),
-                     dirs, 1e-3f);
+  return sphere_case("radius-1e4 sphere seen from 1 unit above", glm::vec3(0.0f, -1e4f, 0.0f), 1e4f,
+                     glm::vec3(0.0f, 1.0f, 0.0f), dirs, 1e-3f);
 }
 
 Case invalid_geometry_and_rays() {
@@ -261,7 +271,8 @@ Case invalid_geometry_and_rays() {
   for (int i = 0; i < 10; ++i) {
     add_quad(c.scene, {nan, 0, 0}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1});
     add_quad(c.scene, {inf, 0, 0}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1});
-    c.scene.triangles.push_back(make_triangle(make_float4(0, 0, 2, 0), make_float4(1, 1, 2, 0), make_float4(2, 2, 2, 0), 0, 0));
+    c.scene.triangles.push_back(
+        make_triangle(make_float4(0, 0, 2, 0), make_float4(1, 1, 2, 0), make_float4(2, 2, 2, 0), 0, 0));
   }
   std::vector<float> expected;
   unsigned seed = 3;
@@ -273,8 +284,8 @@ Case invalid_geometry_and_rays() {
     expected.push_back(kMiss);
   }
   glm::vec3 o(0.5f, 0.5f, 5.0f), d(0, 0, -1);
-  for (Ray r : {ray({nan, 0.5f, 5}, d), ray(o, {0, nan, -1}), ray({inf, 0.5f, 5}, d), ray(o, {0, 0, -inf}), ray(o, {0, 0, 0}),
-                ray(o, d, 3.0f, 2.0f), ray(o, d, nan, inf), ray(o, d, 0.0f, nan)}) {
+  for (Ray r : {ray({nan, 0.5f, 5}, d), ray(o, {0, nan, -1}), ray({inf, 0.5f, 5}, d), ray(o, {0, 0, -inf}),
+                ray(o, {0, 0, 0}), ray(o, d, 3.0f, 2.0f), ray(o, d, nan, inf), ray(o, d, 0.0f, nan)}) {
     c.rays.push_back(r);
     expected.push_back(kMiss);
   }

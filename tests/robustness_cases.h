@@ -28,12 +28,14 @@ Case watertight_sphere(glm::vec3 center, float radius, int origins);
 
 // 2. Axis-parallel rays (other components +0, -0, +-1e-40) from origins on the internal grid planes of a
 //    subdivided closed unit cube (where BVH node faces lie): each must hit the face it travels to, at the
-//    right distance (a ray starting exactly on a face hits it at t = 0: tmin is inclusive); the same rays outside the cube, passing along it, must miss.
+//    right distance (a ray starting exactly on a face hits it at t = 0: tmin is inclusive); the same rays outside the
+//    cube, passing along it, must miss.
 Case slab_axis_parallel();
 
 // 3. Shadow rays from points on a lit plane at `offset` from the origin, leaving by offset_ray: none may
 //    hit the plane (acne); points beside a thin wall standing on the plane, in its shadow, must stay shadowed
-//    (contact shadows, in the near half of the 2-unit-long shadow). Geometry scales with the offset so that it stays representable.
+//    (contact shadows, in the near half of the 2-unit-long shadow). Geometry scales with the offset so that it stays
+//    representable.
 Case self_intersection(float offset);
 
 // 4. A unit sphere 1e4 away: rays across its disc must hit or miss as the exact (double) answer says, away

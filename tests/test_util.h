@@ -150,7 +150,8 @@ inline void expect_input_error(const std::function<void()>& load, std::initializ
     ADD_FAILURE() << "accepted: " << context;
   } catch (const InputError& e) {
     std::string msg = e.what();
-    for (const std::string& part : parts) EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+    for (const std::string& part : parts)
+      EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
   }
 }
 

@@ -21,12 +21,12 @@
 #include <optional>
 #include <ostream>
 
-#include "opencl/ray_caster.h"
 #include "embree/embree_scene.h"
-#include "util/errors.h"
-#include "render/render.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "opencl/ray_caster.h"
+#include "opencl/render_opencl.h"
+#include "render/render.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -37,12 +37,14 @@ using nlohmann::json;
 
 constexpr int kTile = 4, kLanes = kTile * kTile;
 constexpr BuildQuality kQuality = BuildQuality::high;  // EmbreeScene builds at RTC_BUILD_QUALITY_HIGH too
-constexpr float kRelativeT = 1e-4f;                   // closest hits on different primitives agree within this
+constexpr float kRelativeT = 1e-4f;                    // closest hits on different primitives agree within this
 
-const char* const kDefaultScenes[] = {
-    "../shared/scenes/stanford_dragon/dragon_vrip.ply.gz", "../shared/scenes/sponza_dabrovic/sponza.obj.gz",
-    "../shared/scenes/sibenik/sibenik.obj",                "../shared/scenes/stanford_bunny/stanford-bunny.obj",
-    "../shared/scenes/spd_haines/balls.nff",               "scenes/whitted.json"};
+const char* const kDefaultScenes[] = {"../shared/scenes/stanford_dragon/dragon_vrip.ply.gz",
+                                      "../shared/scenes/sponza_dabrovic/sponza.obj.gz",
+                                      "../shared/scenes/sibenik/sibenik.obj",
+                                      "../shared/scenes/stanford_bunny/stanford-bunny.obj",
+                                      "../shared/scenes/spd_haines/balls.nff",
+                                      "scenes/whitted.json"};
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
@@ -162,8 +164,9 @@ size_t count_mismatches(const std::vector<Ray>& rays, const std::vector<Hit>& a,
     if (++n <= 3) {
       const Ray& r = rays[i];
       char buf[200];
-      std::snprintf(buf, sizeof buf, "(%.9g %.9g %.9g) dir (%.9g %.9g %.9g) t [%.9g, %.9g]", double(r.org.x), double(r.org.y),
-                    double(r.org.z), double(r.dir.x), double(r.dir.y), double(r.dir.z), double(r.org.w), double(r.dir.w));
+      std::snprintf(buf, sizeof buf, "(%.9g %.9g %.9g) dir (%.9g %.9g %.9g) t [%.9g, %.9g]", double(r.org.x),
+                    double(r.org.y), double(r.org.z), double(r.dir.x), double(r.dir.y), double(r.dir.z),
+                    double(r.org.w), double(r.dir.w));
       log << "bench: " << what << " mismatch on ray " << i << " " << buf << ": " << describe_hit(a[i]) << " vs "
           << describe_hit(b[i]) << "\n";
     }
@@ -232,7 +235,8 @@ void replay_packets(Replayers& r, const Packets& p, KindResult& k, const std::ve
     k.opencl_packet_ms = opencl_ms(r, rays, k.any_hit, true, cl_hits);
   }
   k.embree16_ms = median_ms(r.runs, [&] { return wall_ms([&] { embree16(r.embree, p, k.any_hit, lane_hits); }); });
-  k.packet_mismatches = count_mismatches(rays, cl_hits, live(p, lane_hits), k.any_hit, k.name + " OpenCL/Embree16", r.log);
+  k.packet_mismatches =
+      count_mismatches(rays, cl_hits, live(p, lane_hits), k.any_hit, k.name + " OpenCL/Embree16", r.log);
 }
 
 // ---- Builds and renders ----
@@ -245,8 +249,8 @@ struct BuildResult {
 };
 
 struct RenderTimes {
-  double ms = 0.0;   // the median render time
-  RenderStats run;   // the run at the median (the lower one for an even count)
+  double ms = 0.0;  // the median render time
+  RenderStats run;  // the run at the median (the lower one for an even count)
 };
 
 RenderTimes time_renders(int runs, bool warm_up, const std::function<RenderStats()>& render) {
@@ -257,14 +261,16 @@ RenderTimes time_renders(int runs, bool warm_up, const std::function<RenderStats
     all.push_back(render());
     t.push_back(all.back().render_ms);
   }
-  std::sort(all.begin(), all.end(), [](const RenderStats& a, const RenderStats& b) { return a.render_ms < b.render_ms; });
+  std::sort(all.begin(), all.end(),
+            [](const RenderStats& a, const RenderStats& b) { return a.render_ms < b.render_ms; });
   return {median(t), all[(all.size() - 1) / 2]};
 }
 
 // The OpenCL render's kernel time in intersection (intersect_closest, intersect_shadow) and in the rest.
 std::pair<double, double> intersection_split(const RenderStats& s) {
   double intersect = 0.0, other = 0.0;
-  for (const auto& [stage, ms] : s.stage_ms) (stage == "intersect_closest" || stage == "intersect_shadow" ? intersect : other) += ms;
+  for (const auto& [stage, ms] : s.stage_ms)
+    (stage == "intersect_closest" || stage == "intersect_shadow" ? intersect : other) += ms;
   return {intersect, other};
 }
 
@@ -291,17 +297,19 @@ RenderOptions render_options(const BenchOptions& o) {
 
 // The recording must hold the rays the render counted (the packets index it by pixel).
 void check_recording(const RayRecorder& rec, const RenderStats& st, size_t lights) {
-  unsigned long long want[NUM_RECORDED_KINDS] = {st.primary_rays, st.shadow_rays, st.reflection_rays, st.refraction_rays};
+  unsigned long long want[NUM_RECORDED_KINDS] = {st.primary_rays, st.shadow_rays, st.reflection_rays,
+                                                 st.refraction_rays};
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k)
     if (rec.kind[k].size() != want[k])
-      throw RuntimeError("bench: recorded " + std::to_string(rec.kind[k].size()) + " rays of kind " + std::to_string(k) +
-                         ", but the render counted " + std::to_string(want[k]));
+      throw RuntimeError("bench: recorded " + std::to_string(rec.kind[k].size()) + " rays of kind " +
+                         std::to_string(k) + ", but the render counted " + std::to_string(want[k]));
   if (rec.camera_shadow.size() != st.primary_rays * lights)
-    throw RuntimeError("bench: recorded " + std::to_string(rec.camera_shadow.size()) + " shadow rays of camera hits, expected " +
-                       std::to_string(st.primary_rays * lights));
+    throw RuntimeError("bench: recorded " + std::to_string(rec.camera_shadow.size()) +
+                       " shadow rays of camera hits, expected " + std::to_string(st.primary_rays * lights));
 }
 
-void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& rec, SceneResult& res, std::ostream& log) {
+void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& rec, SceneResult& res,
+                std::ostream& log) {
   CastOptions co;
   co.device = o.device;
   co.kernel_cache = o.kernel_cache;
@@ -319,12 +327,16 @@ void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& re
   Packets primary = tile_packets(rec.kind[RECORDED_PRIMARY], 1, res.width, res.height);
   Packets shadow = tile_packets(rec.camera_shadow, scene.lights.size(), res.width, res.height);
   std::vector<Hit> primary_hits;
-  res.kinds[RECORDED_PRIMARY] = replay(r, "primary", live(primary, primary.lanes), false, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, &primary_hits);
+  res.kinds[RECORDED_PRIMARY] =
+      replay(r, "primary", live(primary, primary.lanes), false, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, &primary_hits);
   replay_packets(r, primary, res.kinds[RECORDED_PRIMARY], &primary_hits);
-  res.kinds[RECORDED_SHADOW] = replay(r, "shadow", rec.kind[RECORDED_SHADOW], true, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+  res.kinds[RECORDED_SHADOW] =
+      replay(r, "shadow", rec.kind[RECORDED_SHADOW], true, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
   replay_packets(r, shadow, res.kinds[RECORDED_SHADOW]);
-  res.kinds[RECORDED_REFLECTION] = replay(r, "reflection", rec.kind[RECORDED_REFLECTION], false, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
-  res.kinds[RECORDED_REFRACTION] = replay(r, "refraction", rec.kind[RECORDED_REFRACTION], false, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+  res.kinds[RECORDED_REFLECTION] =
+      replay(r, "reflection", rec.kind[RECORDED_REFLECTION], false, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
+  res.kinds[RECORDED_REFRACTION] =
+      replay(r, "refraction", rec.kind[RECORDED_REFRACTION], false, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT);
   device.check("replaying rays");
 }
 
@@ -367,7 +379,9 @@ SceneResult bench_scene(const Scene& scene, const std::string& name, const Bench
 
 json rate_or_null(size_t rays, double ms) { return rays ? json(mrays(rays, ms)) : json(nullptr); }
 
-json ratio_or_null(size_t rays, double cl_ms, double em_ms) { return rays && cl_ms > 0.0 ? json(em_ms / cl_ms) : json(nullptr); }
+json ratio_or_null(size_t rays, double cl_ms, double em_ms) {
+  return rays && cl_ms > 0.0 ? json(em_ms / cl_ms) : json(nullptr);
+}
 
 json kind_json(const KindResult& k) {
   json j = {{"opencl_mrays", rate_or_null(k.rays, k.opencl_ms)},
@@ -394,7 +408,8 @@ json build_json(const BuildResult& b) {
           {"bvh_flatten_ms", b.bvh_flatten_ms},
           {"upload_ms", b.upload_ms},
           {"device_bytes", b.device_bytes},
-          {"bytes_per_triangle", b.triangles && !b.spheres ? json(double(b.device_bytes) / double(b.triangles)) : json(nullptr)},
+          {"bytes_per_triangle",
+           b.triangles && !b.spheres ? json(double(b.device_bytes) / double(b.triangles)) : json(nullptr)},
           {"bytes_per_primitive", prims ? json(double(b.device_bytes) / double(prims)) : json(nullptr)},
           {"embree_commit_ms", b.embree_commit_ms}};
 }
@@ -434,25 +449,31 @@ std::string fixed(double v, int decimals = 2) {
 }
 
 std::string rate_cell(size_t rays, double ms) { return rays ? fixed(mrays(rays, ms)) : "-"; }
-std::string ratio_cell(size_t rays, double cl_ms, double em_ms) { return rays && cl_ms > 0.0 ? fixed(em_ms / cl_ms) : "-"; }
+std::string ratio_cell(size_t rays, double cl_ms, double em_ms) {
+  return rays && cl_ms > 0.0 ? fixed(em_ms / cl_ms) : "-";
+}
 
 void print_replay_table(std::ostream& out, const std::vector<SceneResult>& results, int runs) {
-  out << "\nRay replay: Mrays/s, median of " << runs << " runs after a warm-up. CL/E1, CL/E16: OpenCL throughput over\n"
+  out << "\nRay replay: Mrays/s, median of " << runs
+      << " runs after a warm-up. CL/E1, CL/E16: OpenCL throughput over\n"
          "Embree's (> 1: OpenCL faster). E16 and CL/E16 are on the packet set: all primary rays in 4x4 tiles; the\n"
-         "shadow rays of the camera rays' hits in 4x4 tiles per light (packet rays), OpenCL measured on the same rays.\n";
+         "shadow rays of the camera rays' hits in 4x4 tiles per light (packet rays), OpenCL measured on the same "
+         "rays.\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-22s %-10s %9s %8s %8s %6s %-18s %8s %8s %6s\n", "scene", "kind", "rays", "OpenCL",
                 "Embree1", "CL/E1", "mismatches", "packet", "Embree16", "CL/E16");
   out << line;
   for (const SceneResult& s : results)
     for (const KindResult& k : s.kinds) {
-      std::string mm = std::to_string(k.mismatches) + " (" + (k.rays ? fixed(double(k.mismatches) / double(k.rays), 6) : "0") + ")";
+      std::string mm =
+          std::to_string(k.mismatches) + " (" + (k.rays ? fixed(double(k.mismatches) / double(k.rays), 6) : "0") + ")";
       std::string packet = k.packets ? std::to_string(k.packet_rays) : "";
       std::string e16 = k.packets ? rate_cell(k.packet_rays, k.embree16_ms) : "";
       std::string r16 = k.packets ? ratio_cell(k.packet_rays, k.opencl_packet_ms, k.embree16_ms) : "";
-      std::snprintf(line, sizeof line, "%-22s %-10s %9zu %8s %8s %6s %-18s %8s %8s %6s\n", s.name.c_str(), k.name.c_str(),
-                    k.rays, rate_cell(k.rays, k.opencl_ms).c_str(), rate_cell(k.rays, k.embree1_ms).c_str(),
-                    ratio_cell(k.rays, k.opencl_ms, k.embree1_ms).c_str(), mm.c_str(), packet.c_str(), e16.c_str(), r16.c_str());
+      std::snprintf(line, sizeof line, "%-22s %-10s %9zu %8s %8s %6s %-18s %8s %8s %6s\n", s.name.c_str(),
+                    k.name.c_str(), k.rays, rate_cell(k.rays, k.opencl_ms).c_str(),
+                    rate_cell(k.rays, k.embree1_ms).c_str(), ratio_cell(k.rays, k.opencl_ms, k.embree1_ms).c_str(),
+                    mm.c_str(), packet.c_str(), e16.c_str(), r16.c_str());
       out << line;
       if (k.packets && k.packet_mismatches)
         out << "    (" << k.packet_mismatches << " mismatches between OpenCL and Embree16 on the packet rays)\n";
@@ -460,38 +481,40 @@ void print_replay_table(std::ostream& out, const std::vector<SceneResult>& resul
 }
 
 void print_build_table(std::ostream& out, const std::vector<SceneResult>& results) {
-  out << "\nBuilds at quality high (one build each): the OpenCL BVH (rtcBuildBVH + flatten + upload) and Embree's rtcCommitScene;\n"
+  out << "\nBuilds at quality high (one build each): the OpenCL BVH (rtcBuildBVH + flatten + upload) and Embree's "
+         "rtcCommitScene;\n"
          "device memory of the BVH and the primitives, per primitive (per triangle in triangle-only scenes).\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-22s %9s %7s %9s %9s %9s %10s %8s %11s\n", "scene", "triangles", "spheres", "build ms",
-                "flatten", "upload", "device MiB", "B/prim", "Embree ms");
+  std::snprintf(line, sizeof line, "%-22s %9s %7s %9s %9s %9s %10s %8s %11s\n", "scene", "triangles", "spheres",
+                "build ms", "flatten", "upload", "device MiB", "B/prim", "Embree ms");
   out << line;
   for (const SceneResult& s : results) {
     const BuildResult& b = s.build;
     size_t prims = b.triangles + b.spheres;
     std::string per_prim = prims ? fixed(double(b.device_bytes) / double(prims), 1) : "-";
-    std::snprintf(line, sizeof line, "%-22s %9zu %7zu %9.1f %9.1f %9.1f %10.2f %8s %11.1f\n", s.name.c_str(), b.triangles, b.spheres,
-                  b.bvh_build_ms, b.bvh_flatten_ms, b.upload_ms, double(b.device_bytes) / 1048576.0, per_prim.c_str(),
-                  b.embree_commit_ms);
+    std::snprintf(line, sizeof line, "%-22s %9zu %7zu %9.1f %9.1f %9.1f %10.2f %8s %11.1f\n", s.name.c_str(),
+                  b.triangles, b.spheres, b.bvh_build_ms, b.bvh_flatten_ms, b.upload_ms,
+                  double(b.device_bytes) / 1048576.0, per_prim.c_str(), b.embree_commit_ms);
     out << line;
   }
 }
 
 void print_render_table(std::ostream& out, const std::vector<SceneResult>& results, int runs) {
-  out << "\nRenders (RenderStats::render_ms, median of " << runs << "): CL/E = OpenCL time over Embree's (> 1: OpenCL slower);\n"
+  out << "\nRenders (RenderStats::render_ms, median of " << runs
+      << "): CL/E = OpenCL time over Embree's (> 1: OpenCL slower);\n"
          "OpenCL kernel time split into intersection (intersect_closest + intersect_shadow) and the other stages\n"
          "(camera rays, shading, accumulation, compaction); host = render time not in any kernel.\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-22s %9s %10s %10s %6s %10s %10s %9s %7s\n", "scene", "size", "OpenCL ms", "Embree ms", "CL/E",
-                "intersect", "other", "host", "isect%");
+  std::snprintf(line, sizeof line, "%-22s %9s %10s %10s %6s %10s %10s %9s %7s\n", "scene", "size", "OpenCL ms",
+                "Embree ms", "CL/E", "intersect", "other", "host", "isect%");
   out << line;
   for (const SceneResult& s : results) {
     auto [intersect, other] = intersection_split(s.opencl.run);
     std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
     double share = intersect + other > 0.0 ? 100.0 * intersect / (intersect + other) : 0.0;
-    std::snprintf(line, sizeof line, "%-22s %9s %10.1f %10.1f %6.2f %10.1f %10.1f %9.1f %6.1f%%\n", s.name.c_str(), size.c_str(),
-                  s.opencl.ms, s.embree.ms, s.embree.ms > 0.0 ? s.opencl.ms / s.embree.ms : 0.0, intersect, other,
-                  s.opencl.run.render_ms - intersect - other, share);
+    std::snprintf(line, sizeof line, "%-22s %9s %10.1f %10.1f %6.2f %10.1f %10.1f %9.1f %6.1f%%\n", s.name.c_str(),
+                  size.c_str(), s.opencl.ms, s.embree.ms, s.embree.ms > 0.0 ? s.opencl.ms / s.embree.ms : 0.0,
+                  intersect, other, s.opencl.run.render_ms - intersect - other, share);
     out << line;
   }
 }
@@ -556,7 +579,8 @@ std::vector<std::string> default_bench_scenes(std::ostream& log) {
     for (const fs::path& base : {fs::current_path(), fs::path(RAYTREE_SOURCE_DIR)})
       if (hit.empty() && fs::exists(base / rel)) hit = (base / rel).lexically_normal().string();
     if (hit.empty())
-      log << "bench: " << rel << " not found (looked in " << fs::current_path().string() << " and " << RAYTREE_SOURCE_DIR << ")\n";
+      log << "bench: " << rel << " not found (looked in " << fs::current_path().string() << " and "
+          << RAYTREE_SOURCE_DIR << ")\n";
     else
       found.push_back(hit);
   }
@@ -567,11 +591,13 @@ json run_bench(const BenchOptions& o, std::ostream& out, std::ostream& log) {
   check_json_path(o.json_path);
   std::vector<std::string> paths = o.scenes.empty() ? default_bench_scenes(log) : o.scenes;
   DeviceInfo dev = select_device(o.device);
-  json doc = {{"device", dev.name + " (" + dev.platform_name + ")"}, {"driver", dev.driver}, {"commit", git_commit()},
+  json doc = {{"device", dev.name + " (" + dev.platform_name + ")"},
+              {"driver", dev.driver},
+              {"commit", git_commit()},
               {"scenes", json::object()}};
   out << "OpenCL: " << doc["device"].get<std::string>() << ", driver " << dev.driver << "\n"
-      << "Embree: " << RTC_VERSION_STRING << ", " << tbb::this_task_arena::max_concurrency() << " TBB threads on " << cpu_name()
-      << " (robust mode, build quality high)\n"
+      << "Embree: " << RTC_VERSION_STRING << ", " << tbb::this_task_arena::max_concurrency() << " TBB threads on "
+      << cpu_name() << " (robust mode, build quality high)\n"
       << "commit: " << doc["commit"].get<std::string>() << std::endl;
   std::vector<SceneResult> results;
   for (const std::string& path : paths) {

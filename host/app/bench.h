@@ -18,10 +18,10 @@ namespace raytree {
 struct BenchOptions {
   std::vector<std::string> scenes;  // empty: default_bench_scenes()
   int width = 512, height = 512;
-  std::string device;               // OpenCL device selector
-  int runs = 5;                     // timed runs after the warm-up; the median is reported
+  std::string device;  // OpenCL device selector
+  int runs = 5;        // timed runs after the warm-up; the median is reported
   bool kernel_cache = true;
-  std::string json_path;            // if set, where the document below is written (checked before any work)
+  std::string json_path;  // if set, where the document below is written (checked before any work)
 };
 
 // The default scenes that exist: the large ones under ../shared/scenes (looked for relative to the current

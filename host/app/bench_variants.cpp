@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <ostream>
 
-#include "scene/scene_features.h"
 #include "opencl/render_opencl.h"
+#include "scene/scene_features.h"
 
 namespace raytree {
 namespace {
@@ -34,7 +34,8 @@ std::pair<double, double> build_and_first_launch_ms(const Scene& s, RenderOption
 
 void time_builds(const Scene& s, RenderOptions o, VariantTimes& t) {
   o.kernel_cache = false;
-  o.extra_build_options = "-DRT_COLD_BUILD_NONCE=" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+  o.extra_build_options =
+      "-DRT_COLD_BUILD_NONCE=" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
   t.cold_build_ms = build_and_first_launch_ms(s, o).first;
   o.kernel_cache = true;
   o.extra_build_options.clear();
@@ -71,16 +72,20 @@ nlohmann::json variants_json(const VariantResult& v) {
                                                     : nlohmann::json(nullptr)}};
 }
 
-void print_variants_table(std::ostream& out, const std::vector<std::pair<std::string, VariantResult>>& results, int runs) {
-  out << "\nKernel variants: render ms (median of " << runs << "), specialized (only the scene's features) and generic\n"
-         "(every feature); programs built cold, loaded from the binary cache, and a whole 8x8 render with cached programs.\n";
+void print_variants_table(std::ostream& out, const std::vector<std::pair<std::string, VariantResult>>& results,
+                          int runs) {
+  out << "\nKernel variants: render ms (median of " << runs
+      << "), specialized (only the scene's features) and generic\n"
+         "(every feature); programs built cold, loaded from the binary cache, and a whole 8x8 render with cached "
+         "programs.\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-22s %10s %10s %6s %11s %11s %11s %11s\n", "scene", "spec ms", "gen ms", "gen/sp",
                 "cold spec", "cold gen", "cached", "first 8x8");
   out << line;
   for (const auto& [name, v] : results) {
-    std::snprintf(line, sizeof line, "%-22s %10.1f %10.1f %6.2f %11.0f %11.0f %11.1f %11.1f\n", name.c_str(), v.specialized.render_ms,
-                  v.generic.render_ms, v.specialized.render_ms > 0.0 ? v.generic.render_ms / v.specialized.render_ms : 0.0,
+    std::snprintf(line, sizeof line, "%-22s %10.1f %10.1f %6.2f %11.0f %11.0f %11.1f %11.1f\n", name.c_str(),
+                  v.specialized.render_ms, v.generic.render_ms,
+                  v.specialized.render_ms > 0.0 ? v.generic.render_ms / v.specialized.render_ms : 0.0,
                   v.specialized.cold_build_ms, v.generic.cold_build_ms, v.specialized.cached_build_ms,
                   v.specialized.cached_first_launch_ms);
     out << line;

@@ -14,9 +14,9 @@
 namespace raytree {
 
 struct VariantTimes {
-  double render_ms = 0.0;            // median render time (RenderStats::render_ms)
-  double cold_build_ms = 0.0;        // building every stage's program from source
-  double cached_build_ms = 0.0;      // loading them from the binary cache
+  double render_ms = 0.0;               // median render time (RenderStats::render_ms)
+  double cold_build_ms = 0.0;           // building every stage's program from source
+  double cached_build_ms = 0.0;         // loading them from the binary cache
   double cached_first_launch_ms = 0.0;  // a whole 8x8 render with cached programs: session, upload, first launches
 };
 
@@ -30,6 +30,7 @@ VariantResult bench_variants(const Scene& scene, const RenderOptions& ro, int ru
 
 nlohmann::json variants_json(const VariantResult& v);
 
-void print_variants_table(std::ostream& out, const std::vector<std::pair<std::string, VariantResult>>& results, int runs);
+void print_variants_table(std::ostream& out, const std::vector<std::pair<std::string, VariantResult>>& results,
+                          int runs);
 
 }  // namespace raytree

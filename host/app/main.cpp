@@ -8,18 +8,18 @@
 #include <iostream>
 
 #include "app/bench.h"
+#include "embree/render_embree.h"
+#include "opencl/opencl.h"
+#include "opencl/render_opencl.h"
 #include "query/cast.h"
-#include "scene/ray_file.h"
-#include "util/errors.h"
+#include "query/pick.h"
 #include "render/gbuffer.h"
 #include "render/image_io.h"
-#include "util/run_limits.h"
-#include "opencl/opencl.h"
-#include "query/pick.h"
 #include "render/render.h"
+#include "scene/ray_file.h"
 #include "scene/scene_features.h"
-#include "opencl/render_opencl.h"
-#include "embree/render_embree.h"
+#include "util/errors.h"
+#include "util/run_limits.h"
 
 using namespace raytree;
 
@@ -40,8 +40,8 @@ int cmd_devices() {
     std::printf("  device %d:%d: %s\n", d.platform_index, d.device_index, d.name.c_str());
     std::printf("    type: %s, vendor: %s\n", d.is_gpu ? "GPU" : "CPU/other", d.vendor.c_str());
     std::printf("    version: %s, driver: %s\n", d.version.c_str(), d.driver.c_str());
-    std::printf("    compute units: %u, global memory: %.1f MiB, max allocation: %.1f MiB, fp64: %s\n",
-                d.compute_units, double(d.global_mem) / 1048576.0, double(d.max_alloc) / 1048576.0, d.fp64 ? "yes" : "no");
+    std::printf("    compute units: %u, global memory: %.1f MiB, max allocation: %.1f MiB, fp64: %s\n", d.compute_units,
+                double(d.global_mem) / 1048576.0, double(d.max_alloc) / 1048576.0, d.fp64 ? "yes" : "no");
   }
   return 0;
 }
@@ -70,20 +70,29 @@ void print_device_memory(const RenderStats& st, const Scene& s) {
   size_t prims = std::max<size_t>(1, s.triangles.size() + s.spheres.size());
   size_t attributes = s.triangle_attributes.size() * sizeof(TriangleAttributes);
   const double mib = 1048576.0;
-  std::printf("device memory: geometry %.2f MiB (%.1f bytes per triangle or sphere), triangle attributes %.2f MiB, "
-              "textures %.2f MiB\n", double(st.geometry_bytes) / mib, double(st.geometry_bytes) / double(prims),
-              double(attributes) / mib, double(st.texture_bytes) / mib);
+  std::printf(
+      "device memory: geometry %.2f MiB (%.1f bytes per triangle or sphere), triangle attributes %.2f MiB, "
+      "textures %.2f MiB\n",
+      double(st.geometry_bytes) / mib, double(st.geometry_bytes) / double(prims), double(attributes) / mib,
+      double(st.texture_bytes) / mib);
 }
 
 const char* light_type_name(uint type) {
   switch (type) {
-    case LIGHT_POINT: return "point";
-    case LIGHT_DIRECTIONAL: return "directional";
-    case LIGHT_SPOT: return "spot";
-    case LIGHT_QUAD: return "quad";
-    case LIGHT_TRIANGLE: return "triangle";
-    case LIGHT_DISC: return "disc";
-    case LIGHT_LINE: return "line";
+    case LIGHT_POINT:
+      return "point";
+    case LIGHT_DIRECTIONAL:
+      return "directional";
+    case LIGHT_SPOT:
+      return "spot";
+    case LIGHT_QUAD:
+      return "quad";
+    case LIGHT_TRIANGLE:
+      return "triangle";
+    case LIGHT_DISC:
+      return "disc";
+    case LIGHT_LINE:
+      return "line";
   }
   return "unknown";
 }
@@ -110,20 +119,24 @@ void print_stats(const RenderStats& s, int w, int h) {
   std::printf("camera rays: %llu\nreflection rays: %llu\nrefraction rays: %llu\nshadow rays: %llu\ntotal rays: %llu\n",
               s.primary_rays, s.reflection_rays, s.refraction_rays, s.shadow_rays, s.total_rays());
   for (size_t d = 0; d < s.rays_per_depth.size(); ++d) std::printf("rays at depth %zu: %llu\n", d, s.rays_per_depth[d]);
-  std::printf("ray tree: depth limit %d, weight cutoff %g; cut by depth %llu, cut by weight %llu, total internal reflections %llu\n",
-              s.max_depth, double(s.min_weight), s.cut_by_depth, s.cut_by_weight, s.total_internal);
+  std::printf(
+      "ray tree: depth limit %d, weight cutoff %g; cut by depth %llu, cut by weight %llu, total internal reflections "
+      "%llu\n",
+      s.max_depth, double(s.min_weight), s.cut_by_depth, s.cut_by_weight, s.total_internal);
   if (s.sdf_marches > 0)
-    std::printf("sdf marching: mean %.1f steps, max %llu, capped %llu rays\n", double(s.sdf_steps) / double(s.sdf_marches),
-                s.sdf_max_steps, s.sdf_capped);
+    std::printf("sdf marching: mean %.1f steps, max %llu, capped %llu rays\n",
+                double(s.sdf_steps) / double(s.sdf_marches), s.sdf_max_steps, s.sdf_capped);
   for (const auto& [stage, ms] : s.stage_ms) std::printf("stage %s: %.3f ms\n", stage.c_str(), ms);
-  std::printf("render: %.3f ms (%.2f Mrays/s)\n", s.render_ms, s.render_ms > 0 ? double(s.total_rays()) / (s.render_ms * 1e3) : 0.0);
+  std::printf("render: %.3f ms (%.2f Mrays/s)\n", s.render_ms,
+              s.render_ms > 0 ? double(s.total_rays()) / (s.render_ms * 1e3) : 0.0);
 }
 
 struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
   float min_weight = -1.0f;
-  std::string kernel = "specialized", aa, aov, aa_contrast = "linear", filter, precision = "float", intersect = "robust";
+  std::string kernel = "specialized", aa, aov, aa_contrast = "linear", filter, precision = "float",
+              intersect = "robust";
   std::string traversal = "packets", texture_filter = "cone";
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
@@ -165,7 +178,8 @@ int cmd_render(const RenderArgs& a) {
   o.packets = a.traversal == "packets";
   o.progress = !a.quiet;
   o.spp = a.spp;
-  if (!a.aa.empty() && a.aa != "adaptive") o.sampling = a.aa == "jittered" ? int(SAMPLING_JITTERED) : int(SAMPLING_REGULAR);
+  if (!a.aa.empty() && a.aa != "adaptive")
+    o.sampling = a.aa == "jittered" ? int(SAMPLING_JITTERED) : int(SAMPLING_REGULAR);
   if (a.aa == "adaptive") {
     o.adaptive.on = true;
     o.adaptive.threshold = a.aa_threshold;
@@ -176,13 +190,16 @@ int cmd_render(const RenderArgs& a) {
     o.adaptive.max_samples = a.spp;  // --spp is the cap
     o.spp = 0;
   }
-  if (!a.filter.empty()) o.filter = a.filter == "tent" ? int(FILTER_TENT) : a.filter == "gaussian" ? int(FILTER_GAUSSIAN) : int(FILTER_BOX);
+  if (!a.filter.empty())
+    o.filter = a.filter == "tent" ? int(FILTER_TENT) : a.filter == "gaussian" ? int(FILTER_GAUSSIAN) : int(FILTER_BOX);
   o.filter_radius = a.filter_radius;
   o.ray_cones = a.texture_filter == "cone";
   o.double_precision = a.precision == "double";
   o.naive_intersection = a.intersect == "naive";
   o.light_samples = a.light_samples;
-  o.bvh_quality = a.quality == "low" ? BuildQuality::low : a.quality == "high" ? BuildQuality::high : BuildQuality::medium;
+  o.bvh_quality = a.quality == "low"    ? BuildQuality::low
+                  : a.quality == "high" ? BuildQuality::high
+                                        : BuildQuality::medium;
   GBuffer gbuffer;
   if (aovs) o.gbuffer = &gbuffer;
   RenderStats stats;
@@ -194,10 +211,11 @@ int cmd_render(const RenderArgs& a) {
     print_sampling_stats(stats, render_lights(scene, o));
     print_device_memory(stats, scene);
   }
-  if (!a.quiet) std::fprintf(stderr, "wrote %s (%dx%d, %s, %.1f ms)\n", a.out.c_str(), img.width, img.height, a.backend.c_str(), stats.render_ms);
+  if (!a.quiet)
+    std::fprintf(stderr, "wrote %s (%dx%d, %s, %.1f ms)\n", a.out.c_str(), img.width, img.height, a.backend.c_str(),
+                 stats.render_ms);
   return 0;
 }
-
 
 int cmd_info(const std::string& path, int depth) {
   Scene s = load_scene(path);
@@ -245,8 +263,8 @@ int cmd_cast(const CastArgs& a) {
   std::vector<Hit> hits = cast_rays(scene, rays, o, &st);
   write_hits(a.out, scene, hits, a.any);
   if (!a.quiet)
-    std::fprintf(stderr, "cast %zu rays on %s: %.3f ms (%.3f ms in the kernel)\n", rays.size(), st.device.c_str(), st.total_ms,
-                 st.kernel_ms);
+    std::fprintf(stderr, "cast %zu rays on %s: %.3f ms (%.3f ms in the kernel)\n", rays.size(), st.device.c_str(),
+                 st.total_ms, st.kernel_ms);
   return 0;
 }
 
@@ -259,12 +277,15 @@ struct PickArgs {
 
 // The X Y pairs of the command line, then those of --pixels.
 std::vector<PixelCoord> pick_coords(const PickArgs& a) {
-  if (a.coords.size() % 2 != 0) throw InputError("pick: pixel coordinates come in pairs X Y; got an odd count (" + std::to_string(a.coords.size()) + ")");
+  if (a.coords.size() % 2 != 0)
+    throw InputError("pick: pixel coordinates come in pairs X Y; got an odd count (" + std::to_string(a.coords.size()) +
+                     ")");
   std::vector<PixelCoord> pixels;
   for (size_t i = 0; i < a.coords.size(); i += 2) {
     PixelCoord p;
     char rest = 0;
-    if (std::sscanf(a.coords[i].c_str(), "%lld%c", &p.x, &rest) != 1 || std::sscanf(a.coords[i + 1].c_str(), "%lld%c", &p.y, &rest) != 1)
+    if (std::sscanf(a.coords[i].c_str(), "%lld%c", &p.x, &rest) != 1 ||
+        std::sscanf(a.coords[i + 1].c_str(), "%lld%c", &p.y, &rest) != 1)
       throw InputError("pick: pixel '" + a.coords[i] + " " + a.coords[i + 1] + "' is not two integers X Y");
     pixels.push_back(p);
   }
@@ -304,15 +325,19 @@ int main(int argc, char** argv) {
   double max_input_mib = double(limits().max_input_bytes) / 1048576.0;
   app.add_option("--max-pixels", max_pixels, "the most pixels an image may have (default 8192 x 8192)")
       ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
-  app.add_option("--max-input-mib", max_input_mib, "the largest input file, and gunzipped contents, in MiB (default 4096)")
+  app.add_option("--max-input-mib", max_input_mib,
+                 "the largest input file, and gunzipped contents, in MiB (default 4096)")
       ->check(CLI::Range(1e-6, 1e9));
   CLI::App* devices = app.add_subcommand("devices", "list every OpenCL platform and device");
   CLI::App* render = app.add_subcommand("render", "render a scene to an image");
   RenderArgs ra;
-  render->add_option("scene", ra.scene, "scene file (.json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)")->required();
+  render->add_option("scene", ra.scene, "scene file (.json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)")
+      ->required();
   render->add_option("-o,--output", ra.out, "output image (.png, .exr or .hdr)")->required();
   render->add_option("--backend", ra.backend, "opencl (default) or embree")->check(CLI::IsMember({"opencl", "embree"}));
-  render->add_option("--device", ra.device, "OpenCL device: P:D or a name substring (default $RAYTREE_DEVICE, else first GPU, else first CPU)");
+  render->add_option(
+      "--device", ra.device,
+      "OpenCL device: P:D or a name substring (default $RAYTREE_DEVICE, else first GPU, else first CPU)");
   render->add_option("--width", ra.width, "image width (default: the scene's)")->check(CLI::Range(1, 65536));
   render->add_option("--height", ra.height, "image height (default: the scene's)")->check(CLI::Range(1, 65536));
   render->add_option("--max-size", ra.max_size, "WxH: scale the image size down to fit, keeping its aspect ratio")
@@ -320,47 +345,77 @@ int main(int argc, char** argv) {
         int w, h;
         return parse_size(v, w, h) ? std::string() : std::string("expected WxH with W, H > 0, e.g. 640x480");
       });
-  render->add_option("--depth", ra.depth, "ray-tree depth limit (default: the scene's, else 5)")->check(CLI::Range(0, MAX_TREE_DEPTH));
-  render->add_option("--min-weight", ra.min_weight, "ray-tree weight cutoff: child rays of a smaller weight are not traced (default: the scene's, else 0.001)")
+  render->add_option("--depth", ra.depth, "ray-tree depth limit (default: the scene's, else 5)")
+      ->check(CLI::Range(0, MAX_TREE_DEPTH));
+  render
+      ->add_option(
+          "--min-weight", ra.min_weight,
+          "ray-tree weight cutoff: child rays of a smaller weight are not traced (default: the scene's, else 0.001)")
       ->check(CLI::Range(0.0f, 1.0f));
-  render->add_option("--bvh-quality", ra.quality, "low, medium (default) or high")->check(CLI::IsMember({"low", "medium", "high"}));
+  render->add_option("--bvh-quality", ra.quality, "low, medium (default) or high")
+      ->check(CLI::IsMember({"low", "medium", "high"}));
   render->add_option("--kernel", ra.kernel, "specialized (default: compiled with only the scene's features) or generic")
       ->check(CLI::IsMember({"specialized", "generic"}));
-  render->add_option("--spp", ra.spp, "camera samples per pixel, a square: 1, 4, 9, 16, ... 256 (default: the scene's, else 1)")
+  render
+      ->add_option("--spp", ra.spp,
+                   "camera samples per pixel, a square: 1, 4, 9, 16, ... 256 (default: the scene's, else 1)")
       ->check([](const std::string& v) {
         int n = 0;
         char rest = 0;
-        if (std::sscanf(v.c_str(), "%d%c", &n, &rest) != 1 || n < 1 || n > kMaxSpp) return std::string("expected a square from 1 to 256");
+        if (std::sscanf(v.c_str(), "%d%c", &n, &rest) != 1 || n < 1 || n > kMaxSpp)
+          return std::string("expected a square from 1 to 256");
         int k = int(std::lround(std::sqrt(double(n))));
         return k * k == n ? std::string() : std::string("expected a square (1, 4, 9, 16, ...)");
       });
-  render->add_option("--aa", ra.aa,
-                     "sample placement: regular, jittered, or adaptive (Whitted's; --spp caps it) (default: the scene's, else regular)")
+  render
+      ->add_option("--aa", ra.aa,
+                   "sample placement: regular, jittered, or adaptive (Whitted's; --spp caps it) (default: the scene's, "
+                   "else regular)")
       ->check(CLI::IsMember({"regular", "jittered", "adaptive"}));
-  render->add_option("--aa-threshold", ra.aa_threshold, "adaptive: split where corner samples differ by more (default 0.1)")
+  render
+      ->add_option("--aa-threshold", ra.aa_threshold,
+                   "adaptive: split where corner samples differ by more (default 0.1)")
       ->check(CLI::Range(0.0f, 1e30f));
-  render->add_option("--aa-depth", ra.aa_depth, "adaptive: the most splits per pixel, 0 to 8 (default 2)")->check(CLI::Range(0, 8));
-  render->add_flag("--aa-centre", ra.aa_centre, "adaptive: also trace each pixel's centre before the first split (depth >= 1)");
-  render->add_option("--aa-contrast", ra.aa_contrast,
-                     "adaptive: what the threshold compares: linear (radiance, default) or display (clamped, sRGB-encoded)")
+  render->add_option("--aa-depth", ra.aa_depth, "adaptive: the most splits per pixel, 0 to 8 (default 2)")
+      ->check(CLI::Range(0, 8));
+  render->add_flag("--aa-centre", ra.aa_centre,
+                   "adaptive: also trace each pixel's centre before the first split (depth >= 1)");
+  render
+      ->add_option(
+          "--aa-contrast", ra.aa_contrast,
+          "adaptive: what the threshold compares: linear (radiance, default) or display (clamped, sRGB-encoded)")
       ->check(CLI::IsMember({"linear", "display"}));
-  render->add_flag("--aa-neighbours", ra.aa_neighbours, "adaptive: split a pixel also where one of its 8 neighbours exceeds the threshold");
-  render->add_option("--texture-filter", ra.texture_filter,
-                     "checker antialiasing: cone (box-filtered over each sample's ray cone, default) or none (point-sampled)")
+  render->add_flag("--aa-neighbours", ra.aa_neighbours,
+                   "adaptive: split a pixel also where one of its 8 neighbours exceeds the threshold");
+  render
+      ->add_option(
+          "--texture-filter", ra.texture_filter,
+          "checker antialiasing: cone (box-filtered over each sample's ray cone, default) or none (point-sampled)")
       ->check(CLI::IsMember({"cone", "none"}));
-  render->add_option("--filter", ra.filter, "reconstruction filter: box, tent or gaussian (default: the scene's, else box)")
+  render
+      ->add_option("--filter", ra.filter,
+                   "reconstruction filter: box, tent or gaussian (default: the scene's, else box)")
       ->check(CLI::IsMember({"box", "tent", "gaussian"}));
-  render->add_option("--filter-radius", ra.filter_radius,
-                     "filter radius in pixels, 0.5 to 8 (default: the scene's, else box 0.5, tent 1, gaussian 1.5)")
+  render
+      ->add_option("--filter-radius", ra.filter_radius,
+                   "filter radius in pixels, 0.5 to 8 (default: the scene's, else box 0.5, tent 1, gaussian 1.5)")
       ->check(CLI::Range(0.5f, 8.0f));
-  render->add_option("--precision", ra.precision, "float (default) or double (OpenCL: intersection in double, needs cl_khr_fp64)")
+  render
+      ->add_option("--precision", ra.precision,
+                   "float (default) or double (OpenCL: intersection in double, needs cl_khr_fp64)")
       ->check(CLI::IsMember({"float", "double"}));
-  render->add_option("--intersect", ra.intersect, "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
+  render
+      ->add_option("--intersect", ra.intersect,
+                   "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
       ->check(CLI::IsMember({"robust", "naive"}));
-  render->add_option("--light-samples", ra.light_samples,
-                     "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
+  render
+      ->add_option(
+          "--light-samples", ra.light_samples,
+          "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
       ->check(CLI::Range(1, 4096));
-  render->add_option("--traversal", ra.traversal, "OpenCL: packets (default: camera rays and their shadow rays in packets of 16) or single")
+  render
+      ->add_option("--traversal", ra.traversal,
+                   "OpenCL: packets (default: camera rays and their shadow rays in packets of 16) or single")
       ->check(CLI::IsMember({"packets", "single"}));
   render->add_option("--aov", ra.aov,
                      "primary-hit AOVs, comma-separated: depth, position, normal, albedo, object, material "
@@ -376,18 +431,23 @@ int main(int argc, char** argv) {
   CLI::App* cast = app.add_subcommand("cast", "cast rays at a scene's geometry and write their hits");
   CastArgs ca;
   cast->add_option("scene", ca.scene, "scene file")->required();
-  cast->add_option("--rays", ca.rays, "rays: text (ox oy oz dx dy dz [tmin tmax] per line) or .bin (8 float32 per ray)")->required();
+  cast->add_option("--rays", ca.rays, "rays: text (ox oy oz dx dy dz [tmin tmax] per line) or .bin (8 float32 per ray)")
+      ->required();
   cast->add_option("-o,--output", ca.out, "hits file: one line per ray")->required();
   cast->add_flag("--any", ca.any, "any hit within [tmin, tmax]: 1 or 0 per ray");
   cast->add_option("--backend", ca.backend, "opencl (default) or embree")->check(CLI::IsMember({"opencl", "embree"}));
   cast->add_option("--device", ca.device, "OpenCL device: P:D or a name substring");
-  cast->add_option("--precision", ca.precision, "float (default) or double (OpenCL, needs cl_khr_fp64)")->check(CLI::IsMember({"float", "double"}));
-  cast->add_option("--embree-triangles", ca.embree_triangles,
-                   "Embree path: embree (its own test, default) or raytree (the kernels' watertight test in Embree's BVH)")
+  cast->add_option("--precision", ca.precision, "float (default) or double (OpenCL, needs cl_khr_fp64)")
+      ->check(CLI::IsMember({"float", "double"}));
+  cast->add_option(
+          "--embree-triangles", ca.embree_triangles,
+          "Embree path: embree (its own test, default) or raytree (the kernels' watertight test in Embree's BVH)")
       ->check(CLI::IsMember({"embree", "raytree"}));
-  cast->add_option("--intersect", ca.intersect, "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
+  cast->add_option("--intersect", ca.intersect,
+                   "OpenCL: robust (default) or naive (Moeller-Trumbore, plain slabs: for comparisons only)")
       ->check(CLI::IsMember({"robust", "naive"}));
-  cast->add_flag("--packets", ca.packets, "OpenCL, float, robust: trace each 16 consecutive rays as one packet (coherent rays)");
+  cast->add_flag("--packets", ca.packets,
+                 "OpenCL, float, robust: trace each 16 consecutive rays as one packet (coherent rays)");
   cast->add_flag("--quiet", ca.quiet, "no summary on stderr");
   cast->add_flag("--no-kernel-cache", ca.no_kernel_cache, "do not read or write the program-binary cache");
   CLI::App* pick = app.add_subcommand("pick", "print what the camera ray through each pixel's centre hits");
@@ -409,7 +469,8 @@ int main(int argc, char** argv) {
   bench->add_option("--width", bo.width, "image width (default 512)")->check(CLI::Range(1, 65536));
   bench->add_option("--height", bo.height, "image height (default 512)")->check(CLI::Range(1, 65536));
   bench->add_option("--device", bo.device, "OpenCL device: P:D or a name substring");
-  bench->add_option("--runs", bo.runs, "timed runs after the warm-up (default 5); the median is reported")->check(CLI::Range(1, 1000));
+  bench->add_option("--runs", bo.runs, "timed runs after the warm-up (default 5); the median is reported")
+      ->check(CLI::Range(1, 1000));
   bench->add_flag("--no-kernel-cache", bench_no_cache, "do not read or write the program-binary cache");
   try {
     app.parse(argc, argv);

@@ -106,9 +106,11 @@ struct Flattener {
     out.depth = std::max(out.depth, depth);
     if (!n->leaf) return node(static_cast<const InnerNode*>(n), depth);
     auto* leaf = static_cast<const LeafNode*>(n);
-    if (leaf->count == 0 || leaf->count > BVH4_MAX_LEAF) throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
+    if (leaf->count == 0 || leaf->count > BVH4_MAX_LEAF)
+      throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
     uint first = uint(out.prim_refs.size());
-    if (first + leaf->count > BVH4_FIRST_MASK) throw RuntimeError("too many BVH primitive references for the Bvh4 layout");
+    if (first + leaf->count > BVH4_FIRST_MASK)
+      throw RuntimeError("too many BVH primitive references for the Bvh4 layout");
     out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
     return BVH4_LEAF | ((leaf->count - 1) << BVH4_COUNT_SHIFT) | first;
   }
@@ -162,7 +164,7 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   RTCBVH bvh = rtcNewBVH(device.get());
   RTCBuildArguments args = rtcDefaultBuildArguments();
   args.byteSize = sizeof(args);
-  args.buildQuality = quality == BuildQuality::low ? RTC_BUILD_QUALITY_LOW
+  args.buildQuality = quality == BuildQuality::low    ? RTC_BUILD_QUALITY_LOW
                       : quality == BuildQuality::high ? RTC_BUILD_QUALITY_HIGH
                                                       : RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = 4;

@@ -7,20 +7,28 @@ namespace raytree {
 
 static const char* embree_error_name(RTCError e) {
   switch (e) {
-    case RTC_ERROR_NONE: return "RTC_ERROR_NONE";
-    case RTC_ERROR_UNKNOWN: return "RTC_ERROR_UNKNOWN";
-    case RTC_ERROR_INVALID_ARGUMENT: return "RTC_ERROR_INVALID_ARGUMENT";
-    case RTC_ERROR_INVALID_OPERATION: return "RTC_ERROR_INVALID_OPERATION";
-    case RTC_ERROR_OUT_OF_MEMORY: return "RTC_ERROR_OUT_OF_MEMORY";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "RTC_ERROR_UNSUPPORTED_CPU";
-    case RTC_ERROR_CANCELLED: return "RTC_ERROR_CANCELLED";
+    case RTC_ERROR_NONE:
+      return "RTC_ERROR_NONE";
+    case RTC_ERROR_UNKNOWN:
+      return "RTC_ERROR_UNKNOWN";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "RTC_ERROR_INVALID_ARGUMENT";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "RTC_ERROR_INVALID_OPERATION";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "RTC_ERROR_OUT_OF_MEMORY";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "RTC_ERROR_UNSUPPORTED_CPU";
+    case RTC_ERROR_CANCELLED:
+      return "RTC_ERROR_CANCELLED";
   }
   return "unknown Embree error";
 }
 
 EmbreeDevice::EmbreeDevice() {
   device_ = rtcNewDevice(nullptr);
-  if (!device_) throw RuntimeError(std::string("rtcNewDevice failed: ") + embree_error_name(rtcGetDeviceError(nullptr)));
+  if (!device_)
+    throw RuntimeError(std::string("rtcNewDevice failed: ") + embree_error_name(rtcGetDeviceError(nullptr)));
   rtcSetDeviceErrorFunction(
       device_,
       [](void* user, RTCError code, const char* str) {

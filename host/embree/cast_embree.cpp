@@ -1,14 +1,15 @@
 // cast_embree.cpp: see cast_embree.h.
 #include "embree/cast_embree.h"
 
-#include <chrono>
 #include <tbb/parallel_for.h>
+#include <chrono>
 
 #include "embree/embree_scene.h"
 
 namespace raytree {
 
-std::vector<Hit> cast_rays_embree(const Scene& scene, const std::vector<Ray>& rays, const CastOptions& o, CastStats& st) {
+std::vector<Hit> cast_rays_embree(const Scene& scene, const std::vector<Ray>& rays, const CastOptions& o,
+                                  CastStats& st) {
   st.device = std::string("Embree " RTC_VERSION_STRING " on the host CPU (TBB, robust mode") +
               (o.embree_watertight ? ", raytree's watertight triangles)" : ")");
   EmbreeDevice device;

@@ -9,6 +9,7 @@
 namespace raytree {
 
 // One Hit per ray, as RayCaster::cast; st.kernel_ms is the parallel loop's wall time.
-std::vector<Hit> cast_rays_embree(const Scene& scene, const std::vector<Ray>& rays, const CastOptions& o, CastStats& st);
+std::vector<Hit> cast_rays_embree(const Scene& scene, const std::vector<Ray>& rays, const CastOptions& o,
+                                  CastStats& st);
 
 }  // namespace raytree

@@ -35,8 +35,10 @@ void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    float3 o = make_float3(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
-    float3 d = make_float3(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
+    float3 o =
+        make_float3(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
+    float3 d =
+        make_float3(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
     float t;
     if (!ray_sphere(o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), to_float3(s.center_radius),
                     s.center_radius.w, &t))
@@ -50,8 +52,10 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
     RTCRayN* ray = args->ray;
-    float3 o = make_float3(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
-    float3 d = make_float3(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
+    float3 o =
+        make_float3(RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i));
+    float3 d =
+        make_float3(RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i));
     float t;
     if (ray_sphere(o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), to_float3(s.center_radius),
                    s.center_radius.w, &t))
@@ -64,7 +68,8 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
 void triangle_bounds(const RTCBoundsFunctionArguments* args) {
   const Triangle& t = static_cast<const Triangle*>(args->geometryUserPtr)[args->primID];
   float m = 0.0f;
-  for (const float4* v : {&t.v0, &t.v1, &t.v2}) m = std::fmax(m, std::fmax(std::fabs(v->x), std::fmax(std::fabs(v->y), std::fabs(v->z))));
+  for (const float4* v : {&t.v0, &t.v1, &t.v2})
+    m = std::fmax(m, std::fmax(std::fabs(v->x), std::fmax(std::fabs(v->y), std::fabs(v->z))));
   float pad = 1e-6f * m + 1e-30f;
   RTCBounds* b = args->bounds_o;
   b->lower_x = std::fmin(t.v0.x, std::fmin(t.v1.x, t.v2.x)) - pad;
@@ -98,7 +103,8 @@ void triangle_occluded(const RTCOccludedFunctionNArguments* args) {
   const Triangle& tri = static_cast<const Triangle*>(args->geometryUserPtr)[args->primID];
   for (unsigned i = 0; i < args->N; ++i) {
     float t, u, v;
-    if (args->valid[i] && triangle_lane(tri, args->ray, args->N, i, &t, &u, &v)) RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
+    if (args->valid[i] && triangle_lane(tri, args->ray, args->N, i, &t, &u, &v))
+      RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
   }
 }
 
@@ -132,7 +138,8 @@ void sdf_intersect(const RTCIntersectFunctionNArguments* args) {
 void sdf_occluded(const RTCOccludedFunctionNArguments* args) {
   auto* user = static_cast<EmbreeScene::SdfUser*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i)
-    if (args->valid[i] && sdf_lane(user, args->primID, args->ray, args->N, i).hit) RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
+    if (args->valid[i] && sdf_lane(user, args->primID, args->ray, args->N, i).hit)
+      RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
 }
 
 }  // namespace
@@ -142,7 +149,8 @@ void EmbreeScene::SdfUser::count(const SdfMarch& m) {
   counters[COUNTER_SDF_MARCHES].fetch_add(1, std::memory_order_relaxed);
   counters[COUNTER_SDF_STEPS].fetch_add(m.steps, std::memory_order_relaxed);
   unsigned long long seen = counters[COUNTER_SDF_MAX_STEPS].load(std::memory_order_relaxed);
-  while (m.steps > seen && !counters[COUNTER_SDF_MAX_STEPS].compare_exchange_weak(seen, m.steps, std::memory_order_relaxed)) {
+  while (m.steps > seen &&
+         !counters[COUNTER_SDF_MAX_STEPS].compare_exchange_weak(seen, m.steps, std::memory_order_relaxed)) {
   }
   if (m.capped) counters[COUNTER_SDF_CAPPED].fetch_add(1, std::memory_order_relaxed);
 }
@@ -156,8 +164,10 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, bool wa
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   if (!scene.triangles.empty()) {
-    if (watertight_triangles) attach_watertight_triangles(device);
-    else attach_triangles(device);
+    if (watertight_triangles)
+      attach_watertight_triangles(device);
+    else
+      attach_triangles(device);
   }
   if (!scene.spheres.empty()) attach_spheres(device);
   if (!scene.sdf_objects.empty()) attach_sdfs(device);
@@ -170,25 +180,27 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, bool wa
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
 
 void EmbreeScene::attach_triangles(const EmbreeDevice& device) {
-    const Scene& scene = s_;
-    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    size_t n = scene.triangles.size();
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * n));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
-    device.check("rtcSetNewGeometryBuffer");
-    for (size_t i = 0; i < n; ++i) {
-      const float4* p[3] = {&scene.triangles[i].v0, &scene.triangles[i].v1, &scene.triangles[i].v2};
-      for (int k = 0; k < 3; ++k) {
-        v[9 * i + 3 * k + 0] = p[k]->x;
-        v[9 * i + 3 * k + 1] = p[k]->y;
-        v[9 * i + 3 * k + 2] = p[k]->z;
-        idx[3 * i + k] = unsigned(3 * i + k);
-      }
+  const Scene& scene = s_;
+  RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+  size_t n = scene.triangles.size();
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * n));
+  auto* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), n));
+  device.check("rtcSetNewGeometryBuffer");
+  for (size_t i = 0; i < n; ++i) {
+    const float4* p[3] = {&scene.triangles[i].v0, &scene.triangles[i].v1, &scene.triangles[i].v2};
+    for (int k = 0; k < 3; ++k) {
+      v[9 * i + 3 * k + 0] = p[k]->x;
+      v[9 * i + 3 * k + 1] = p[k]->y;
+      v[9 * i + 3 * k + 2] = p[k]->z;
+      idx[3 * i + k] = unsigned(3 * i + k);
     }
-    rtcCommitGeometry(g);
-    rtcAttachGeometryByID(scene_, g, kTriangleGeom);
-    rtcReleaseGeometry(g);
   }
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(scene_, g, kTriangleGeom);
+  rtcReleaseGeometry(g);
+}
 
 void EmbreeScene::attach_user_geometry(const EmbreeDevice& device, size_t count, void* data, RTCBoundsFunction bounds,
                                        RTCIntersectFunctionN intersect, RTCOccludedFunctionN occluded, unsigned id) {
@@ -209,15 +221,16 @@ void EmbreeScene::attach_watertight_triangles(const EmbreeDevice& device) {
 }
 
 void EmbreeScene::attach_spheres(const EmbreeDevice& device) {
-  attach_user_geometry(device, s_.spheres.size(), const_cast<Sphere*>(s_.spheres.data()), sphere_bounds, sphere_intersect,
-                       sphere_occluded, kSphereGeom);
+  attach_user_geometry(device, s_.spheres.size(), const_cast<Sphere*>(s_.spheres.data()), sphere_bounds,
+                       sphere_intersect, sphere_occluded, kSphereGeom);
 }
 
 void EmbreeScene::attach_sdfs(const EmbreeDevice& device) {
   sdf_user_ = std::make_unique<SdfUser>();
   sdf_user_->objects = s_.sdf_objects.data();
   sdf_user_->nodes = s_.sdf_nodes.data();
-  attach_user_geometry(device, s_.sdf_objects.size(), sdf_user_.get(), sdf_bounds, sdf_intersect, sdf_occluded, kSdfGeom);
+  attach_user_geometry(device, s_.sdf_objects.size(), sdf_user_.get(), sdf_bounds, sdf_intersect, sdf_occluded,
+                       kSdfGeom);
 }
 
 namespace {
@@ -290,7 +303,8 @@ Hit EmbreeScene::intersect_closest(const Ray& ray, RTCIntersectContextFlags flag
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(scene_, &ctx, &rh);
-  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) hit = embree_hit(rh.hit.geomID, rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v);
+  if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+    hit = embree_hit(rh.hit.geomID, rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v);
   intersect_planes(ray, &hit);
   return hit;
 }
@@ -305,7 +319,8 @@ bool EmbreeScene::occluded(const Ray& ray, RTCIntersectContextFlags flags) const
   return r.tfar < 0.0f;
 }
 
-void EmbreeScene::intersect_closest16(const int* valid, const Ray* rays, Hit* hits, RTCIntersectContextFlags flags) const {
+void EmbreeScene::intersect_closest16(const int* valid, const Ray* rays, Hit* hits,
+                                      RTCIntersectContextFlags flags) const {
   RTCRayHit16 rh;
   alignas(64) int active[16];  // rtcIntersect16 and rtcOccluded16 want the mask 64-byte aligned
   for (int i = 0; i < 16; ++i) {

@@ -9,12 +9,12 @@
 // answering rays with NaN/inf components, zero directions or tmin > tmax as misses, like the kernels.
 #pragma once
 
-#include <atomic>
 #include <embree3/rtcore.h>
+#include <atomic>
 #include <memory>
 
-#include "kernels/sdf.h"
 #include "bvh/embree_device.h"
+#include "kernels/sdf.h"
 #include "scene/scene.h"
 
 namespace raytree {

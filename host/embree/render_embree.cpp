@@ -3,24 +3,24 @@
 // kernels' ray_sphere, planes tested beside with the kernels' ray_plane), over all cores with TBB, and
 // shaded with the same functions as the kernels (kernels/shade.h), so the images differ only by
 // intersection rounding.
+#include <tbb/parallel_for.h>
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <tbb/parallel_for.h>
 
+#include "embree/embree_scene.h"
+#include "embree/render_embree.h"
 #include "kernels/camera.h"
 #include "kernels/filter.h"
 #include "kernels/gbuffer.h"
 #include "kernels/shade.h"
 #include "render/adaptive.h"
-#include "embree/embree_scene.h"
-#include "util/errors.h"
 #include "render/gbuffer.h"
 #include "render/host_shading.h"
-#include "util/run_limits.h"
-#include "util/progress.h"
 #include "render/render.h"
-#include "embree/render_embree.h"
+#include "util/errors.h"
+#include "util/progress.h"
+#include "util/run_limits.h"
 
 namespace raytree {
 namespace {
@@ -43,7 +43,9 @@ float3 shadow_transmittance(const EmbreeScene& scene, const Scene& s, Ray r) {
 
 // How a ray of the tree is recorded: pass-through continuations keep their parent's kind, and are counted
 // (COUNTER_REFRACTION) and recorded as refraction rays.
-RecordedKind recorded_kind(uint path_kind) { return path_kind == RAY_REFLECTION ? RECORDED_REFLECTION : RECORDED_REFRACTION; }
+RecordedKind recorded_kind(uint path_kind) {
+  return path_kind == RAY_REFLECTION ? RECORDED_REFLECTION : RECORDED_REFRACTION;
+}
 
 // One pixel's ray tree, walked with an explicit stack, shaded by kernels/shade.h like the kernels.
 struct PixelTracer {
@@ -156,8 +158,8 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
         float3 c = make_float3(0, 0, 0);
         GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
         for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
-          float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s), camera_grid_path(cam, uint(x), uint(y), s),
-                                  s == aov_sample ? aov : nullptr);
+          float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s),
+                                  camera_grid_path(cam, uint(x), uint(y), s), s == aov_sample ? aov : nullptr);
           if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
           c += v;
         }

@@ -25,7 +25,9 @@ void OpenClSession::fail(const cl::Error& e) const { throw_cl_error(e, doing + "
 void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   if (bytes <= cl.device.max_alloc) return;
   char msg[320];
-  std::snprintf(msg, sizeof msg, "the scene does not fit '%s': its %s need %.1f MiB in one buffer, and the device's largest allocation (CL_DEVICE_MAX_MEM_ALLOC_SIZE) is %.1f MiB",
+  std::snprintf(msg, sizeof msg,
+                "the scene does not fit '%s': its %s need %.1f MiB in one buffer, and the device's largest allocation "
+                "(CL_DEVICE_MAX_MEM_ALLOC_SIZE) is %.1f MiB",
                 cl.device.name.c_str(), what, double(bytes) / 1048576.0, double(cl.device.max_alloc) / 1048576.0);
   throw RuntimeError(msg);
 }
@@ -39,7 +41,8 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, c
                 "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, primitive references %.3g, "
                 "triangles %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of global memory",
                 cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
-                double(bvh.prim_refs.size() * sizeof(uint)) / mib, double(scene.triangles.size() * sizeof(Triangle)) / mib,
+                double(bvh.prim_refs.size() * sizeof(uint)) / mib,
+                double(scene.triangles.size() * sizeof(Triangle)) / mib,
                 double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }

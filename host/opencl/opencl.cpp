@@ -153,8 +153,7 @@ DeviceInfo select_device(const std::string& sel_arg) {
     if (env) sel = env;
   }
   std::vector<DeviceInfo> devices = list_devices();
-  if (devices.empty())
-    throw RuntimeError("no OpenCL device found (install an OpenCL driver, e.g. pocl-opencl-icd)");
+  if (devices.empty()) throw RuntimeError("no OpenCL device found (install an OpenCL driver, e.g. pocl-opencl-icd)");
   if (sel.empty()) {
     for (const DeviceInfo& d : devices)
       if (d.is_gpu) return d;
@@ -174,8 +173,8 @@ DeviceInfo select_device(const std::string& sel_arg) {
 
 void require_fp64(const DeviceInfo& device, const std::string& what) {
   if (!device.fp64)
-    throw RuntimeError(what + " needs double precision (cl_khr_fp64), which '" + device.name + "' (" + device.platform_name +
-                       ") does not support");
+    throw RuntimeError(what + " needs double precision (cl_khr_fp64), which '" + device.name + "' (" +
+                       device.platform_name + ") does not support");
 }
 
 }  // namespace raytree

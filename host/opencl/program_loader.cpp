@@ -1,6 +1,7 @@
 // program_loader.cpp: include expansion, build options, the program-binary cache and build-log reporting.
 #include "opencl/program_loader.h"
 
+#include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -8,7 +9,6 @@
 #include <iterator>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 #include "util/errors.h"
 
@@ -68,8 +68,8 @@ std::string ProgramLoader::cache_path(const std::string& file, const std::string
   const char* xdg = std::getenv("XDG_CACHE_HOME");
   const char* home = std::getenv("HOME");
   fs::path dir = xdg && *xdg ? fs::path(xdg) : fs::path(home ? home : "/tmp") / ".cache";
-  uint64_t h = fnv1a(device_.platform_name + '\n' + device_.name + '\n' + device_.driver + '\n' + options_ +
-                     '\n' + source);
+  uint64_t h =
+      fnv1a(device_.platform_name + '\n' + device_.name + '\n' + device_.driver + '\n' + options_ + '\n' + source);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
   return (dir / "raytree" / (fs::path(file).stem().string() + "-" + hex + ".bin")).string();
@@ -85,8 +85,8 @@ cl::Program ProgramLoader::build_from_source(const std::string& file, const std:
       log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_.device);
     } catch (const cl::Error&) {
     }
-    throw RuntimeError("building kernels/" + file + " for '" + device_.name + "' failed: " +
-                       cl_error_name(e.err()) + "\nbuild options: " + options_ + "\nbuild log:\n" + log);
+    throw RuntimeError("building kernels/" + file + " for '" + device_.name + "' failed: " + cl_error_name(e.err()) +
+                       "\nbuild options: " + options_ + "\nbuild log:\n" + log);
   }
   return program;
 }

@@ -18,7 +18,8 @@ RayCaster::RayCaster(const Scene& scene, const CastOptions& o)
     : cl_(o.device), double_precision_(o.double_precision), naive_(o.naive_intersection) {
   try {
     if (o.double_precision) require_fp64(cl_.device, "--precision double");
-    std::string options = std::string(o.double_precision ? "-DRT_DOUBLE " : "") + (o.naive_intersection ? "-DRT_NAIVE_INTERSECT" : "");
+    std::string options =
+        std::string(o.double_precision ? "-DRT_DOUBLE " : "") + (o.naive_intersection ? "-DRT_NAIVE_INTERSECT" : "");
     ProgramLoader loader(cl_.context, cl_.device, o.kernel_cache, options);
     cl_.doing = "building kernels/cast_rays.cl";
     cl::Program program = loader.load("cast_rays.cl");
@@ -68,7 +69,9 @@ std::vector<Hit> RayCaster::cast_all(const std::vector<Ray>& rays, bool any_hit,
   cl_.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &ev);
   cl_.doing = "reading back the hits";
   cl_.queue.enqueueReadBuffer(hit_buf, CL_TRUE, 0, hits.size() * sizeof(Hit), hits.data());
-  st.kernel_ms = double(ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() - ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) * 1e-6;
+  st.kernel_ms =
+      double(ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() - ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
+      1e-6;
   return hits;
 }
 

@@ -12,26 +12,26 @@
 #include <chrono>
 
 #include "kernels/bvh4.h"
-#include "render/adaptive.h"
 #include "kernels/camera.h"
-#include "util/errors.h"
-#include "render/gbuffer.h"
-#include "util/run_limits.h"
-#include "scene/scene_features.h"
 #include "opencl/device_scene.h"
 #include "opencl/program_loader.h"
-#include "util/progress.h"
-#include "render/render.h"
 #include "opencl/render_opencl.h"
+#include "render/adaptive.h"
+#include "render/gbuffer.h"
+#include "render/render.h"
+#include "scene/scene_features.h"
+#include "util/errors.h"
+#include "util/progress.h"
+#include "util/run_limits.h"
 
 namespace raytree {
 namespace {
 
-constexpr size_t kGroupSize = 64;  // every launch; compact_rays.cl's SCAN_GROUP
-constexpr size_t kScanTile = 512;  // compact_rays.cl's SCAN_TILE
+constexpr size_t kGroupSize = 64;   // every launch; compact_rays.cl's SCAN_GROUP
+constexpr size_t kScanTile = 512;   // compact_rays.cl's SCAN_TILE
 constexpr size_t kPacketGroup = 8;  // packet kernels: packets per work-group
 const char* const kStages[] = {"generate_camera_rays", "intersect_closest", "shade_surface", "intersect_shadow",
-                               "accumulate", "compact_rays", "reconstruct"};
+                               "accumulate",           "compact_rays",      "reconstruct"};
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -77,7 +77,8 @@ class Wavefront {
 
     auto t0 = std::chrono::steady_clock::now();
     if (options_.adaptive.on) {
-      Image img = adaptive_supersample(w, h, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
+      Image img = adaptive_supersample(
+          w, h, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
       stats_.render_ms = ms_since(t0);
       read_counters();
       return img;
@@ -148,7 +149,8 @@ class Wavefront {
     stats_.features = options_.generic_kernels ? FEATURE_ALL : features_;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;
     if (options_.double_precision) require_fp64(cl_.device, "--precision double");
-    packets_ = options_.packets && !options_.double_precision && !options_.naive_intersection;  // packets: float32, robust
+    packets_ =
+        options_.packets && !options_.double_precision && !options_.naive_intersection;  // packets: float32, robust
     std::string precision = std::string(options_.double_precision ? " -DRT_DOUBLE" : "") +
                             (options_.naive_intersection ? " -DRT_NAIVE_INTERSECT" : "");
     ProgramLoader loader(cl_.context, cl_.device, options_.kernel_cache,
@@ -241,9 +243,10 @@ class Wavefront {
     while (queues_.size() <= wave) {
       cl_.doing = "allocating the queue of wave " + std::to_string(queues_.size());
       size_t capacity = secondary_ ? 2 * chunk_ : chunk_;
-      queues_.push_back({cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(Ray)),
-                         cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(PathState)),
-                         media_ ? cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(MediumStack)) : cl::Buffer()});
+      queues_.push_back(
+          {cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(Ray)),
+           cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(PathState)),
+           media_ ? cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(MediumStack)) : cl::Buffer()});
     }
     return queues_[wave];
   }
@@ -263,7 +266,8 @@ class Wavefront {
     cl_.doing = std::string("launching kernel ") + name;
     if (global == 0) global = (items + kGroupSize - 1) / kGroupSize * kGroupSize;
     cl::Event ev;
-    cl_.queue.enqueueNDRangeKernel(kernel(name), cl::NullRange, cl::NDRange(global), cl::NDRange(kGroupSize), nullptr, &ev);
+    cl_.queue.enqueueNDRangeKernel(kernel(name), cl::NullRange, cl::NDRange(global), cl::NDRange(kGroupSize), nullptr,
+                                   &ev);
     events_.emplace_back(stage, ev);
   }
 
@@ -273,7 +277,8 @@ class Wavefront {
     size_t global = (packets + kPacketGroup - 1) / kPacketGroup * kPacketGroup;
     cl_.doing = std::string("launching kernel ") + name;
     cl::Event ev;
-    cl_.queue.enqueueNDRangeKernel(kernel(name), cl::NullRange, cl::NDRange(global), cl::NDRange(kPacketGroup), nullptr, &ev);
+    cl_.queue.enqueueNDRangeKernel(kernel(name), cl::NullRange, cl::NDRange(global), cl::NDRange(kPacketGroup), nullptr,
+                                   &ev);
     events_.emplace_back(stage, ev);
   }
 
@@ -287,17 +292,21 @@ class Wavefront {
   void intersect_closest(RayQueue& q, uint first, uint count, bool packets) {
     const char* name = packets ? "intersect_closest_packet" : "intersect_closest";
     set_geometry_args(args(name, first, count, q.rays, hits_), 4);
-    if (packets) launch_packets("intersect_closest", name, (count + PACKET_SIZE - 1) / PACKET_SIZE);
-    else launch("intersect_closest", name, count);
+    if (packets)
+      launch_packets("intersect_closest", name, (count + PACKET_SIZE - 1) / PACKET_SIZE);
+    else
+      launch("intersect_closest", name, count);
   }
 
   void shade_surface(RayQueue& q, uint first, uint count) {
-    cl::Kernel& k = args("shade_surface", first, count, q.rays, q.paths, q.media, hits_, sc_, local_radiance_, shadow_rays_,
-                         child_rays_, child_paths_, child_media_, counters_, materials_, lights_, attributes_, textures_,
-                         texels_);
+    cl::Kernel& k =
+        args("shade_surface", first, count, q.rays, q.paths, q.media, hits_, sc_, local_radiance_, shadow_rays_,
+             child_rays_, child_paths_, child_media_, counters_, materials_, lights_, attributes_, textures_, texels_);
     cl_uint i = set_geometry_args(k, 18);
-    if (options_.gbuffer) k.setArg(i, gbuffer_);
-    else k.setArg(i, sizeof(cl_mem), nullptr);  // a null pointer: no G-buffer writes
+    if (options_.gbuffer)
+      k.setArg(i, gbuffer_);
+    else
+      k.setArg(i, sizeof(cl_mem), nullptr);  // a null pointer: no G-buffer writes
     k.setArg(i + 1, camera_gbuffer_sample(camera_));
     launch("shade_surface", "shade_surface", count);
   }
@@ -309,10 +318,12 @@ class Wavefront {
     if (packets && !transmissive && count) {
       uint slots = shadow_slots(), items = count / slots;
       set_geometry_args(args("intersect_shadow_packet", count, slots, shadow_rays_, counters_), 4);
-      launch_packets("intersect_shadow", "intersect_shadow_packet", size_t((items + PACKET_SIZE - 1) / PACKET_SIZE) * slots);
+      launch_packets("intersect_shadow", "intersect_shadow_packet",
+                     size_t((items + PACKET_SIZE - 1) / PACKET_SIZE) * slots);
       return;
     }
-    set_geometry_args(args("intersect_shadow", count, shadow_rays_, materials_, sc_.transmissive_shadows, counters_), 5);
+    set_geometry_args(args("intersect_shadow", count, shadow_rays_, materials_, sc_.transmissive_shadows, counters_),
+                      5);
     launch("intersect_shadow", "intersect_shadow", count);
   }
 
@@ -408,16 +419,18 @@ class Wavefront {
   Camera camera_{};
   Filter filter_{};
   uint sample_slots_ = 1;  // frame slots per pixel: 1 (box, summed in place) or spp (reconstruct gathers)
-  uint features_ = 0;  // what the scene needs (scene_features.h)
+  uint features_ = 0;      // what the scene needs (scene_features.h)
   bool secondary_ = false;
   bool media_ = false;
-  bool packets_ = false;  // camera rays and their shadow rays in packets (float32, robust intersection only)  // the kernel variant keeps medium stacks (FEATURE_REFRACTION)
-  size_t chunk_ = 0;  // rays per chunk, a multiple of spp_
+  bool packets_ = false;  // camera rays and their shadow rays in packets (float32, robust intersection only)  // the
+                          // kernel variant keeps medium stacks (FEATURE_REFRACTION)
+  size_t chunk_ = 0;      // rays per chunk, a multiple of spp_
   uint spp_ = 1;
   std::vector<Light> lights_host_;
   cl::Buffer materials_, lights_, attributes_, textures_, texels_;
   std::vector<RayQueue> queues_;
-  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, child_media_, tile_counts_, counters_, total_, frame_, image_;
+  cl::Buffer hits_, local_radiance_, shadow_rays_, child_rays_, child_paths_, child_media_, tile_counts_, counters_,
+      total_, frame_, image_;
   cl::Buffer gbuffer_;  // only when options_.gbuffer
 };
 

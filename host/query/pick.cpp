@@ -9,9 +9,9 @@
 #include "kernels/camera.h"
 #include "kernels/gbuffer.h"
 #include "query/cast.h"
-#include "util/errors.h"
 #include "render/host_shading.h"
 #include "render/render.h"
+#include "util/errors.h"
 #include "util/run_limits.h"
 
 namespace raytree {
@@ -39,7 +39,8 @@ std::string pick_line(const Scene& scene, const Pick& p) {
   std::string line(buf, size_t(n));
   if (p.hit.prim == PRIM_NONE) return line + "miss\n";
   const GBufferSample& h = p.hit;
-  std::snprintf(buf, sizeof buf, "object %u %s, %s %u, material %u %s, point %.7g %.7g %.7g, distance %.7g, normal %.6g %.6g %.6g\n",
+  std::snprintf(buf, sizeof buf,
+                "object %u %s, %s %u, material %u %s, point %.7g %.7g %.7g, distance %.7g, normal %.6g %.6g %.6g\n",
                 h.object, json(object_name(scene, h.object)).dump().c_str(), prim_kind_name(h.prim >> PRIM_KIND_SHIFT),
                 h.prim & PRIM_INDEX_MASK, h.material, json(material_name(scene, h.material)).dump().c_str(),
                 double(h.position.x), double(h.position.y), double(h.position.z), double(h.position.w),
@@ -94,7 +95,8 @@ std::vector<Pick> pick_pixels(const Scene& scene, const std::vector<PixelCoord>&
   std::vector<Hit> hits = cast_rays(scene, rays, co);
   HostShading host(scene, ro);
   std::vector<Pick> picks;
-  for (size_t i = 0; i < pixels.size(); ++i) picks.push_back(Pick{pixels[i], gbuffer_sample(host.g, host.sd, rays[i], hits[i])});
+  for (size_t i = 0; i < pixels.size(); ++i)
+    picks.push_back(Pick{pixels[i], gbuffer_sample(host.g, host.sd, rays[i], hits[i])});
   return picks;
 }
 

@@ -7,8 +7,8 @@
 #include <unordered_set>
 
 #include "kernels/random.h"
-#include "util/errors.h"
 #include "render/image_io.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -24,7 +24,11 @@ class Lattice {
  public:
   // footprint: the side, in pixels, of the square every point's ray cone stands for (kernels/cone.h).
   Lattice(int width, int depth, float footprint, const TracePoints& trace, RenderStats& stats)
-      : step(uint64_t(1) << depth), columns_(uint64_t(width) * step + 1), footprint_(footprint), trace_(trace), stats_(stats) {}
+      : step(uint64_t(1) << depth),
+        columns_(uint64_t(width) * step + 1),
+        footprint_(footprint),
+        trace_(trace),
+        stats_(stats) {}
 
   bool known(uint64_t x, uint64_t y) const { return value_.count(key(x, y)) != 0; }
   float3 at(uint64_t x, uint64_t y) const { return value_.at(key(x, y)); }
@@ -87,7 +91,8 @@ float spread(const float3* in, int n, bool perceptual) {
 // The five new points of a split (edge midpoints and centre).
 void split_points(const Square& s, uint64_t p[5][2]) {
   uint64_t h = s.size / 2;
-  uint64_t q[5][2] = {{s.x + h, s.y}, {s.x, s.y + h}, {s.x + h, s.y + h}, {s.x + s.size, s.y + h}, {s.x + h, s.y + s.size}};
+  uint64_t q[5][2] = {
+      {s.x + h, s.y}, {s.x, s.y + h}, {s.x + h, s.y + h}, {s.x + s.size, s.y + h}, {s.x + h, s.y + s.size}};
   std::copy(&q[0][0], &q[0][0] + 10, &p[0][0]);
 }
 
@@ -101,7 +106,8 @@ uint64_t split_key(const Square& s, uint64_t columns) {
 // the pixels it lies in (1, 2 on a pixel edge, 4 at a pixel corner; fewer on the image border).
 class Charges {
  public:
-  Charges(int width, int height, uint64_t step) : w_(width), h_(height), step_(step), quarters_(size_t(width) * size_t(height), 0) {}
+  Charges(int width, int height, uint64_t step)
+      : w_(width), h_(height), step_(step), quarters_(size_t(width) * size_t(height), 0) {}
 
   // The pixels point (x, y) lies in, with their shares (quarters); returns how many.
   int shares(uint64_t x, uint64_t y, uint32_t pixel[4]) const {
@@ -150,7 +156,8 @@ float adaptive_footprint(const AdaptiveSampling& a) {
   return 1.0f / float(1 << std::clamp(a.depth, 0, 8));
 }
 
-Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace, RenderStats& stats) {
+Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace,
+                           RenderStats& stats) {
   if (a.depth < 0 || a.depth > 8) throw InputError("the adaptive depth must be from 0 to 8");
   Lattice lat(width, a.depth, adaptive_footprint(a), trace, stats);
   const uint64_t step = lat.step, columns = uint64_t(width) * step + 1;
@@ -161,7 +168,8 @@ Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, con
   };
   std::vector<Square> active;
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) active.push_back({uint64_t(x) * step, uint64_t(y) * step, step, uint32_t(y * width + x)});
+    for (int x = 0; x < width; ++x)
+      active.push_back({uint64_t(x) * step, uint64_t(y) * step, step, uint32_t(y * width + x)});
   for (int y = 0; y <= height; ++y)
     for (int x = 0; x <= width; ++x) want(uint64_t(x) * step, uint64_t(y) * step);
   if (a.centre && step >= 2)
@@ -179,7 +187,8 @@ Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, con
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         int nx = x + dx, ny = y + dy;
-        if (nx >= 0 && ny >= 0 && nx < width && ny < height && contrast[size_t(ny) * size_t(width) + size_t(nx)]) return true;
+        if (nx >= 0 && ny >= 0 && nx < width && ny < height && contrast[size_t(ny) * size_t(width) + size_t(nx)])
+          return true;
       }
     return false;
   };
@@ -189,7 +198,8 @@ Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, con
     std::vector<Square> next;
     for (const Square& s : active) {
       float3 c[5];
-      bool wanted = level == 0 ? first_split(s.pixel) : spread(c, square_samples(lat, s, c), a.perceptual) > a.threshold;
+      bool wanted =
+          level == 0 ? first_split(s.pixel) : spread(c, square_samples(lat, s, c), a.perceptual) > a.threshold;
       if (!wanted) continue;
       uint64_t p[5][2];
       split_points(s, p);

@@ -36,6 +36,7 @@ float adaptive_footprint(const AdaptiveSampling& a);
 
 // The adaptively supersampled image of width x height pixels; fills stats' samples per pixel (mean: camera rays
 // per pixel; max: the largest share of one pixel, rounded up) and counts the points traced as primary rays.
-Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace, RenderStats& stats);
+Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace,
+                           RenderStats& stats);
 
 }  // namespace raytree

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "kernels/gbuffer.h"
-#include "util/errors.h"
 #include "render/render.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -33,12 +33,24 @@ float id_value(uint id) { return id == NO_INDEX ? -1.0f : float(id); }
 // Appends AOV `bit`'s channel values of sample s.
 void append_values(uint bit, const GBufferSample& s, std::vector<float>& out) {
   switch (bit) {
-    case AOV_DEPTH: out.push_back(s.position.w); break;
-    case AOV_POSITION: out.insert(out.end(), {s.position.x, s.position.y, s.position.z}); break;
-    case AOV_NORMAL: out.insert(out.end(), {s.normal.x, s.normal.y, s.normal.z}); break;
-    case AOV_ALBEDO: out.insert(out.end(), {s.albedo.x, s.albedo.y, s.albedo.z}); break;
-    case AOV_OBJECT: out.push_back(id_value(s.object)); break;
-    case AOV_MATERIAL: out.push_back(id_value(s.material)); break;
+    case AOV_DEPTH:
+      out.push_back(s.position.w);
+      break;
+    case AOV_POSITION:
+      out.insert(out.end(), {s.position.x, s.position.y, s.position.z});
+      break;
+    case AOV_NORMAL:
+      out.insert(out.end(), {s.normal.x, s.normal.y, s.normal.z});
+      break;
+    case AOV_ALBEDO:
+      out.insert(out.end(), {s.albedo.x, s.albedo.y, s.albedo.z});
+      break;
+    case AOV_OBJECT:
+      out.push_back(id_value(s.object));
+      break;
+    case AOV_MATERIAL:
+      out.push_back(id_value(s.material));
+      break;
   }
 }
 

@@ -2,10 +2,10 @@
 #include "render/image_io.h"
 
 #include <OpenImageIO/imageio.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 #include "util/errors.h"
 
@@ -27,9 +27,11 @@ void check_output_path(const std::string& path) {
 
 // Writes `data` (in `type`, spec's channels interleaved) to a temporary file beside path, then renames it into
 // place; on failure nothing is left behind.
-static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                             const void* data) {
   fs::path target(path);
-  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string());
+  fs::path tmp = target.parent_path() /
+                 ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string());
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) throw RuntimeError(path + ": cannot write image: " + OIIO::geterror());
   bool ok = out->open(tmp.string(), spec) && out->write_image(type, data) && out->close();

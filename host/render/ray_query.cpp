@@ -25,8 +25,8 @@ void write_hits(const std::string& path, const Scene& scene, const std::vector<H
     } else if (h.prim == PRIM_NONE) {
       text += "miss\n";
     } else {
-      std::snprintf(buf, sizeof buf, "%.9g %u %u %.9g %.9g\n", double(h.t), prim_id(scene, h.prim), prim_owner(scene, h.prim).object,
-                    double(h.u), double(h.v));
+      std::snprintf(buf, sizeof buf, "%.9g %u %u %.9g %.9g\n", double(h.t), prim_id(scene, h.prim),
+                    prim_owner(scene, h.prim).object, double(h.u), double(h.v));
       text += buf;
     }
   }

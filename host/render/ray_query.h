@@ -15,7 +15,7 @@ struct CastOptions {
   std::string backend = "opencl";  // or "embree"
   std::string device;              // OpenCL device selector
   bool any_hit = false;
-  bool double_precision = false;   // OpenCL only; needs cl_khr_fp64
+  bool double_precision = false;  // OpenCL only; needs cl_khr_fp64
   bool kernel_cache = true;
   bool embree_watertight = false;   // Embree path: raytree's watertight triangle test instead of Embree's
   bool naive_intersection = false;  // OpenCL: Moeller-Trumbore and a plain slab test (not robust; reports only)

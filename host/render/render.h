@@ -17,26 +17,27 @@ struct GBuffer;
 // Adaptive supersampling (host/render/adaptive.h), instead of the n x n grid when `on`.
 struct AdaptiveSampling {
   bool on = false;
-  float threshold = 0.1f;  // split where the samples' largest per-channel spread exceeds this
-  int depth = 2;           // at most this many splits deep (squares 1 / 2^depth of a pixel wide), 0 to 8
-  int max_samples = 0;     // the cap on the samples charged to one pixel (shared ones once, see adaptive.h); 0: none
-  bool centre = false;     // also trace each pixel's centre before the first split
+  float threshold = 0.1f;   // split where the samples' largest per-channel spread exceeds this
+  int depth = 2;            // at most this many splits deep (squares 1 / 2^depth of a pixel wide), 0 to 8
+  int max_samples = 0;      // the cap on the samples charged to one pixel (shared ones once, see adaptive.h); 0: none
+  bool centre = false;      // also trace each pixel's centre before the first split
   bool perceptual = false;  // compare display values (clamped, sRGB-encoded) instead of linear radiance
   bool neighbours = false;  // the first split also where one of the 8 neighbouring pixels exceeds the threshold
 };
 
 struct RenderOptions {
-  int width = 0, height = 0;  // 0: the scene's camera resolution
-  int max_depth = -1;         // the ray tree's depth limit; -1: the scene's
-  float min_weight = -1.0f;   // the ray tree's weight cutoff; < 0: the scene's
-  std::string device;         // OpenCL device selector (see select_device)
-  bool kernel_cache = true;   // the persistent program-binary cache
-  bool generic_kernels = false;  // compile every feature in, not only the scene's (scene_features.h)
-  bool packets = true;           // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
-  bool double_precision = false;    // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
-  bool naive_intersection = false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
+  int width = 0, height = 0;      // 0: the scene's camera resolution
+  int max_depth = -1;             // the ray tree's depth limit; -1: the scene's
+  float min_weight = -1.0f;       // the ray tree's weight cutoff; < 0: the scene's
+  std::string device;             // OpenCL device selector (see select_device)
+  bool kernel_cache = true;       // the persistent program-binary cache
+  bool generic_kernels = false;   // compile every feature in, not only the scene's (scene_features.h)
+  bool packets = true;            // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
+  bool double_precision = false;  // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
+  bool naive_intersection =
+      false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
   std::string extra_build_options;  // appended to the kernels' build options (benchmarks: a nonce for cold builds)
-  bool progress = false;      // a progress line on stderr for renders longer than about a second
+  bool progress = false;            // a progress line on stderr for renders longer than about a second
   BuildQuality bvh_quality = BuildQuality::medium;
   size_t max_batch_pixels = 0;  // 0: sized from the device's memory
   int spp = 0;                  // camera samples per pixel, a square; 0: the scene's (Scene::sampling)
@@ -47,7 +48,8 @@ struct RenderOptions {
   AdaptiveSampling adaptive;
   bool ray_cones = true;  // texture antialiasing: each sample's ray cone box-filters the checker (kernels/cone.h)
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
-  GBuffer* gbuffer = nullptr;  // where to write the primary-hit AOVs (host/render/gbuffer.h), if wanted; grid sampling only
+  GBuffer* gbuffer =
+      nullptr;  // where to write the primary-hit AOVs (host/render/gbuffer.h), if wanted; grid sampling only
 };
 
 // The rays of one render_embree by kind, for replay benchmarks (host/app/bench.h). Each list is in pixel order
@@ -85,7 +87,7 @@ struct RenderStats {
   std::vector<std::pair<std::string, double>> stage_ms;  // per wavefront stage, summed over batches
   double bvh_build_ms = 0.0, bvh_flatten_ms = 0.0, upload_ms = 0.0, render_ms = 0.0;
   int batches = 0, bvh_depth = 0;
-  uint features = 0;          // the kernel variant's FEATURE_* mask
+  uint features = 0;             // the kernel variant's FEATURE_* mask
   double kernel_build_ms = 0.0;  // building or loading the programs
   size_t bvh_nodes = 0;
   size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
@@ -97,7 +99,6 @@ struct RenderStats {
   void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
   unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
 };
-
 
 // The lights of a render: the scene's, with the options' light sample count applied (light_sample_count).
 std::vector<Light> render_lights(const Scene& scene, const RenderOptions& o);

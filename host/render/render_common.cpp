@@ -39,13 +39,15 @@ void RenderStats::add_sdf_counters(const unsigned long long* c) {
 }
 
 void RayRecorder::append(const RayRecorder& other) {
-  for (int k = 0; k < NUM_RECORDED_KINDS; ++k) kind[k].insert(kind[k].end(), other.kind[k].begin(), other.kind[k].end());
+  for (int k = 0; k < NUM_RECORDED_KINDS; ++k)
+    kind[k].insert(kind[k].end(), other.kind[k].begin(), other.kind[k].end());
   camera_shadow.insert(camera_shadow.end(), other.camera_shadow.begin(), other.camera_shadow.end());
 }
 
 std::vector<Light> render_lights(const Scene& scene, const RenderOptions& o) {
   std::vector<Light> lights = scene.lights;
-  for (Light& l : lights) l.samples = o.light_samples > 0 ? light_sample_count(l.type, o.light_samples) : std::max(1u, l.samples);
+  for (Light& l : lights)
+    l.samples = o.light_samples > 0 ? light_sample_count(l.type, o.light_samples) : std::max(1u, l.samples);
   return lights;
 }
 
@@ -54,7 +56,8 @@ int render_spp(const Scene& scene, const RenderOptions& o) {
   int spp = o.spp > 0 ? o.spp : scene.sampling.spp;
   int n = int(std::lround(std::sqrt(double(spp))));
   if (spp < 1 || spp > kMaxSpp || n * n != spp)
-    throw InputError("samples per pixel must be a square from 1 to " + std::to_string(kMaxSpp) + ", not " + std::to_string(spp));
+    throw InputError("samples per pixel must be a square from 1 to " + std::to_string(kMaxSpp) + ", not " +
+                     std::to_string(spp));
   return spp;
 }
 
@@ -63,19 +66,22 @@ uint render_sampling(const Scene& scene, const RenderOptions& o) {
 }
 
 // The default radius of each filter type, in pixels.
-static float default_filter_radius(uint type) { return type == FILTER_TENT ? 1.0f : type == FILTER_GAUSSIAN ? 1.5f : 0.5f; }
+static float default_filter_radius(uint type) {
+  return type == FILTER_TENT ? 1.0f : type == FILTER_GAUSSIAN ? 1.5f : 0.5f;
+}
 
 Filter render_filter(const Scene& scene, const RenderOptions& o) {
   const SamplingSettings& s = scene.sampling;
   Filter f{};
   f.type = o.filter >= 0 ? uint(o.filter) : s.filter;
-  f.radius = o.filter_radius > 0.0f ? o.filter_radius
+  f.radius = o.filter_radius > 0.0f                   ? o.filter_radius
              : o.filter < 0 && s.filter_radius > 0.0f ? s.filter_radius
                                                       : default_filter_radius(f.type);
   f.alpha = 1.0f / (2.0f * s.filter_sigma * s.filter_sigma);
   if (!(f.radius >= 0.5f && f.radius <= 8.0f)) throw InputError("the filter radius must be from 0.5 to 8 pixels");
   if (o.adaptive.on && filter_gathers(f))
-    throw InputError("adaptive supersampling reconstructs with the one-pixel box filter only (no --filter or sampling.filter)");
+    throw InputError(
+        "adaptive supersampling reconstructs with the one-pixel box filter only (no --filter or sampling.filter)");
   return f;
 }
 
@@ -99,7 +105,9 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
 
 void check_gbuffer_options(const RenderOptions& o) {
   if (o.gbuffer && o.adaptive.on)
-    throw InputError("--aov cannot be combined with --aa adaptive (its samples are not tied to pixels); use --aa regular or jittered");
+    throw InputError(
+        "--aov cannot be combined with --aa adaptive (its samples are not tied to pixels); use --aa regular or "
+        "jittered");
 }
 
 namespace {

@@ -16,7 +16,8 @@ namespace raytree {
 // A JSON value with its path, for checked reads with clear errors.
 class Node {
  public:
-  Node(const nlohmann::json& j, std::string path, const std::string& file) : j_(j), path_(std::move(path)), file_(file) {}
+  Node(const nlohmann::json& j, std::string path, const std::string& file)
+      : j_(j), path_(std::move(path)), file_(file) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(file_ + ": " + (path_.empty() ? "/" : path_) + ": " + what);
@@ -92,8 +93,8 @@ class Node {
   const std::string& file_;
 };
 
-// A "transform" object: {"translate": [x, y, z], "rotate": {"axis": [x, y, z], "degrees": a}, "scale": s or [sx, sy, sz]},
-// applied scale first, then rotation, then translation.
+// A "transform" object: {"translate": [x, y, z], "rotate": {"axis": [x, y, z], "degrees": a}, "scale": s or [sx, sy,
+// sz]}, applied scale first, then rotation, then translation.
 glm::mat4 read_transform(const Node& n);
 
 }  // namespace raytree

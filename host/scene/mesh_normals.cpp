@@ -133,8 +133,10 @@ void apply_mesh_shading(Scene& scene, size_t first_triangle, size_t count, const
   if (shading.mode != SHADING_FLAT) compute_vertex_normals(scene, first_triangle, count, shading.crease_angle_deg);
   for (size_t i = first_triangle; i < first_triangle + count; ++i) {
     Triangle& t = scene.triangles[i];
-    if (shading.mode == SHADING_FLAT) t.shading = SHADING_FLAT;
-    else if (t.attributes != NO_INDEX && t.shading != SHADING_FLAT) t.shading = shading.mode;
+    if (shading.mode == SHADING_FLAT)
+      t.shading = SHADING_FLAT;
+    else if (t.attributes != NO_INDEX && t.shading != SHADING_FLAT)
+      t.shading = shading.mode;
   }
 }
 

@@ -9,16 +9,16 @@
 // The file is read into memory first, through zlib when its name ends in .gz (sponza.obj.gz), and parsed from
 // there; its mtllib files are looked up in the OBJ file's directory, and one that is missing is a warning (its
 // faces get the "default" material), as are tinyobjloader's other complaints.
+#include <tiny_obj_loader.h>
 #include <cmath>
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <iostream>
 #include <sstream>
-#include <tiny_obj_loader.h>
 
+#include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/file_bytes.h"
-#include "scene/scene_loaders.h"
 
 namespace raytree {
 
@@ -46,7 +46,8 @@ class FaceAttributes {
   // Gives t (whose corners are corners[0..2]) its attributes, if its corners have any.
   void apply(Scene& scene, Triangle& t, const tinyobj::index_t* corners, size_t face) const {
     bool normals = true, uvs = true;
-    for (int k = 0; k < 3; ++k) normals = normals && corners[k].normal_index >= 0, uvs = uvs && corners[k].texcoord_index >= 0;
+    for (int k = 0; k < 3; ++k)
+      normals = normals && corners[k].normal_index >= 0, uvs = uvs && corners[k].texcoord_index >= 0;
     if (!normals && !uvs) return;
     glm::vec3 ng = glm::normalize(glm::cross(to_vec3(t.v1) - to_vec3(t.v0), to_vec3(t.v2) - to_vec3(t.v0)));
     float4 n[3], uv[3];
@@ -165,9 +166,12 @@ uint append_obj_mesh(Scene& scene, const std::string& path, const glm::mat4& xf,
       Triangle t = make_triangle(vertex(mesh.indices[3 * f + 0], face_no), vertex(mesh.indices[3 * f + 1], face_no),
                                  vertex(mesh.indices[3 * f + 2], face_no), 0, object);
       int mat = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
-      if (mm.override_material >= 0) t.material = uint(mm.override_material);
-      else if (mat >= 0 && size_t(mat) < material_of.size()) t.material = material_of[size_t(mat)];
-      else t.material = fallback;
+      if (mm.override_material >= 0)
+        t.material = uint(mm.override_material);
+      else if (mat >= 0 && size_t(mat) < material_of.size())
+        t.material = material_of[size_t(mat)];
+      else
+        t.material = fallback;
       attributes.apply(scene, t, &mesh.indices[3 * f], face_no);
       scene.triangles.push_back(t);
     }

@@ -18,9 +18,9 @@
 #include <string_view>
 #include <vector>
 
+#include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/file_bytes.h"
-#include "scene/scene_loaders.h"
 
 namespace raytree {
 namespace {
@@ -60,10 +60,10 @@ bool is_integer(PlyType t) { return t != PlyType::f32 && t != PlyType::f64; }
 
 bool parse_type(std::string_view s, PlyType& t) {
   static const std::pair<const char*, PlyType> names[] = {
-      {"char", PlyType::i8},    {"int8", PlyType::i8},     {"uchar", PlyType::u8},    {"uint8", PlyType::u8},
-      {"short", PlyType::i16},  {"int16", PlyType::i16},   {"ushort", PlyType::u16},  {"uint16", PlyType::u16},
-      {"int", PlyType::i32},    {"int32", PlyType::i32},   {"uint", PlyType::u32},    {"uint32", PlyType::u32},
-      {"float", PlyType::f32},  {"float32", PlyType::f32}, {"double", PlyType::f64},  {"float64", PlyType::f64}};
+      {"char", PlyType::i8},   {"int8", PlyType::i8},     {"uchar", PlyType::u8},   {"uint8", PlyType::u8},
+      {"short", PlyType::i16}, {"int16", PlyType::i16},   {"ushort", PlyType::u16}, {"uint16", PlyType::u16},
+      {"int", PlyType::i32},   {"int32", PlyType::i32},   {"uint", PlyType::u32},   {"uint32", PlyType::u32},
+      {"float", PlyType::f32}, {"float32", PlyType::f32}, {"double", PlyType::f64}, {"float64", PlyType::f64}};
   for (const auto& [name, type] : names)
     if (s == name) return t = type, true;
   return false;
@@ -113,12 +113,18 @@ class PlyHeaderParser {
       std::vector<std::string_view> w = split_words(line);
       if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
       if (w[0] == "end_header" && w.size() == 1) break;
-      if (w[0] == "format" && !has_format) format(w), has_format = true;
-      else if (w[0] == "format") fail("a second format line");
-      else if (!has_format) fail("the format line must come first, after 'ply'");
-      else if (w[0] == "element") element(w);
-      else if (w[0] == "property") property(w);
-      else fail("unknown header line '" + std::string(line) + "'");
+      if (w[0] == "format" && !has_format)
+        format(w), has_format = true;
+      else if (w[0] == "format")
+        fail("a second format line");
+      else if (!has_format)
+        fail("the format line must come first, after 'ply'");
+      else if (w[0] == "element")
+        element(w);
+      else if (w[0] == "property")
+        property(w);
+      else
+        fail("unknown header line '" + std::string(line) + "'");
     }
     if (!has_format) fail("the header has no format line");
     header_.body_offset = pos_;
@@ -145,10 +151,14 @@ class PlyHeaderParser {
 
   void format(const std::vector<std::string_view>& w) {
     if (w.size() != 3) fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-    if (w[1] == "ascii") header_.format = PlyFormat::ascii;
-    else if (w[1] == "binary_little_endian") header_.format = PlyFormat::binary_little_endian;
-    else if (w[1] == "binary_big_endian") header_.format = PlyFormat::binary_big_endian;
-    else fail("unknown format '" + std::string(w[1]) + "'");
+    if (w[1] == "ascii")
+      header_.format = PlyFormat::ascii;
+    else if (w[1] == "binary_little_endian")
+      header_.format = PlyFormat::binary_little_endian;
+    else if (w[1] == "binary_big_endian")
+      header_.format = PlyFormat::binary_big_endian;
+    else
+      fail("unknown format '" + std::string(w[1]) + "'");
     if (w[2] != "1.0") fail("unsupported PLY version '" + std::string(w[2]) + "' (expected 1.0)");
   }
 
@@ -160,7 +170,8 @@ class PlyHeaderParser {
     e.line = line_;
     unsigned long long count = 0;
     auto [end, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
-    if (ec != std::errc() || end != w[2].data() + w[2].size()) fail("the element count '" + std::string(w[2]) + "' is not a non-negative integer");
+    if (ec != std::errc() || end != w[2].data() + w[2].size())
+      fail("the element count '" + std::string(w[2]) + "' is not a non-negative integer");
     e.count = size_t(count);
     header_.elements.push_back(e);
   }
@@ -168,8 +179,9 @@ class PlyHeaderParser {
   void property(const std::vector<std::string_view>& w) {
     if (header_.elements.empty()) fail("a property before any element");
     PlyProperty p;
-    bool ok = w.size() == 3 ? parse_type(w[1], p.type)
-              : (w.size() == 5 && w[1] == "list" && parse_type(w[2], p.count_type) && parse_type(w[3], p.type));
+    bool ok = w.size() == 3
+                  ? parse_type(w[1], p.type)
+                  : (w.size() == 5 && w[1] == "list" && parse_type(w[2], p.count_type) && parse_type(w[3], p.type));
     if (!ok) fail("expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME' with known types");
     p.list = w.size() == 5;
     p.name = std::string(w.back());
@@ -188,12 +200,14 @@ class PlyHeaderParser {
     if (!f) fail("the header declares no face element (a point cloud is not a mesh)");
     for (const char* name : {"x", "y", "z"}) {
       int p = find_property(*v, name);
-      if (p < 0 || v->properties[size_t(p)].list) fail(std::string("the vertex element has no scalar property '") + name + "'", v->line);
+      if (p < 0 || v->properties[size_t(p)].list)
+        fail(std::string("the vertex element has no scalar property '") + name + "'", v->line);
     }
     int normals = 0;
     for (const char* name : {"nx", "ny", "nz"}) {
       int p = find_property(*v, name);
-      if (p >= 0 && v->properties[size_t(p)].list) fail(std::string("the vertex property '") + name + "' must not be a list", v->line);
+      if (p >= 0 && v->properties[size_t(p)].list)
+        fail(std::string("the vertex property '") + name + "' must not be a list", v->line);
       normals += p >= 0;
     }
     if (normals != 0 && normals != 3) fail("the vertex element must have all of nx, ny, nz or none", v->line);
@@ -203,7 +217,8 @@ class PlyHeaderParser {
     size_t body = data_.size() - header_.body_offset;
     for (const PlyElement& e : header_.elements)
       if (size_t least = min_bytes(e); least > 0 && e.count > body / least)
-        fail("the header promises " + std::to_string(e.count) + " " + e.name + " elements, more than the file can hold", e.line);
+        fail("the header promises " + std::to_string(e.count) + " " + e.name + " elements, more than the file can hold",
+             e.line);
   }
 
   // The fewest bytes an element can take in the body: its values' sizes (binary), or a character and a blank
@@ -239,15 +254,18 @@ class AsciiSource {
   void begin(const PlyElement& e, size_t index) {
     place_ = {&e, index};
     skip_blank_lines();
-    if (p_ == end_) fail("the file ends early (the header promises " + std::to_string(e.count) + " " + e.name + " elements)");
+    if (p_ == end_)
+      fail("the file ends early (the header promises " + std::to_string(e.count) + " " + e.name + " elements)");
   }
   float real(PlyType) {
     std::string_view t = token();
     float v = 0.0f;
     const char* first = t.data() + (t[0] == '+');
     auto [end, ec] = std::from_chars(first, t.data() + t.size(), v);
-    if (ec == std::errc::invalid_argument || end != t.data() + t.size()) fail("'" + std::string(t) + "' is not a number");
-    if (ec == std::errc::result_out_of_range) return std::strtof(std::string(t).c_str(), nullptr);  // 0, denormal or inf
+    if (ec == std::errc::invalid_argument || end != t.data() + t.size())
+      fail("'" + std::string(t) + "' is not a number");
+    if (ec == std::errc::result_out_of_range)
+      return std::strtof(std::string(t).c_str(), nullptr);  // 0, denormal or inf
     return v;
   }
   int64_t integer(PlyType) {
@@ -261,7 +279,8 @@ class AsciiSource {
   void skip(PlyType) { token(); }
   void end() {
     while (p_ != end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\r')) ++p_;
-    if (p_ != end_ && *p_ != '\n') fail("more values on the line than the header's properties ('" + std::string(token()) + "' ...)");
+    if (p_ != end_ && *p_ != '\n')
+      fail("more values on the line than the header's properties ('" + std::string(token()) + "' ...)");
   }
   void finish() {
     place_ = {};
@@ -295,7 +314,9 @@ class AsciiSource {
 class BinarySource {
  public:
   BinarySource(const std::string& data, const PlyHeader& h, const std::string& path)
-      : p_(data.data() + h.body_offset), end_(data.data() + data.size()), path_(path),
+      : p_(data.data() + h.body_offset),
+        end_(data.data() + data.size()),
+        path_(path),
         swap_((h.format == PlyFormat::binary_big_endian) != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)) {}
 
   void begin(const PlyElement& e, size_t index) { place_ = {&e, index}; }
@@ -310,14 +331,16 @@ class BinarySource {
   void end() {}
   void finish() {
     place_ = {};
-    if (p_ != end_) fail(std::to_string(end_ - p_) + " bytes after the last element (do the header's element counts match the data?)");
+    if (p_ != end_)
+      fail(std::to_string(end_ - p_) +
+           " bytes after the last element (do the header's element counts match the data?)");
   }
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path_ + ": " + place_.str() + what); }
 
  private:
   [[noreturn]] void ends_early() const {
-    fail("the data ends early (the header promises " + std::to_string(place_.element->count) + " " + place_.element->name +
-         " elements)");
+    fail("the data ends early (the header promises " + std::to_string(place_.element->count) + " " +
+         place_.element->name + " elements)");
   }
   template <class T>
   T get() {
@@ -333,14 +356,22 @@ class BinarySource {
   template <class R>
   R value(PlyType t) {
     switch (t) {
-      case PlyType::i8: return R(get<int8_t>());
-      case PlyType::u8: return R(get<uint8_t>());
-      case PlyType::i16: return R(get<int16_t>());
-      case PlyType::u16: return R(get<uint16_t>());
-      case PlyType::i32: return R(get<int32_t>());
-      case PlyType::u32: return R(get<uint32_t>());
-      case PlyType::f32: return R(get<float>());
-      case PlyType::f64: return R(get<double>());
+      case PlyType::i8:
+        return R(get<int8_t>());
+      case PlyType::u8:
+        return R(get<uint8_t>());
+      case PlyType::i16:
+        return R(get<int16_t>());
+      case PlyType::u16:
+        return R(get<uint16_t>());
+      case PlyType::i32:
+        return R(get<int32_t>());
+      case PlyType::u32:
+        return R(get<uint32_t>());
+      case PlyType::f32:
+        return R(get<float>());
+      case PlyType::f64:
+        return R(get<double>());
     }
     return R(0);
   }
@@ -375,8 +406,10 @@ void read_vertices(Source& src, const PlyElement& e, PlyMesh& mesh) {
     src.begin(e, i);
     float v[6] = {};
     for (size_t k = 0; k < e.properties.size(); ++k) {
-      if (role[k] >= 0) v[role[k]] = src.real(e.properties[k].type);
-      else skip_property(src, e.properties[k]);
+      if (role[k] >= 0)
+        v[role[k]] = src.real(e.properties[k].type);
+      else
+        skip_property(src, e.properties[k]);
     }
     src.end();
     mesh.positions[i] = glm::vec3(v[0], v[1], v[2]);
@@ -386,17 +419,20 @@ void read_vertices(Source& src, const PlyElement& e, PlyMesh& mesh) {
 
 // One face's vertex indices, checked against the vertex count, as a fan of triangles.
 template <class Source>
-void read_face_indices(Source& src, const PlyProperty& p, size_t num_vertices, std::vector<uint32_t>& face, PlyMesh& mesh) {
+void read_face_indices(Source& src, const PlyProperty& p, size_t num_vertices, std::vector<uint32_t>& face,
+                       PlyMesh& mesh) {
   int64_t n = src.integer(p.count_type);
   if (n < 3) src.fail("a face of " + std::to_string(n) + " vertices (at least 3 are needed)");
   face.clear();
   for (int64_t k = 0; k < n; ++k) {
     int64_t idx = src.integer(p.type);
     if (idx < 0 || uint64_t(idx) >= num_vertices)
-      src.fail("vertex index " + std::to_string(idx) + " is out of range (there are " + std::to_string(num_vertices) + " vertices)");
+      src.fail("vertex index " + std::to_string(idx) + " is out of range (there are " + std::to_string(num_vertices) +
+               " vertices)");
     face.push_back(uint32_t(idx));
   }
-  for (size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.insert(mesh.triangles.end(), {face[0], face[k], face[k + 1]});
+  for (size_t k = 1; k + 1 < face.size(); ++k)
+    mesh.triangles.insert(mesh.triangles.end(), {face[0], face[k], face[k + 1]});
 }
 
 template <class Source>
@@ -407,8 +443,10 @@ void read_faces(Source& src, const PlyElement& e, size_t num_vertices, PlyMesh& 
   for (size_t i = 0; i < e.count; ++i) {
     src.begin(e, i);
     for (size_t k = 0; k < e.properties.size(); ++k) {
-      if (k == indices) read_face_indices(src, e.properties[k], num_vertices, face, mesh);
-      else skip_property(src, e.properties[k]);
+      if (k == indices)
+        read_face_indices(src, e.properties[k], num_vertices, face, mesh);
+      else
+        skip_property(src, e.properties[k]);
     }
     src.end();
   }

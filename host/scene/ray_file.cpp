@@ -43,7 +43,8 @@ std::vector<Ray> read_text_rays(const std::string& path) {
     while (*p == ' ' || *p == '\t' || *p == '\r') ++p;
     if (n == 0 && *p == 0) continue;  // blank or comment
     if (*p != 0 || (n != 6 && n != 8))
-      throw InputError(path + ":" + std::to_string(line_no) + ": expected 'ox oy oz dx dy dz [tmin tmax]' (6 or 8 numbers)");
+      throw InputError(path + ":" + std::to_string(line_no) +
+                       ": expected 'ox oy oz dx dy dz [tmin tmax]' (6 or 8 numbers)");
     if (n == 6) v[6] = 0.0f, v[7] = INFINITY;
     rays.push_back(Ray{make_float4(v[0], v[1], v[2], v[6]), make_float4(v[3], v[4], v[5], v[7])});
   }
@@ -56,7 +57,8 @@ std::vector<Ray> read_binary_rays(const std::string& path) {
   if (!in) throw InputError(path + ": cannot open the rays file");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % 32 != 0)
-    throw InputError(path + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of rays (32 bytes each)");
+    throw InputError(path + ": " + std::to_string(bytes.size()) +
+                     " bytes is not a whole number of rays (32 bytes each)");
   std::vector<Ray> rays(bytes.size() / 32);
   for (size_t i = 0; i < rays.size(); ++i) {
     float v[8];

@@ -8,8 +8,8 @@
 #include <ostream>
 #include <utility>
 
-#include "util/errors.h"
 #include "scene/scene_loaders.h"
+#include "util/errors.h"
 
 namespace raytree {
 
@@ -37,7 +37,8 @@ Scene load_scene(const std::string& path) {
   } else if (ext == ".gltf" || ext == ".glb") {
     scene = load_gltf_scene(path);
   } else {
-    throw InputError(path + ": unknown scene format '" + ext + "' (expected .json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)");
+    throw InputError(path + ": unknown scene format '" + ext +
+                     "' (expected .json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)");
   }
   return scene;
 }
@@ -47,7 +48,8 @@ uint append_mesh_file(Scene& scene, const std::string& path, const glm::mat4& xf
   if (ext == ".obj" || ext == ".obj.gz") return append_obj_mesh(scene, path, xf, mm);
   if (ext == ".ply" || ext == ".ply.gz") return append_ply_mesh(scene, path, xf, mm);
   if (ext == ".gltf" || ext == ".glb") return append_gltf_meshes(scene, path, xf, mm);
-  throw InputError(path + ": unsupported mesh format '" + ext + "' (expected .obj, .obj.gz, .ply, .ply.gz, .gltf or .glb)");
+  throw InputError(path + ": unsupported mesh format '" + ext +
+                   "' (expected .obj, .obj.gz, .ply, .ply.gz, .gltf or .glb)");
 }
 
 static bool finite(float4 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -67,8 +69,7 @@ size_t drop_invalid_primitives(Scene& scene, std::ostream& warn) {
   size_t spheres_before = scene.spheres.size();
   std::vector<Sphere> spheres;
   for (const Sphere& s : scene.spheres)
-    if (finite(s.center_radius) && std::isfinite(s.center_radius.w) && s.center_radius.w > 0.0f)
-      spheres.push_back(s);
+    if (finite(s.center_radius) && std::isfinite(s.center_radius.w) && s.center_radius.w > 0.0f) spheres.push_back(s);
   size_t dropped_spheres = spheres_before - spheres.size();
   scene.spheres.swap(spheres);
   if (dropped_tris)
@@ -234,7 +235,9 @@ void add_default_camera_and_light(Scene& scene) {
 PrimOwner prim_owner(const Scene& scene, uint ref) {
   uint kind = ref >> PRIM_KIND_SHIFT;
   size_t index = ref & PRIM_INDEX_MASK;
-  auto owner = [&](const auto& prims) { return index < prims.size() ? PrimOwner{prims[index].object, prims[index].material} : PrimOwner{}; };
+  auto owner = [&](const auto& prims) {
+    return index < prims.size() ? PrimOwner{prims[index].object, prims[index].material} : PrimOwner{};
+  };
   if (ref == PRIM_NONE) return PrimOwner{};
   if (kind == PRIM_TRIANGLE) return owner(scene.triangles);
   if (kind == PRIM_SPHERE) return owner(scene.spheres);
@@ -245,10 +248,14 @@ PrimOwner prim_owner(const Scene& scene, uint ref) {
 
 const char* prim_kind_name(uint kind) {
   switch (kind) {
-    case PRIM_TRIANGLE: return "triangle";
-    case PRIM_SPHERE: return "sphere";
-    case PRIM_PLANE: return "plane";
-    case PRIM_SDF: return "sdf";
+    case PRIM_TRIANGLE:
+      return "triangle";
+    case PRIM_SPHERE:
+      return "sphere";
+    case PRIM_PLANE:
+      return "plane";
+    case PRIM_SDF:
+      return "sdf";
   }
   return "unknown";
 }

@@ -34,8 +34,8 @@ struct TextureImage {
 
 // How the Whitted ray tree is walked (README.md, "Scene format": "ray_tree").
 struct RayTreeSettings {
-  int max_depth = 5;          // the primary ray is depth 0; 0 means no secondary rays
-  float min_weight = 1e-3f;   // a child ray whose largest weight component is below this is not traced
+  int max_depth = 5;                  // the primary ray is depth 0; 0 means no secondary rays
+  float min_weight = 1e-3f;           // a child ray whose largest weight component is below this is not traced
   bool transmissive_shadows = false;  // shadow rays pass transparent objects, attenuated by kt
 };
 
@@ -70,10 +70,10 @@ struct Scene {
   std::vector<TriangleAttributes> triangle_attributes;  // referenced by Triangle::attributes
   std::vector<Sphere> spheres;
   std::vector<Plane> planes;
-  std::vector<SdfObject> sdf_objects;  // ray-marched CSG objects (host/scene/sdf_build.h)
-  std::vector<SdfNode> sdf_nodes;      // referenced by SdfObject::first, count
+  std::vector<SdfObject> sdf_objects;     // ray-marched CSG objects (host/scene/sdf_build.h)
+  std::vector<SdfNode> sdf_nodes;         // referenced by SdfObject::first, count
   std::vector<std::string> object_names;  // indexed by the primitives' object field
-  std::vector<TextureImage> textures;      // referenced by Material::texture
+  std::vector<TextureImage> textures;     // referenced by Material::texture
 };
 
 // The object and material a primitive reference (Hit::prim: kind and index) belongs to; the one place that maps
@@ -92,8 +92,8 @@ std::string object_name(const Scene& scene, uint index);
 std::string material_name(const Scene& scene, uint index);
 
 // Loads a scene by file extension: .json (raytree's own format, README.md, "Scene format"), .nff (Haines' NFF),
-// .gltf/.glb (glTF 2.0, README.md, "glTF 2.0"), or .obj, .obj.gz, .ply, .ply.gz (a bare mesh, which gets a default camera
-// framing it and a headlight). Throws InputError naming the file and place.
+// .gltf/.glb (glTF 2.0, README.md, "glTF 2.0"), or .obj, .obj.gz, .ply, .ply.gz (a bare mesh, which gets a default
+// camera framing it and a headlight). Throws InputError naming the file and place.
 Scene load_scene(const std::string& path);
 
 // Drops triangles that are degenerate (zero area) or non-finite and spheres that are non-finite or have no

@@ -42,8 +42,9 @@ Uses scan(const Scene& s, const SceneConstants& sc) {
   return u;
 }
 
-const char* const kBitNames[] = {"triangles", "spheres", "planes", "reflection", "refraction", "surface-detail",
-                                 "spot-lights", "transparent-shadows", "area-lights", "sdf"};
+const char* const kBitNames[] = {
+    "triangles",           "spheres",     "planes", "reflection", "refraction", "surface-detail", "spot-lights",
+    "transparent-shadows", "area-lights", "sdf"};
 
 }  // namespace
 
@@ -101,9 +102,11 @@ std::vector<std::string> scene_feature_names(const Scene& s, const SceneConstant
   add(u.flat, "flat");
   add(u.gouraud, "gouraud");
   add(u.phong, "phong");
-  if (s.sampling.spp <= 1) n.push_back("antialiasing-none");
-  else n.push_back(std::string("antialiasing-") + (s.sampling.mode == SAMPLING_JITTERED ? "jittered-" : "regular-") +
-                   std::to_string(s.sampling.spp) + "spp");
+  if (s.sampling.spp <= 1)
+    n.push_back("antialiasing-none");
+  else
+    n.push_back(std::string("antialiasing-") + (s.sampling.mode == SAMPLING_JITTERED ? "jittered-" : "regular-") +
+                std::to_string(s.sampling.spp) + "spp");
   return n;
 }
 

@@ -29,9 +29,9 @@
 #include <limits>
 #include <optional>
 
+#include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/run_limits.h"
-#include "scene/scene_loaders.h"
 #include "util/srgb.h"
 
 namespace raytree {
@@ -113,13 +113,17 @@ Gltf read_gltf(const std::string& path) {
   if (!ok) {
     // tinygltf's messages about buffer files ("File not found : x.bin") do not say which buffer; it reads the
     // buffers in order and keeps those it has read, so the failing one is the next.
-    if (err.rfind("File ", 0) == 0) g.fail(idx("buffers", g.model.buffers.size()), "cannot read the buffer: " + one_line(err));
+    if (err.rfind("File ", 0) == 0)
+      g.fail(idx("buffers", g.model.buffers.size()), "cannot read the buffer: " + one_line(err));
     throw InputError(path + ": cannot read the glTF file: " + one_line(err));
   }
   for (size_t i = 0; i < g.model.extensionsRequired.size(); ++i) {
     const std::string& ext = g.model.extensionsRequired[i];
-    if (std::find(std::begin(kSupportedExtensions), std::end(kSupportedExtensions), ext) != std::end(kSupportedExtensions)) continue;
-    if (ext.rfind("KHR_materials_", 0) != 0) g.fail(idx("extensionsRequired", i), "extension \"" + ext + "\" is not supported");
+    if (std::find(std::begin(kSupportedExtensions), std::end(kSupportedExtensions), ext) !=
+        std::end(kSupportedExtensions))
+      continue;
+    if (ext.rfind("KHR_materials_", 0) != 0)
+      g.fail(idx("extensionsRequired", i), "extension \"" + ext + "\" is not supported");
     warn(path, idx("extensionsRequired", i), "material extension \"" + ext + "\" is not supported; ignored");
   }
   return g;
@@ -150,17 +154,24 @@ double decode_component(const unsigned char* p, int type, bool normalized) {
     return v;
   };
   switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return normalized ? std::max(get(int8_t()) / 127.0, -1.0) : get(int8_t());
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? get(uint8_t()) / 255.0 : get(uint8_t());
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return normalized ? std::max(get(int16_t()) / 32767.0, -1.0) : get(int16_t());
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return normalized ? get(uint16_t()) / 65535.0 : get(uint16_t());
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return normalized ? get(uint32_t()) / 4294967295.0 : get(uint32_t());
-    default: return get(float());  // TINYGLTF_COMPONENT_TYPE_FLOAT; other types are rejected before
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return normalized ? std::max(get(int8_t()) / 127.0, -1.0) : get(int8_t());
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? get(uint8_t()) / 255.0 : get(uint8_t());
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      return normalized ? std::max(get(int16_t()) / 32767.0, -1.0) : get(int16_t());
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return normalized ? get(uint16_t()) / 65535.0 : get(uint16_t());
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return normalized ? get(uint32_t()) / 4294967295.0 : get(uint32_t());
+    default:
+      return get(float());  // TINYGLTF_COMPONENT_TYPE_FLOAT; other types are rejected before
   }
 }
 
-const int kAttributeComponents[] = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                    TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+const int kAttributeComponents[] = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
 const int kIndexComponents[] = {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT};
 
@@ -171,9 +182,11 @@ bool one_of(int v, const int (&allowed)[N]) {
 
 // Replaces the elements a sparse accessor lists (glTF 2.0, 3.6.2.3).
 template <class T>
-void apply_sparse(const Gltf& g, const tinygltf::Accessor& a, const std::string& where, size_t components, std::vector<T>& out) {
+void apply_sparse(const Gltf& g, const tinygltf::Accessor& a, const std::string& where, size_t components,
+                  std::vector<T>& out) {
   const auto& sp = a.sparse;
-  if (sp.count < 0 || size_t(sp.count) > a.count) g.fail(where + ".sparse.count", "must be from 0 to the accessor's count");
+  if (sp.count < 0 || size_t(sp.count) > a.count)
+    g.fail(where + ".sparse.count", "must be from 0 to the accessor's count");
   if (!one_of(sp.indices.componentType, kIndexComponents))
     g.fail(where + ".sparse.indices.componentType", "must be an unsigned integer type");
   if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) g.fail(where + ".sparse", "byteOffset must be >= 0");
@@ -181,13 +194,15 @@ void apply_sparse(const Gltf& g, const tinygltf::Accessor& a, const std::string&
   size_t vsize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType)));
   const unsigned char* ip =
       view_bytes(g, sp.indices.bufferView, size_t(sp.indices.byteOffset), n * isize, where + ".sparse.indices");
-  const unsigned char* vp =
-      view_bytes(g, sp.values.bufferView, size_t(sp.values.byteOffset), n * components * vsize, where + ".sparse.values");
+  const unsigned char* vp = view_bytes(g, sp.values.bufferView, size_t(sp.values.byteOffset), n * components * vsize,
+                                       where + ".sparse.values");
   for (size_t i = 0; i < n; ++i) {
     double target = decode_component(ip + i * isize, sp.indices.componentType, false);
-    if (target >= double(a.count)) g.fail(where + ".sparse.indices", "index " + std::to_string(size_t(target)) + " is out of range");
+    if (target >= double(a.count))
+      g.fail(where + ".sparse.indices", "index " + std::to_string(size_t(target)) + " is out of range");
     for (size_t k = 0; k < components; ++k)
-      out[size_t(target) * components + k] = T(decode_component(vp + (i * components + k) * vsize, a.componentType, a.normalized));
+      out[size_t(target) * components + k] =
+          T(decode_component(vp + (i * components + k) * vsize, a.componentType, a.normalized));
   }
 }
 
@@ -198,9 +213,11 @@ std::vector<T> read_accessor(const Gltf& g, int index, const std::string& where,
   const tinygltf::Accessor& a = g.at(g.model.accessors, index, "accessors", where);
   std::string aw = idx("accessors", size_t(index)) + " (" + where + ")";
   if (a.type != type)
-    g.fail(aw, "has " + std::to_string(tinygltf::GetNumComponentsInType(uint32_t(a.type))) + " components per element; expected " +
+    g.fail(aw, "has " + std::to_string(tinygltf::GetNumComponentsInType(uint32_t(a.type))) +
+                   " components per element; expected " +
                    std::to_string(tinygltf::GetNumComponentsInType(uint32_t(type))));
-  if (!one_of(a.componentType, allowed)) g.fail(aw, "has a component type (" + std::to_string(a.componentType) + ") not allowed here");
+  if (!one_of(a.componentType, allowed))
+    g.fail(aw, "has a component type (" + std::to_string(a.componentType) + ") not allowed here");
   size_t components = size_t(tinygltf::GetNumComponentsInType(uint32_t(a.type)));
   size_t csize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType))), esize = components * csize;
   // With a buffer view, the count is bounded by the file's data (checked before anything is allocated).
@@ -212,8 +229,10 @@ std::vector<T> read_accessor(const Gltf& g, int index, const std::string& where,
   if (a.bufferView >= 0 && a.count > 0) {
     const tinygltf::BufferView& bv = g.at(g.model.bufferViews, a.bufferView, "bufferViews", aw + ".bufferView");
     stride = bv.byteStride ? bv.byteStride : esize;
-    if (stride < esize) g.fail(idx("bufferViews", size_t(a.bufferView)), "byteStride is smaller than an element of " + aw);
-    if (a.count - 1 > bv.byteLength / stride) g.fail(aw, "extends past the end of " + idx("bufferViews", size_t(a.bufferView)));
+    if (stride < esize)
+      g.fail(idx("bufferViews", size_t(a.bufferView)), "byteStride is smaller than an element of " + aw);
+    if (a.count - 1 > bv.byteLength / stride)
+      g.fail(aw, "extends past the end of " + idx("bufferViews", size_t(a.bufferView)));
     p = view_bytes(g, a.bufferView, a.byteOffset, (a.count - 1) * stride + esize, aw);
   }
   std::vector<T> out(a.count * components, T(0));
@@ -229,7 +248,7 @@ std::vector<T> read_accessor(const Gltf& g, int index, const std::string& where,
 
 // A triangle primitive's vertices, read once per mesh and copied into the scene per node that uses it.
 struct PrimitiveData {
-  std::string where;  // "meshes[m].primitives[p]"
+  std::string where;                          // "meshes[m].primitives[p]"
   std::vector<glm::vec3> positions, normals;  // normals: empty if it has none
   std::vector<glm::vec2> uvs;                 // (u, 1 - v); empty if it has none
   std::vector<uint32_t> indices;              // three per triangle
@@ -246,8 +265,8 @@ std::vector<V> group(const std::vector<float>& flat) {
 
 // Reads attribute `name` of a primitive if it has it; it must have one value per vertex.
 template <class V>
-std::vector<V> read_attribute(const Gltf& g, const tinygltf::Primitive& p, const std::string& where, const char* name, int type,
-                              size_t vertices) {
+std::vector<V> read_attribute(const Gltf& g, const tinygltf::Primitive& p, const std::string& where, const char* name,
+                              int type, size_t vertices) {
   auto it = p.attributes.find(name);
   if (it == p.attributes.end()) return {};
   std::string aw = where + ".attributes." + name;
@@ -257,7 +276,8 @@ std::vector<V> read_attribute(const Gltf& g, const tinygltf::Primitive& p, const
   return values;
 }
 
-std::vector<uint32_t> read_indices(const Gltf& g, const tinygltf::Primitive& p, const std::string& where, size_t vertices) {
+std::vector<uint32_t> read_indices(const Gltf& g, const tinygltf::Primitive& p, const std::string& where,
+                                   size_t vertices) {
   std::vector<uint32_t> indices;
   if (p.indices < 0) {
     indices.resize(vertices);
@@ -269,8 +289,8 @@ std::vector<uint32_t> read_indices(const Gltf& g, const tinygltf::Primitive& p, 
   if (indices.size() % 3 != 0) g.fail(iw, std::to_string(indices.size()) + " vertices do not make whole triangles");
   for (size_t i = 0; i < indices.size(); ++i)
     if (indices[i] >= vertices)
-      g.fail(iw, "index " + std::to_string(indices[i]) + " (element " + std::to_string(i) + ") is out of range: POSITION has " +
-                     std::to_string(vertices) + " vertices");
+      g.fail(iw, "index " + std::to_string(indices[i]) + " (element " + std::to_string(i) +
+                     ") is out of range: POSITION has " + std::to_string(vertices) + " vertices");
   return indices;
 }
 
@@ -317,12 +337,14 @@ glm::vec3 vec3_of(const std::vector<double>& v) { return glm::vec3(float(v[0]), 
 glm::mat4 local_transform(const Gltf& g, size_t index) {
   const tinygltf::Node& n = g.model.nodes[index];
   std::string where = idx("nodes", index);
-  if (!n.matrix.empty()) return glm::mat4(glm::make_mat4(checked_vector(g, n.matrix, 16, where + ".matrix").data()));  // column-major
+  if (!n.matrix.empty())
+    return glm::mat4(glm::make_mat4(checked_vector(g, n.matrix, 16, where + ".matrix").data()));  // column-major
   glm::mat4 m(1.0f);
-  if (!n.translation.empty()) m = glm::translate(m, vec3_of(checked_vector(g, n.translation, 3, where + ".translation")));
+  if (!n.translation.empty())
+    m = glm::translate(m, vec3_of(checked_vector(g, n.translation, 3, where + ".translation")));
   if (!n.rotation.empty()) {
     std::vector<double> q = checked_vector(g, n.rotation, 4, where + ".rotation");  // x y z w
-    glm::quat r{float(q[3]), float(q[0]), float(q[1]), float(q[2])};  // glm takes w first
+    glm::quat r{float(q[3]), float(q[0]), float(q[1]), float(q[2])};                // glm takes w first
     if (!(glm::length(r) > 0.0f)) g.fail(where + ".rotation", "must not be the zero quaternion");
     m = m * glm::mat4_cast(glm::normalize(r));
   }
@@ -371,7 +393,8 @@ std::vector<PlacedNode> place_nodes(const Gltf& g) {
     glm::mat4 world = p.parent * local_transform(g, n);
     placed.push_back({n, world});
     const std::vector<int>& children = g.model.nodes[n].children;
-    for (size_t c = children.size(); c-- > 0;) stack.push_back({children[c], idx("nodes", n) + "." + idx("children", c), world});
+    for (size_t c = children.size(); c-- > 0;)
+      stack.push_back({children[c], idx("nodes", n) + "." + idx("children", c), world});
   }
   return placed;
 }
@@ -390,7 +413,8 @@ TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
     size = g.at(g.model.bufferViews, img.bufferView, "bufferViews", where + ".bufferView").byteLength;
     bytes = view_bytes(g, img.bufferView, 0, size, where + ".bufferView");
   }
-  if (size == 0) g.fail(where, img.uri.empty() ? "has no image data" : "cannot read the image file \"" + img.uri + "\"");
+  if (size == 0)
+    g.fail(where, img.uri.empty() ? "has no image data" : "cannot read the image file \"" + img.uri + "\"");
   if (size > size_t(std::numeric_limits<int>::max())) g.fail(where, "is too large");
   tinygltf::Image decoded;
   std::string err, warnings;
@@ -400,7 +424,8 @@ TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
   t.path = img.uri.empty() ? g.file + ":" + where : (fs::path(g.file).parent_path() / img.uri).string();
   t.width = decoded.width;
   t.height = decoded.height;
-  size_t texels = size_t(t.width) * size_t(t.height), comps = size_t(decoded.component), bytes_per = decoded.bits == 16 ? 2 : 1;
+  size_t texels = size_t(t.width) * size_t(t.height), comps = size_t(decoded.component),
+         bytes_per = decoded.bits == 16 ? 2 : 1;
   t.texels.resize(texels);
   for (size_t i = 0; i < texels; ++i) {
     float c[3];
@@ -419,9 +444,11 @@ TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
 // The image a material's texture refers to, or -1 if it has none.
 int texture_image(const Gltf& g, const tinygltf::TextureInfo& info, const std::string& where) {
   if (info.index < 0) return -1;
-  if (info.texCoord != 0) warn(g.file, where, "uses TEXCOORD_" + std::to_string(info.texCoord) + "; raytree reads TEXCOORD_0 only");
+  if (info.texCoord != 0)
+    warn(g.file, where, "uses TEXCOORD_" + std::to_string(info.texCoord) + "; raytree reads TEXCOORD_0 only");
   const tinygltf::Texture& tex = g.at(g.model.textures, info.index, "textures", where + ".index");
-  return int(g.check_index(tex.source, g.model.images.size(), "images", idx("textures", size_t(info.index)) + ".source"));
+  return int(
+      g.check_index(tex.source, g.model.images.size(), "images", idx("textures", size_t(info.index)) + ".source"));
 }
 
 // The mean texel: how textures that raytree does not sample (metallic-roughness, emissive) enter its materials.
@@ -462,7 +489,9 @@ PbrParams read_pbr(const Gltf& g, size_t index) {
   p.base = glm::clamp(vec3_of(base), 0.0f, 1.0f);
   p.metallic = clamp01(pbr.metallicFactor);
   p.roughness = clamp01(pbr.roughnessFactor);
-  if (int img = texture_image(g, pbr.metallicRoughnessTexture, where + ".pbrMetallicRoughness.metallicRoughnessTexture"); img >= 0) {
+  if (int img =
+          texture_image(g, pbr.metallicRoughnessTexture, where + ".pbrMetallicRoughness.metallicRoughnessTexture");
+      img >= 0) {
     glm::vec3 mr = mean_texel(decode_image(g, size_t(img), false));  // G roughness, B metallic
     p.roughness *= mr.g;
     p.metallic *= mr.b;
@@ -486,9 +515,9 @@ PbrParams read_pbr(const Gltf& g, size_t index) {
 
 // The Phong material for glTF's metallic-roughness parameters (README.md, "glTF 2.0"):
 //   kd = (1 - metallic)(1 - transmission), ka = 1 - transmission (ambient light stands for the environment
-//   that metals would reflect; without it a rough metal under one light is black), ks = mix(F0, 1, metallic) with F0 = ((ior - 1) / (ior + 1))^2,
-//   Blinn exponent 2 / alpha^2 - 2 (at least 1) with alpha = roughness^2 clamped to [0.02, 1], metal highlight
-//   when metallic > 0.5; mirror kr = mix(F0, baseColor, metallic) * max(0, 1 - roughness / 0.2);
+//   that metals would reflect; without it a rough metal under one light is black), ks = mix(F0, 1, metallic) with F0 =
+//   ((ior - 1) / (ior + 1))^2, Blinn exponent 2 / alpha^2 - 2 (at least 1) with alpha = roughness^2 clamped to [0.02,
+//   1], metal highlight when metallic > 0.5; mirror kr = mix(F0, baseColor, metallic) * max(0, 1 - roughness / 0.2);
 //   transmissive: kt = transmission (1 - metallic) baseColor, kr = 1, both weighted by the dielectric Fresnel.
 Material phong_from_pbr(const PbrParams& p) {
   Material m = default_material();
@@ -564,14 +593,17 @@ int node_light(const Gltf& g, size_t node) {
 Light read_light(const Gltf& g, size_t index, const glm::mat4& world) {
   const tinygltf::Light& gl = g.model.lights[index];
   std::string where = "extensions.KHR_lights_punctual." + idx("lights", index);
-  std::vector<double> color = gl.color.empty() ? std::vector<double>{1.0, 1.0, 1.0} : checked_vector(g, gl.color, 3, where + ".color");
-  if (!(gl.intensity >= 0.0) || !std::isfinite(gl.intensity)) g.fail(where + ".intensity", "must be a finite number >= 0");
+  std::vector<double> color =
+      gl.color.empty() ? std::vector<double>{1.0, 1.0, 1.0} : checked_vector(g, gl.color, 3, where + ".color");
+  if (!(gl.intensity >= 0.0) || !std::isfinite(gl.intensity))
+    g.fail(where + ".intensity", "must be a finite number >= 0");
   Light l{};
   glm::vec3 c = glm::max(vec3_of(color), glm::vec3(0.0f));
   l.intensity = to_float4(c * float(gl.intensity * kLightScale));
   l.position = to_float4(glm::vec3(world[3]));
   glm::vec3 dir = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
-  if (gl.type != "point" && !(glm::length(dir) > 0.0f)) g.fail(where, "the light node's transform is singular: no direction");
+  if (gl.type != "point" && !(glm::length(dir) > 0.0f))
+    g.fail(where, "the light node's transform is singular: no direction");
   l.direction = to_float4(gl.type == "point" ? glm::vec3(0.0f, 0.0f, -1.0f) : glm::normalize(dir));
   l.kq = 1.0f;  // inverse-square falloff for point and spot lights (KHR_lights_punctual); `range` is not used
   l.falloff = 1.0f;
@@ -601,8 +633,13 @@ Light read_light(const Gltf& g, size_t index, const glm::mat4& world) {
 class GltfReader {
  public:
   GltfReader(Scene& scene, const std::string& path, const MeshMaterials& mm)
-      : scene_(scene), g_(read_gltf(path)), mm_(mm), nodes_(place_nodes(g_)),
-        meshes_(g_.model.meshes.size()), materials_(g_.model.materials.size(), -1), textures_(g_.model.images.size(), -1) {}
+      : scene_(scene),
+        g_(read_gltf(path)),
+        mm_(mm),
+        nodes_(place_nodes(g_)),
+        meshes_(g_.model.meshes.size()),
+        materials_(g_.model.materials.size(), -1),
+        textures_(g_.model.images.size(), -1) {}
 
   // Appends the triangles of every node with a mesh; returns the object index of the first.
   uint append_meshes(const glm::mat4& xf) {
@@ -635,7 +672,8 @@ class GltfReader {
 
   void read_lights() {
     for (const PlacedNode& p : nodes_)
-      if (int light = node_light(g_, p.node); light >= 0) scene_.lights.push_back(read_light(g_, size_t(light), p.world));
+      if (int light = node_light(g_, p.node); light >= 0)
+        scene_.lights.push_back(read_light(g_, size_t(light), p.world));
   }
 
  private:
@@ -675,8 +713,8 @@ class GltfReader {
   }
 
   // Unit vertex normals (the face normal where a vertex has none or a zero one) and texture coordinates.
-  static TriangleAttributes attributes(const PrimitiveData& prim, const std::vector<glm::vec3>& n, const std::vector<glm::vec3>& p,
-                                       const uint32_t* v) {
+  static TriangleAttributes attributes(const PrimitiveData& prim, const std::vector<glm::vec3>& n,
+                                       const std::vector<glm::vec3>& p, const uint32_t* v) {
     glm::vec3 face = glm::cross(p[v[1]] - p[v[0]], p[v[2]] - p[v[0]]);
     face = glm::length(face) > 0.0f ? glm::normalize(face) : glm::vec3(0.0f);
     glm::vec3 normal[3];
@@ -707,7 +745,8 @@ class GltfReader {
       Material m = phong_from_pbr(read_pbr(g_, i));
       m.texture = base_color_texture(i);
       scene_.materials.push_back(m);
-      scene_.material_names.push_back(fs::path(g_.file).filename().string() + ":" + (name.empty() ? idx("materials", i) : name));
+      scene_.material_names.push_back(fs::path(g_.file).filename().string() + ":" +
+                                      (name.empty() ? idx("materials", i) : name));
       materials_[i] = int(scene_.materials.size() - 1);
     }
     return uint(materials_[i]);
@@ -729,8 +768,8 @@ class GltfReader {
   MeshMaterials mm_;
   std::vector<PlacedNode> nodes_;
   std::vector<std::optional<std::vector<PrimitiveData>>> meshes_;  // read on first use
-  std::vector<int> materials_;                                 // glTF material -> scene material, -1: not yet
-  std::vector<int> textures_;                                  // glTF image -> scene texture, -1: not yet
+  std::vector<int> materials_;                                     // glTF material -> scene material, -1: not yet
+  std::vector<int> textures_;                                      // glTF image -> scene texture, -1: not yet
 };
 
 }  // namespace

@@ -8,11 +8,11 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
-#include "util/errors.h"
-#include "util/run_limits.h"
 #include "scene/json_node.h"
 #include "scene/scene_json_sdf.h"
 #include "scene/scene_loaders.h"
+#include "util/errors.h"
+#include "util/run_limits.h"
 
 namespace raytree {
 namespace {
@@ -32,7 +32,8 @@ void read_camera(const Node& n, CameraSpec& cam) {
   if (n.has("height")) cam.height = n["height"].positive_int();
   glm::vec3 w = cam.look_at - cam.position;
   if (!(glm::length(w) > 0.0f)) n["look_at"].fail("must differ from position");
-  if (!(glm::length(glm::cross(glm::normalize(w), cam.up)) > 1e-6f)) n["up"].fail("must not be parallel to the view direction");
+  if (!(glm::length(glm::cross(glm::normalize(w), cam.up)) > 1e-6f))
+    n["up"].fail("must not be parallel to the view direction");
 }
 
 Material read_material(const Node& n) {
@@ -46,15 +47,21 @@ Material read_material(const Node& n) {
   if (n.has("shininess")) m.shininess = n["shininess"].non_negative();
   if (n.has("specular")) {
     std::string s = n["specular"].str();
-    if (s == "phong") m.specular_model = SPECULAR_PHONG;
-    else if (s == "blinn") m.specular_model = SPECULAR_BLINN;
-    else n["specular"].fail("must be \"phong\" or \"blinn\", not \"" + s + "\"");
+    if (s == "phong")
+      m.specular_model = SPECULAR_PHONG;
+    else if (s == "blinn")
+      m.specular_model = SPECULAR_BLINN;
+    else
+      n["specular"].fail("must be \"phong\" or \"blinn\", not \"" + s + "\"");
   }
   if (n.has("highlight")) {
     std::string s = n["highlight"].str();
-    if (s == "plastic") m.highlight = HIGHLIGHT_PLASTIC;
-    else if (s == "metal") m.highlight = HIGHLIGHT_METAL;
-    else n["highlight"].fail("must be \"plastic\" or \"metal\", not \"" + s + "\"");
+    if (s == "plastic")
+      m.highlight = HIGHLIGHT_PLASTIC;
+    else if (s == "metal")
+      m.highlight = HIGHLIGHT_METAL;
+    else
+      n["highlight"].fail("must be \"plastic\" or \"metal\", not \"" + s + "\"");
   }
   if (n.has("emission")) m.emission = to_float4(n["emission"].colour());
   if (n.has("kr")) m.kr = to_float4(n["kr"].colour());
@@ -68,10 +75,14 @@ Material read_material(const Node& n) {
   m.fresnel = transparent ? FRESNEL_DIELECTRIC : FRESNEL_NONE;
   if (n.has("fresnel")) {
     std::string s = n["fresnel"].str();
-    if (s == "none") m.fresnel = FRESNEL_NONE;
-    else if (s == "schlick") m.fresnel = FRESNEL_SCHLICK;
-    else if (s == "dielectric") m.fresnel = FRESNEL_DIELECTRIC;
-    else n["fresnel"].fail("must be \"none\", \"schlick\" or \"dielectric\", not \"" + s + "\"");
+    if (s == "none")
+      m.fresnel = FRESNEL_NONE;
+    else if (s == "schlick")
+      m.fresnel = FRESNEL_SCHLICK;
+    else if (s == "dielectric")
+      m.fresnel = FRESNEL_DIELECTRIC;
+    else
+      n["fresnel"].fail("must be \"none\", \"schlick\" or \"dielectric\", not \"" + s + "\"");
   }
   if (n.has("priority")) {
     Node p = n["priority"];
@@ -167,7 +178,8 @@ Light read_light(const Node& n) {
     l.edge1 = to_float4(b - a);
     read_attenuation(n, l);
   } else {
-    n["type"].fail("unknown light type \"" + type + "\" (expected point, directional, spot, quad, triangle, disc or line)");
+    n["type"].fail("unknown light type \"" + type +
+                   "\" (expected point, directional, spot, quad, triangle, disc or line)");
   }
   int requested = l.type == LIGHT_LINE ? 8 : 16;
   if (n.has("samples")) requested = n["samples"].positive_int();
@@ -180,10 +192,14 @@ Light read_light(const Node& n) {
 // "filter": "box" | "tent" | "gaussian", or {"type": ..., "radius": pixels, "sigma": pixels (gaussian)}.
 void read_filter_type(const Node& type, SamplingSettings& s) {
   std::string t = type.str();
-  if (t == "box") s.filter = FILTER_BOX;
-  else if (t == "tent") s.filter = FILTER_TENT;
-  else if (t == "gaussian") s.filter = FILTER_GAUSSIAN;
-  else type.fail("must be \"box\", \"tent\" or \"gaussian\", not \"" + t + "\"");
+  if (t == "box")
+    s.filter = FILTER_BOX;
+  else if (t == "tent")
+    s.filter = FILTER_TENT;
+  else if (t == "gaussian")
+    s.filter = FILTER_GAUSSIAN;
+  else
+    type.fail("must be \"box\", \"tent\" or \"gaussian\", not \"" + t + "\"");
 }
 
 void read_filter(const Node& n, SamplingSettings& s) {
@@ -208,9 +224,12 @@ void read_sampling(const Node& n, SamplingSettings& s) {
   }
   if (n.has("aa")) {
     std::string a = n["aa"].str();
-    if (a == "regular") s.mode = SAMPLING_REGULAR;
-    else if (a == "jittered") s.mode = SAMPLING_JITTERED;
-    else n["aa"].fail("must be \"regular\" or \"jittered\", not \"" + a + "\"");
+    if (a == "regular")
+      s.mode = SAMPLING_REGULAR;
+    else if (a == "jittered")
+      s.mode = SAMPLING_JITTERED;
+    else
+      n["aa"].fail("must be \"regular\" or \"jittered\", not \"" + a + "\"");
   }
 }
 
@@ -225,9 +244,12 @@ void read_ray_tree(const Node& n, RayTreeSettings& rt) {
   if (n.has("min_weight")) rt.min_weight = n["min_weight"].non_negative();
   if (n.has("shadows")) {
     std::string s = n["shadows"].str();
-    if (s == "opaque") rt.transmissive_shadows = false;
-    else if (s == "transmissive") rt.transmissive_shadows = true;
-    else n["shadows"].fail("must be \"opaque\" or \"transmissive\", not \"" + s + "\"");
+    if (s == "opaque")
+      rt.transmissive_shadows = false;
+    else if (s == "transmissive")
+      rt.transmissive_shadows = true;
+    else
+      n["shadows"].fail("must be \"opaque\" or \"transmissive\", not \"" + s + "\"");
   }
 }
 
@@ -237,7 +259,8 @@ class JsonSceneReader {
 
   void read(const json& doc) {
     Node root(doc, "", file_);
-    root.object({"format", "version", "camera", "background", "ambient", "ray_tree", "sampling", "materials", "lights", "objects"});
+    root.object({"format", "version", "camera", "background", "ambient", "ray_tree", "sampling", "materials", "lights",
+                 "objects"});
     if (root.has("format") && root["format"].str() != "raytree-scene") root["format"].fail("must be \"raytree-scene\"");
     Node version = root["version"];
     if (!version.raw().is_number_integer() || version.raw().get<long long>() != 1)
@@ -272,7 +295,9 @@ class JsonSceneReader {
     n.fail("no material named \"" + name + "\"");
   }
 
-  uint object_material(const Node& n) { return n.has("material") ? material(n["material"]) : default_material_index(scene_); }
+  uint object_material(const Node& n) {
+    return n.has("material") ? material(n["material"]) : default_material_index(scene_);
+  }
 
   uint new_object(const Node& n, const std::string& fallback) {
     scene_.object_names.push_back(n.has("name") ? n["name"].str() : fallback);
@@ -320,10 +345,14 @@ class JsonSceneReader {
     MeshShading shading;
     if (n.has("shading")) {
       std::string s = n["shading"].str();
-      if (s == "flat") shading.mode = SHADING_FLAT;
-      else if (s == "gouraud") shading.mode = SHADING_GOURAUD;
-      else if (s == "phong") shading.mode = SHADING_PHONG;
-      else n["shading"].fail("must be \"flat\", \"gouraud\" or \"phong\", not \"" + s + "\"");
+      if (s == "flat")
+        shading.mode = SHADING_FLAT;
+      else if (s == "gouraud")
+        shading.mode = SHADING_GOURAUD;
+      else if (s == "phong")
+        shading.mode = SHADING_PHONG;
+      else
+        n["shading"].fail("must be \"flat\", \"gouraud\" or \"phong\", not \"" + s + "\"");
     }
     if (n.has("crease_angle")) {
       shading.crease_angle_deg = n["crease_angle"].non_negative();

@@ -14,11 +14,14 @@ struct PrimitiveKind {
   const char* name;
   uint op;
 };
-const PrimitiveKind kPrimitives[] = {{"sphere", SDF_SPHERE},   {"box", SDF_BOX},         {"rounded_box", SDF_ROUNDED_BOX},
-                                     {"torus", SDF_TORUS},     {"cylinder", SDF_CYLINDER}, {"capsule", SDF_CAPSULE},
-                                     {"plane", SDF_PLANE}};
-const PrimitiveKind kOperations[] = {{"union", SDF_UNION}, {"intersection", SDF_INTERSECTION},
-                                     {"difference", SDF_DIFFERENCE}, {"smooth_union", SDF_SMOOTH_UNION}};
+const PrimitiveKind kPrimitives[] = {
+    {"sphere", SDF_SPHERE}, {"box", SDF_BOX},           {"rounded_box", SDF_ROUNDED_BOX},
+    {"torus", SDF_TORUS},   {"cylinder", SDF_CYLINDER}, {"capsule", SDF_CAPSULE},
+    {"plane", SDF_PLANE}};
+const PrimitiveKind kOperations[] = {{"union", SDF_UNION},
+                                     {"intersection", SDF_INTERSECTION},
+                                     {"difference", SDF_DIFFERENCE},
+                                     {"smooth_union", SDF_SMOOTH_UNION}};
 
 // A transform with one scale factor: distances scale back exactly only under uniform scale.
 glm::mat4 read_uniform_transform(const Node& n) {
@@ -33,7 +36,9 @@ glm::mat4 read_uniform_transform(const Node& n) {
 
 float4 read_primitive(const Node& n, uint op) {
   switch (op) {
-    case SDF_SPHERE: n.object({"radius"}); return make_float4(n["radius"].positive(), 0, 0, 0);
+    case SDF_SPHERE:
+      n.object({"radius"});
+      return make_float4(n["radius"].positive(), 0, 0, 0);
     case SDF_BOX: {
       n.object({"size"});
       glm::vec3 s = n["size"].vec3();
@@ -52,8 +57,12 @@ float4 read_primitive(const Node& n, uint op) {
       n.object({"major_radius", "minor_radius"});
       return make_float4(n["major_radius"].positive(), n["minor_radius"].positive(), 0, 0);
     }
-    case SDF_CYLINDER: n.object({"radius", "height"}); return make_float4(n["radius"].positive(), 0.5f * n["height"].positive(), 0, 0);
-    case SDF_CAPSULE: n.object({"radius", "height"}); return make_float4(n["radius"].positive(), 0.5f * n["height"].non_negative(), 0, 0);
+    case SDF_CYLINDER:
+      n.object({"radius", "height"});
+      return make_float4(n["radius"].positive(), 0.5f * n["height"].positive(), 0, 0);
+    case SDF_CAPSULE:
+      n.object({"radius", "height"});
+      return make_float4(n["radius"].positive(), 0.5f * n["height"].non_negative(), 0, 0);
   }
   n.object({"normal", "offset"});  // SDF_PLANE
   return to_float4(n["normal"].direction(), n.has("offset") ? n["offset"].number() : 0.0f);
@@ -78,8 +87,11 @@ uint read_operation(const Node& n) {
 }
 
 SdfExpr read_node(const Node& n, int depth) {
-  if (!n.raw().is_object()) n.fail("expected an SDF node: a primitive (sphere, box, rounded_box, torus, cylinder, capsule, plane) or an \"op\"");
-  if (depth > SDF_STACK_SIZE) n.fail("the SDF tree is too deep (more than " + std::to_string(SDF_STACK_SIZE) + " levels)");
+  if (!n.raw().is_object())
+    n.fail(
+        "expected an SDF node: a primitive (sphere, box, rounded_box, torus, cylinder, capsule, plane) or an \"op\"");
+  if (depth > SDF_STACK_SIZE)
+    n.fail("the SDF tree is too deep (more than " + std::to_string(SDF_STACK_SIZE) + " levels)");
   SdfExpr e;
   e.path = n.path();
   if (const PrimitiveKind* p = node_primitive(n)) {

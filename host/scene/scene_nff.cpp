@@ -34,9 +34,9 @@
 #include <sstream>
 #include <string_view>
 
+#include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/run_limits.h"
-#include "scene/scene_loaders.h"
 
 namespace raytree {
 namespace {
@@ -96,8 +96,8 @@ std::vector<Point2> project_polygon(const std::vector<glm::vec3>& pts, double& o
 
 // Whether a vertex of the ring other than a, b, c lies inside or on the (positively oriented) triangle a b c.
 // Adds the vertices it looked at to work.
-bool any_vertex_inside(const std::vector<Point2>& p, const std::vector<uint32_t>& ring, uint32_t a, uint32_t b, uint32_t c,
-                       double orientation, size_t& work) {
+bool any_vertex_inside(const std::vector<Point2>& p, const std::vector<uint32_t>& ring, uint32_t a, uint32_t b,
+                       uint32_t c, double orientation, size_t& work) {
   auto same = [&](uint32_t i, uint32_t j) { return p[i].x == p[j].x && p[i].y == p[j].y; };
   work += ring.size();
   for (uint32_t r : ring) {
@@ -123,7 +123,8 @@ std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::
   std::vector<std::array<uint32_t, 3>> tris;
   if (orientation == 0.0) return tris;
   double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
-  for (const Point2& q : p) lo_x = std::fmin(lo_x, q.x), hi_x = std::fmax(hi_x, q.x), lo_y = std::fmin(lo_y, q.y), hi_y = std::fmax(hi_y, q.y);
+  for (const Point2& q : p)
+    lo_x = std::fmin(lo_x, q.x), hi_x = std::fmax(hi_x, q.x), lo_y = std::fmin(lo_y, q.y), hi_y = std::fmax(hi_y, q.y);
   double extent = std::fmax(hi_x - lo_x, hi_y - lo_y), eps = 1e-12 * extent * extent;
   std::vector<uint32_t> ring(pts.size());
   for (size_t i = 0; i < ring.size(); ++i) ring[i] = uint32_t(i);
@@ -136,8 +137,10 @@ std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::
       size_t i = (start + j) % n;
       uint32_t a = ring[(i + n - 1) % n], b = ring[i], c = ring[(i + 1) % n];
       double turn = orientation * cross2(p[a], p[b], p[c]);
-      if (std::fabs(turn) <= eps) clip = i, collinear = true;
-      else if (turn > 0.0 && !any_vertex_inside(p, ring, a, b, c, orientation, work)) clip = i;
+      if (std::fabs(turn) <= eps)
+        clip = i, collinear = true;
+      else if (turn > 0.0 && !any_vertex_inside(p, ring, a, b, c, orientation, work))
+        clip = i;
       if (turn > best_turn) best_turn = turn, best = i;
     }
     if (clip == n) clip = best;
@@ -160,21 +163,33 @@ void perpendicular_basis(glm::vec3 w, glm::vec3& u, glm::vec3& v) {
 class NffReader {
  public:
   NffReader(Scene& scene, const std::string& path, const std::string& text)
-      : scene_(scene), path_(path), stem_(std::filesystem::path(path).filename().string()), tokens_(tokenize(text)),
+      : scene_(scene),
+        path_(path),
+        stem_(std::filesystem::path(path).filename().string()),
+        tokens_(tokenize(text)),
         last_line_(int(std::count(text.begin(), text.end(), '\n')) + 1) {}
 
   void read() {
     while (pos_ < tokens_.size()) {
       Token t = tokens_[pos_++];
-      if (t.text == "v") read_view(t.line);
-      else if (t.text == "b") scene_.background = colour("the background colour");
-      else if (t.text == "l") read_light();
-      else if (t.text == "f") read_fill(t.line);
-      else if (t.text == "s") read_sphere(t.line);
-      else if (t.text == "c") read_cone(t.line);
-      else if (t.text == "p") read_polygon(t.line, false);
-      else if (t.text == "pp") read_polygon(t.line, true);
-      else fail(t.line, "unknown entity '" + std::string(t.text) + "' (expected v, b, l, f, c, s, p or pp)");
+      if (t.text == "v")
+        read_view(t.line);
+      else if (t.text == "b")
+        scene_.background = colour("the background colour");
+      else if (t.text == "l")
+        read_light();
+      else if (t.text == "f")
+        read_fill(t.line);
+      else if (t.text == "s")
+        read_sphere(t.line);
+      else if (t.text == "c")
+        read_cone(t.line);
+      else if (t.text == "p")
+        read_polygon(t.line, false);
+      else if (t.text == "pp")
+        read_polygon(t.line, true);
+      else
+        fail(t.line, "unknown entity '" + std::string(t.text) + "' (expected v, b, l, f, c, s, p or pp)");
     }
     finish();
   }
@@ -221,7 +236,8 @@ class NffReader {
 
   void keyword(const char* word) {
     const Token& t = next(std::string("'") + word + "' in the viewpoint");
-    if (t.text != word) fail(t.line, std::string("expected '") + word + "' in the viewpoint, found '" + std::string(t.text) + "'");
+    if (t.text != word)
+      fail(t.line, std::string("expected '") + word + "' in the viewpoint, found '" + std::string(t.text) + "'");
   }
 
   uint new_object(int line) {
@@ -278,7 +294,8 @@ class NffReader {
     m.shininess = number("Shine");
     float t = number("T (the transmittance)");
     float ior = number("the index of refraction");
-    if (m.kd < 0.0f || m.ks < 0.0f || m.shininess < 0.0f || t < 0.0f) fail(line, "Kd, Ks, Shine and T must not be negative");
+    if (m.kd < 0.0f || m.ks < 0.0f || m.shininess < 0.0f || t < 0.0f)
+      fail(line, "Kd, Ks, Shine and T must not be negative");
     if (t > 0.0f && !(ior > 0.0f)) fail(line, "a transparent material (T > 0) needs an index of refraction > 0");
     m.ka = 0.0f;
     m.kr = make_float4(m.ks, m.ks, m.ks, 0.0f);
@@ -346,7 +363,8 @@ class NffReader {
     int n = integer(std::string("the ") + kind + "'s vertex count", 3, 1 << 20);
     std::vector<glm::vec3> pts, normals;
     for (int i = 0; i < n; ++i) {
-      std::string vertex = std::string("vertex ") + std::to_string(i + 1) + " of the " + kind + " on line " + std::to_string(line);
+      std::string vertex =
+          std::string("vertex ") + std::to_string(i + 1) + " of the " + kind + " on line " + std::to_string(line);
       pts.push_back(vec3(vertex));
       if (!patch) continue;
       glm::vec3 nv = vec3("the normal of " + vertex);
@@ -358,8 +376,10 @@ class NffReader {
     uint mat = material(), object = new_object(line);
     for (const auto& t : tris) {
       std::array<float4, 3> p = {to_float4(pts[t[0]]), to_float4(pts[t[1]]), to_float4(pts[t[2]])};
-      if (patch) add_triangle(p, {to_float4(normals[t[0]]), to_float4(normals[t[1]]), to_float4(normals[t[2]])}, mat, object);
-      else scene_.triangles.push_back(make_triangle(p[0], p[1], p[2], mat, object));
+      if (patch)
+        add_triangle(p, {to_float4(normals[t[0]]), to_float4(normals[t[1]]), to_float4(normals[t[2]])}, mat, object);
+      else
+        scene_.triangles.push_back(make_triangle(p[0], p[1], p[2], mat, object));
     }
   }
 

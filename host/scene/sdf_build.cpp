@@ -13,12 +13,22 @@ float frame_scale(const glm::mat4& m) { return glm::length(glm::vec3(m[0])); }
 bool local_half_extents(const SdfExpr& e, glm::vec3* h) {
   const float4& a = e.params;
   switch (e.op) {
-    case SDF_SPHERE: *h = glm::vec3(a.x); return true;
+    case SDF_SPHERE:
+      *h = glm::vec3(a.x);
+      return true;
     case SDF_BOX:
-    case SDF_ROUNDED_BOX: *h = glm::vec3(a.x, a.y, a.z); return true;
-    case SDF_TORUS: *h = glm::vec3(a.x + a.y, a.y, a.x + a.y); return true;
-    case SDF_CYLINDER: *h = glm::vec3(a.x, a.y, a.x); return true;
-    case SDF_CAPSULE: *h = glm::vec3(a.x, a.y + a.x, a.x); return true;
+    case SDF_ROUNDED_BOX:
+      *h = glm::vec3(a.x, a.y, a.z);
+      return true;
+    case SDF_TORUS:
+      *h = glm::vec3(a.x + a.y, a.y, a.x + a.y);
+      return true;
+    case SDF_CYLINDER:
+      *h = glm::vec3(a.x, a.y, a.x);
+      return true;
+    case SDF_CAPSULE:
+      *h = glm::vec3(a.x, a.y + a.x, a.x);
+      return true;
   }
   return false;
 }
@@ -123,7 +133,8 @@ void append_sdf_object(Scene& scene, const SdfExpr& root, uint material, uint ob
     if (need > SDF_STACK_SIZE) throw SdfError(root.path, "the tree needs too deep an operand stack");
     SdfBounds b = sdf_bounds(root);
     if (b.unbounded)
-      throw SdfError(root.path, "the object is unbounded: a plane must be intersected with or subtracted from a bounded shape");
+      throw SdfError(root.path,
+                     "the object is unbounded: a plane must be intersected with or subtracted from a bounded shape");
     glm::vec3 extent = b.hi - b.lo;
     float largest = std::max({extent.x, extent.y, extent.z});
     float eps0 = settings.epsilon > 0.0f ? settings.epsilon : 1e-4f * largest;

@@ -1,9 +1,9 @@
 // atomic_file.cpp: see atomic_file.h.
 #include "util/atomic_file.h"
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "util/errors.h"
 

@@ -1,11 +1,11 @@
 // file_bytes.cpp: see file_bytes.h.
 #include "util/file_bytes.h"
 
+#include <zlib.h>
 #include <algorithm>
 #include <cctype>
 #include <fstream>
 #include <iterator>
-#include <zlib.h>
 
 #include "util/errors.h"
 #include "util/run_limits.h"

@@ -1,8 +1,8 @@
 // progress.cpp: see progress.h.
 #include "util/progress.h"
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 namespace raytree {
 

@@ -15,8 +15,9 @@ Limits& limits() {
 void check_image_size(int width, int height) {
   uint64_t pixels = uint64_t(width) * uint64_t(height);
   if (pixels <= limits().max_pixels) return;
-  throw InputError("the image " + std::to_string(width) + "x" + std::to_string(height) + " has " + std::to_string(pixels) +
-                   " pixels, more than the limit of " + std::to_string(limits().max_pixels) + " (--max-pixels raises it)");
+  throw InputError("the image " + std::to_string(width) + "x" + std::to_string(height) + " has " +
+                   std::to_string(pixels) + " pixels, more than the limit of " + std::to_string(limits().max_pixels) +
+                   " (--max-pixels raises it)");
 }
 
 static std::string mib(uint64_t bytes) {
@@ -27,9 +28,9 @@ static std::string mib(uint64_t bytes) {
 
 void check_input_size(const std::string& path, uint64_t bytes, const char* what) {
   if (bytes <= limits().max_input_bytes) return;
-  throw InputError(path + ": " + what + " exceed" + (std::string(what) == "the file" ? "s" : "") + " the input size limit of " +
-                   mib(limits().max_input_bytes) + " (" + (bytes == UINT64_MAX ? std::string("more") : mib(bytes)) +
-                   "; --max-input-mib raises it)");
+  throw InputError(path + ": " + what + " exceed" + (std::string(what) == "the file" ? "s" : "") +
+                   " the input size limit of " + mib(limits().max_input_bytes) + " (" +
+                   (bytes == UINT64_MAX ? std::string("more") : mib(bytes)) + "; --max-input-mib raises it)");
 }
 
 void check_input_file(const std::string& path) {

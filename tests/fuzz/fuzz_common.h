@@ -6,6 +6,7 @@
 // sanitizer report, a leak or a hang is a finding.
 #pragma once
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,11 +17,10 @@
 #include <iostream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
-#include "util/errors.h"
 #include "scene/scene.h"
 #include "scene/scene_features.h"
+#include "util/errors.h"
 
 namespace raytree::fuzz {
 
@@ -28,7 +28,8 @@ namespace raytree::fuzz {
 // at exit.
 inline const std::filesystem::path& dir() {
   static const std::filesystem::path d = [] {
-    std::string base = std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
+    std::string base =
+        std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
     std::string tmpl = base + "/raytree-fuzz-XXXXXX";
     if (!::mkdtemp(tmpl.data())) std::abort();
     std::atexit([] { std::filesystem::remove_all(dir()); });
@@ -66,7 +67,9 @@ inline void silence_warnings() {
   std::abort();
 }
 
-inline bool finite(float4 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w); }
+inline bool finite(float4 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
 
 // What the BVH builders, the device upload and the kernels take for granted of a render-ready scene.
 inline void check_render_ready(const Scene& s) {
@@ -76,8 +79,10 @@ inline void check_render_ready(const Scene& s) {
     const Triangle& t = s.triangles[i];
     if (t.material >= materials) broken("triangle material index", i);
     if (t.object >= objects) broken("triangle object index", i);
-    if (t.attributes != NO_INDEX && t.attributes >= s.triangle_attributes.size()) broken("triangle attributes index", i);
-    if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2)) broken("triangle vertex not finite after drop_invalid_primitives", i);
+    if (t.attributes != NO_INDEX && t.attributes >= s.triangle_attributes.size())
+      broken("triangle attributes index", i);
+    if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2))
+      broken("triangle vertex not finite after drop_invalid_primitives", i);
   }
   for (size_t i = 0; i < s.spheres.size(); ++i) {
     const Sphere& sp = s.spheres[i];
@@ -92,7 +97,8 @@ inline void check_render_ready(const Scene& s) {
   }
   for (size_t i = 0; i < s.textures.size(); ++i) {
     const TextureImage& t = s.textures[i];
-    if (t.width <= 0 || t.height <= 0 || t.texels.size() != size_t(t.width) * size_t(t.height)) broken("texture size", i);
+    if (t.width <= 0 || t.height <= 0 || t.texels.size() != size_t(t.width) * size_t(t.height))
+      broken("texture size", i);
   }
   if (s.camera.width <= 0 || s.camera.height <= 0) broken("camera size", 0);
 }

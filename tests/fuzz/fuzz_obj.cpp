@@ -14,8 +14,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   size_t obj_size = nul ? size_t(nul - data) : size;
   bool gz = starts_with(data, size, "\x1f\x8b", 2);
   if (gz) obj_size = size;  // gzip data has NUL bytes of its own
-  if (nul && !gz) write("mesh.mtl", nul + 1, size - obj_size - 1);
-  else remove("mesh.mtl");
+  if (nul && !gz)
+    write("mesh.mtl", nul + 1, size - obj_size - 1);
+  else
+    remove("mesh.mtl");
   load_render_ready(write(gz ? "mesh.obj.gz" : "mesh.obj", data, obj_size));
   return 0;
 }

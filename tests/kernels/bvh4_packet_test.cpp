@@ -5,9 +5,9 @@
 // bit for bit; on a different primitive only at an exact tie of t.
 #include <gtest/gtest.h>
 
-#include "test_util.h"
 #include "opencl/ray_caster.h"
 #include "render/render.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -29,12 +29,14 @@ std::vector<Ray> packet_rays(const Scene& scene, int w, int h, int extra) {
   unsigned seed = 7;
   auto rnd = [&] { return float((seed = seed * 1664525u + 1013904223u) >> 8) / float(1 << 24) * 2.0f - 1.0f; };
   for (int i = 0; i < extra; ++i)
-    rays.push_back(Ray{make_float4(cam.origin.x, cam.origin.y, cam.origin.z, 0.0f), make_float4(rnd(), rnd(), rnd(), INFINITY)});
+    rays.push_back(
+        Ray{make_float4(cam.origin.x, cam.origin.y, cam.origin.z, 0.0f), make_float4(rnd(), rnd(), rnd(), INFINITY)});
   return rays;
 }
 
 // Any-hit answers are compared as hit or miss only (which hit is found first is the traversal's choice).
-void expect_same_hits(const std::vector<Hit>& one, const std::vector<Hit>& packets, bool any_hit, const std::string& what) {
+void expect_same_hits(const std::vector<Hit>& one, const std::vector<Hit>& packets, bool any_hit,
+                      const std::string& what) {
   size_t hits = 0;
   for (size_t i = 0; i < one.size(); ++i) {
     ASSERT_EQ(one[i].prim == PRIM_NONE, packets[i].prim == PRIM_NONE) << what << " ray " << i;

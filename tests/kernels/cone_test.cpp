@@ -4,12 +4,12 @@
 
 #include <random>
 
+#include "embree/render_embree.h"
 #include "kernels/camera.h"
 #include "kernels/shade.h"
-#include "test_util.h"
-#include "render/host_shading.h"
 #include "opencl/render_opencl.h"
-#include "embree/render_embree.h"
+#include "render/host_shading.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -29,9 +29,9 @@ TEST(Cone, OddCellShareIsTheBoxFilterOfTheCells) {
   EXPECT_EQ(odd_cells_share(0.5f, 0.25f), 0.0f);  // inside cell 0
   EXPECT_EQ(odd_cells_share(1.5f, 0.25f), 1.0f);  // inside cell 1
   EXPECT_NEAR(odd_cells_share(1.0f, 0.5f), 0.5f, 1e-6f);
-  EXPECT_NEAR(odd_cells_share(1.25f, 0.5f), 0.75f, 1e-6f);  // [0.75, 1.75]: 0.75 of it odd
+  EXPECT_NEAR(odd_cells_share(1.25f, 0.5f), 0.75f, 1e-6f);   // [0.75, 1.75]: 0.75 of it odd
   EXPECT_NEAR(odd_cells_share(-0.25f, 0.5f), 0.75f, 1e-6f);  // [-0.75, 0.25]: cell -1 is odd
-  EXPECT_EQ(odd_cells_share(3.7f, 0.0f), 1.0f);  // no width: the point's cell
+  EXPECT_EQ(odd_cells_share(3.7f, 0.0f), 1.0f);              // no width: the point's cell
   EXPECT_EQ(odd_cells_share(3.7f, 2e4f), 0.5f);
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> q(-50.0f, 50.0f), h(0.001f, 6.0f);
@@ -67,7 +67,7 @@ TEST(Cone, ConvexMirrorSpreadsByTwiceWidthOverRadius) {
   // turns by w / R across the beam and the reflection by twice that.
   EXPECT_NEAR(reflected_spread(0.0f, 0.01f, 1.0f / 2.0f), 0.01f, 1e-7f);
   EXPECT_NEAR(reflected_spread(0.001f, 0.01f, -1.0f / 2.0f), 0.001f - 0.01f, 1e-7f);  // concave: converging
-  EXPECT_EQ(reflected_spread(0.003f, 0.01f, 0.0f), 0.003f);                            // flat: unchanged
+  EXPECT_EQ(reflected_spread(0.003f, 0.01f, 0.0f), 0.003f);                           // flat: unchanged
 }
 
 TEST(Cone, RefractionAtNormalIncidenceIsThinLens) {
@@ -168,7 +168,8 @@ Scene textured_floor() {
   for (int y = 0; y < 8; ++y)
     for (int x = 0; x < 8; ++x) t.texels.push_back((x + y) % 2 ? make_float4(1, 1, 1, 0) : make_float4(0, 0, 0, 0));
   s.textures.push_back(t);
-  float4 c[4] = {make_float4(-50, 0, 0, 0), make_float4(50, 0, 0, 0), make_float4(50, 0, -100, 0), make_float4(-50, 0, -100, 0)};
+  float4 c[4] = {make_float4(-50, 0, 0, 0), make_float4(50, 0, 0, 0), make_float4(50, 0, -100, 0),
+                 make_float4(-50, 0, -100, 0)};
   float uv[4][2] = {{0, 0}, {100, 0}, {100, 100}, {0, 100}};
   for (int k : {0, 1}) {
     int i0 = 0, i1 = k == 0 ? 1 : 2, i2 = k == 0 ? 2 : 3;

@@ -2,9 +2,9 @@
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
+#include "bvh/bvh4_build.h"
 #include "kernels/bvh4.h"
 #include "test_util.h"
-#include "bvh/bvh4_build.h"
 
 namespace raytree {
 namespace {
@@ -55,7 +55,8 @@ TEST(Intersect, SphereNearRootAndFromInside) {
 // Haines et al. (Ray Tracing Gems ch. 7): a small sphere far away is hit where the textbook formula loses it.
 TEST(Intersect, SphereSmallAndFar) {
   float t;
-  ASSERT_TRUE(ray_sphere(make_float3(0, 0, 0), make_float3(0, 0, 1), 0, INFINITY, make_float3(0, 0.0005f, 1e4f), 0.001f, &t));
+  ASSERT_TRUE(
+      ray_sphere(make_float3(0, 0, 0), make_float3(0, 0, 1), 0, INFINITY, make_float3(0, 0.0005f, 1e4f), 0.001f, &t));
   EXPECT_NEAR(t, 1e4f - 0.001f * std::sqrt(1.0f - 0.25f), 0.01f);
 }
 
@@ -105,8 +106,16 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
   EmbreeDevice dev;
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
     Bvh4 bvh = build_bvh4(dev, s, q);
-    SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
-                    uint(bvh.nodes.size()), 0, nullptr, nullptr, nullptr};
+    SceneGeometry g{bvh.nodes.data(),
+                    bvh.prim_refs.data(),
+                    s.triangles.data(),
+                    s.spheres.data(),
+                    nullptr,
+                    uint(bvh.nodes.size()),
+                    0,
+                    nullptr,
+                    nullptr,
+                    nullptr};
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
@@ -117,7 +126,9 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
         uint ref = i < s.triangles.size() ? i : ((PRIM_SPHERE << PRIM_KIND_SHIFT) | uint(i - s.triangles.size()));
         float tmax = best;
         Hit h{};
-        if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f, &tmax, &h)) best = h.t, best_ref = ref;
+        if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f,
+                           &tmax, &h))
+          best = h.t, best_ref = ref;
       }
       ASSERT_EQ(hit.prim, best_ref) << "ray " << r;
       if (best_ref != PRIM_NONE) {
@@ -134,8 +145,16 @@ TEST(Bvh4, RaysWithNanOrInfinityAreMisses) {
   test::add_sphere(s, {0, 0, 0}, 1.0f, test::add_material(s, default_material(), "m"));
   EmbreeDevice dev;
   Bvh4 bvh = build_bvh4(dev, s);
-  SceneGeometry g{bvh.nodes.data(), bvh.prim_refs.data(), s.triangles.data(), s.spheres.data(), nullptr,
-                  uint(bvh.nodes.size()), 0, nullptr, nullptr, nullptr};
+  SceneGeometry g{bvh.nodes.data(),
+                  bvh.prim_refs.data(),
+                  s.triangles.data(),
+                  s.spheres.data(),
+                  nullptr,
+                  uint(bvh.nodes.size()),
+                  0,
+                  nullptr,
+                  nullptr,
+                  nullptr};
   float nan = std::nanf("");
   EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
   EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);

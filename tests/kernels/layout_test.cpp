@@ -3,9 +3,9 @@
 
 #include <cstddef>
 
+#include "kernels/types.h"
 #include "opencl/opencl.h"
 #include "opencl/program_loader.h"
-#include "kernels/types.h"
 
 namespace raytree {
 namespace {

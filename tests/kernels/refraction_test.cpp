@@ -2,9 +2,9 @@
 // analytic answers (kernels/refraction.h, kernels/ray_tree.h, kernels/shade.h), on the host.
 #include <gtest/gtest.h>
 
+#include "bvh/bvh4_build.h"
 #include "kernels/shade.h"
 #include "test_util.h"
-#include "bvh/bvh4_build.h"
 
 namespace raytree {
 namespace {
@@ -35,12 +35,17 @@ TEST(Fresnel, ReflectancePlusTransmittanceIsOneAtEveryAngle) {
 }
 
 TEST(Refraction, TotalInternalReflectionExactlyBeyondTheCriticalAngle) {
-  struct Case { float n1; double critical_deg; };
+  struct Case {
+    float n1;
+    double critical_deg;
+  };
   for (Case c : {Case{1.5f, 41.8103149}, Case{1.333f, 48.6066524}}) {
     EXPECT_NEAR(std::asin(1.0 / c.n1) * 180.0 / kPi, c.critical_deg, 1e-4);
     EXPECT_GT(refracted_cos(std::cos(rad(c.critical_deg - 0.01)), c.n1, 1.0f), 0.0f) << c.n1;
     EXPECT_LT(refracted_cos(std::cos(rad(c.critical_deg + 0.01)), c.n1, 1.0f), 0.0f) << c.n1;
-    EXPECT_LT(fresnel_dielectric(std::cos(rad(c.critical_deg - 0.01)), refracted_cos(std::cos(rad(c.critical_deg - 0.01)), c.n1, 1.0f), c.n1, 1.0f), 1.0f);
+    EXPECT_LT(fresnel_dielectric(std::cos(rad(c.critical_deg - 0.01)),
+                                 refracted_cos(std::cos(rad(c.critical_deg - 0.01)), c.n1, 1.0f), c.n1, 1.0f),
+              1.0f);
   }
 }
 
@@ -56,7 +61,8 @@ TEST(Refraction, SnellsLawAndGrazingIncidenceWithoutNan) {
     float F = fresnel_dielectric(ci, ct, 1.0f, 1.5f);
     EXPECT_TRUE(std::isfinite(F) && F >= 0.0f && F <= 1.0f) << deg;
   }
-  EXPECT_NEAR(fresnel_dielectric(0.0f, refracted_cos(0.0f, 1.0f, 1.5f), 1.0f, 1.5f), 1.0f, 1e-6f);  // grazing: all reflected
+  EXPECT_NEAR(fresnel_dielectric(0.0f, refracted_cos(0.0f, 1.0f, 1.5f), 1.0f, 1.5f), 1.0f,
+              1e-6f);  // grazing: all reflected
 }
 
 TEST(Reflection, MirrorAngleEqualsIncidence) {
@@ -95,8 +101,16 @@ struct HostTracer {
     bvh = build_bvh4(dev, scene);
   }
   SceneGeometry geometry() const {
-    return SceneGeometry{bvh.nodes.data(), bvh.prim_refs.data(), scene.triangles.data(), scene.spheres.data(),
-                         scene.planes.data(), uint(bvh.nodes.size()), uint(scene.planes.size()), nullptr, nullptr, nullptr};
+    return SceneGeometry{bvh.nodes.data(),
+                         bvh.prim_refs.data(),
+                         scene.triangles.data(),
+                         scene.spheres.data(),
+                         scene.planes.data(),
+                         uint(bvh.nodes.size()),
+                         uint(scene.planes.size()),
+                         nullptr,
+                         nullptr,
+                         nullptr};
   }
   TreeStep step(Ray ray, PathState path, MediumStack medium = air_medium()) {
     TreeStep s;
@@ -104,8 +118,8 @@ struct HostTracer {
     ShadowRay shadow[1];
     SceneConstants sc = scene_constants(scene);
     sc.max_depth = 16;
-    shade_surface_point(geometry(), ShadingData{scene.materials.data(), scene.lights.data(), nullptr, nullptr, nullptr}, sc, ray, s.hit, path, medium, shadow,
-                        s.child, s.path, s.medium, counters);
+    shade_surface_point(geometry(), ShadingData{scene.materials.data(), scene.lights.data(), nullptr, nullptr, nullptr},
+                        sc, ray, s.hit, path, medium, shadow, s.child, s.path, s.medium, counters);
     return s;
   }
 };
@@ -120,8 +134,8 @@ TEST(RayTree, GlassSlabParallelExitLateralShiftAndAbsorption) {
   m.absorption = make_float4(0.5f, 0.0f, 0.0f, 0);
   uint g = test::add_material(tr.scene, m, "glass");
   const float thick = 2.0f;
-  test::add_plane(tr.scene, {0, 1, 0}, 0.0f, g);      // top face, normal out (+y)
-  test::add_plane(tr.scene, {0, -1, 0}, thick, g);    // bottom face y = -2, normal out (-y): -y . p = 2
+  test::add_plane(tr.scene, {0, 1, 0}, 0.0f, g);    // top face, normal out (+y)
+  test::add_plane(tr.scene, {0, -1, 0}, thick, g);  // bottom face y = -2, normal out (-y): -y . p = 2
   tr.build();
   double i = rad(35.0), r = std::asin(std::sin(i) / 1.5);
   float3 d = make_float3(float(std::sin(i)), float(-std::cos(i)), 0.0f);

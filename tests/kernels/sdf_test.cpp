@@ -216,8 +216,8 @@ TEST(Sdf, GradientNormalsMatchAnalyticOnes) {
   OneSdf b(box(glm::vec3(1.0f, 0.5f, 2.0f)));
   struct Face {
     glm::vec3 p, n;
-  } faces[] = {{{1, 0.1f, 0.3f}, {1, 0, 0}},  {{-1, 0.2f, -1}, {-1, 0, 0}}, {{0.3f, 0.5f, 1}, {0, 1, 0}},
-               {{0.5f, -0.5f, 0}, {0, -1, 0}}, {{0.1f, 0, 2}, {0, 0, 1}},   {{-0.4f, 0.2f, -2}, {0, 0, -1}}};
+  } faces[] = {{{1, 0.1f, 0.3f}, {1, 0, 0}},   {{-1, 0.2f, -1}, {-1, 0, 0}}, {{0.3f, 0.5f, 1}, {0, 1, 0}},
+               {{0.5f, -0.5f, 0}, {0, -1, 0}}, {{0.1f, 0, 2}, {0, 0, 1}},    {{-0.4f, 0.2f, -2}, {0, 0, -1}}};
   for (const Face& f : faces) EXPECT_GT(glm::dot(b.normal(f.p), f.n), 1.0f - 1e-5f) << f.n.x << f.n.y << f.n.z;
 }
 
@@ -229,7 +229,10 @@ TEST(Sdf, EveryPrimitiveMeasuresItsOwnDistance) {
     float expected;
   } cases[] = {
       {SDF_ROUNDED_BOX, make_float4(1, 1, 1, 0.25f), {2, 0, 0}, 1.0f},
-      {SDF_ROUNDED_BOX, make_float4(1, 1, 1, 0.25f), {2, 2, 0}, std::sqrt(2.0f) * 1.25f - 0.25f},  // past the rounded edge
+      {SDF_ROUNDED_BOX,
+       make_float4(1, 1, 1, 0.25f),
+       {2, 2, 0},
+       std::sqrt(2.0f) * 1.25f - 0.25f},  // past the rounded edge
       {SDF_TORUS, make_float4(1, 0.25f, 0, 0), {0, 0, 0}, 0.75f},
       {SDF_TORUS, make_float4(1, 0.25f, 0, 0), {1, 1, 0}, 0.75f},
       {SDF_CYLINDER, make_float4(0.5f, 1, 0, 0), {2, 0, 0}, 1.5f},

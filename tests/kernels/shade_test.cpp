@@ -24,7 +24,8 @@ TEST(Shade, LambertAt60DegreesIsOneHalf) {
 TEST(Shade, DiffuseIsPerChannelWithObjectColour) {
   Material m = test::matte({0.2f, 0.4f, 0.8f}, 0.0f, 0.5f);
   float3 od = to_float3(m.color);
-  float3 c = direct_light(&m, od, make_float3(0, 0, 1), make_float3(0, 0, 1), make_float3(0, 0, 1), make_float3(2.0f, 1.0f, 0.5f));
+  float3 c = direct_light(&m, od, make_float3(0, 0, 1), make_float3(0, 0, 1), make_float3(0, 0, 1),
+                          make_float3(2.0f, 1.0f, 0.5f));
   EXPECT_NEAR(c.x, 2.0f * 0.5f * 0.2f, 1e-6f);
   EXPECT_NEAR(c.y, 1.0f * 0.5f * 0.4f, 1e-6f);
   EXPECT_NEAR(c.z, 0.5f * 0.5f * 0.8f, 1e-6f);
@@ -80,7 +81,8 @@ TEST(Shade, SpotConeInsideEdgeAndOutside) {
   ASSERT_TRUE(light_incidence(&l, to_float3(l.position), unit_at_angle(15.0f) * 3.0f, &dir, &dist, &ip));
   float t = (std::cos(15.0f * kPi / 180.0f) - l.cos_outer) / (l.cos_inner - l.cos_outer);
   EXPECT_NEAR(ip.x, t * t, 1e-4f);
-  EXPECT_FALSE(light_incidence(&l, to_float3(l.position), unit_at_angle(25.0f) * 3.0f, &dir, &dist, &ip));  // outside: no shadow ray
+  EXPECT_FALSE(light_incidence(&l, to_float3(l.position), unit_at_angle(25.0f) * 3.0f, &dir, &dist,
+                               &ip));  // outside: no shadow ray
 }
 
 // With the light at 30 degrees on one side of n and the viewer at 30 + delta on the other, r.v = cos(delta)
@@ -119,8 +121,8 @@ TEST(Shade, LightsSumOneShadowRayEach) {
   s.materials[mat].emission = make_float4(0.01f, 0.02f, 0.03f, 0);
   test::add_plane(s, {0, 1, 0}, 0.0f, mat);
   s.ambient = glm::vec3(0.5f);
-  s.lights.push_back(test::point_light({0, 2, 0}, {4, 4, 4}, 0, 0, 1));   // straight above at 2: Ip = 1
-  s.lights.push_back(test::point_light({2, 2, 0}, {8, 8, 8}, 0, 0, 1));   // 45 degrees at 2 sqrt 2: Ip = 1
+  s.lights.push_back(test::point_light({0, 2, 0}, {4, 4, 4}, 0, 0, 1));  // straight above at 2: Ip = 1
+  s.lights.push_back(test::point_light({2, 2, 0}, {8, 8, 8}, 0, 0, 1));  // 45 degrees at 2 sqrt 2: Ip = 1
   SceneGeometry g{};
   g.planes = s.planes.data();
   g.num_planes = 1;
@@ -132,8 +134,9 @@ TEST(Shade, LightsSumOneShadowRayEach) {
   PathState child_paths[2];
   MediumStack child_media[2];
   uint counters[NUM_COUNTERS] = {};
-  float3 local = shade_surface_point(g, ShadingData{s.materials.data(), s.lights.data(), nullptr, nullptr, nullptr}, sc, ray, hit, test::camera_path_state(),
-                                     air_medium(), shadow, child_rays, child_paths, child_media, counters);
+  float3 local = shade_surface_point(g, ShadingData{s.materials.data(), s.lights.data(), nullptr, nullptr, nullptr}, sc,
+                                     ray, hit, test::camera_path_state(), air_medium(), shadow, child_rays, child_paths,
+                                     child_media, counters);
   EXPECT_LT(child_rays[0].dir.w, 0.0f);  // a matte surface spawns no children
   EXPECT_LT(child_rays[1].dir.w, 0.0f);
   EXPECT_NEAR(local.x, 0.01f + 0.4f * 0.5f * 0.5f, 1e-6f);

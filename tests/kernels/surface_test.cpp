@@ -30,16 +30,20 @@ struct TriangleScene {
     ray = Ray{make_float4(0.25f, 0.25f, 2, 0), make_float4(0, 0, -1, INFINITY)};
     hit = Hit{2.0f, 0, 0.25f, 0.25f};  // barycentrics (0.5, 0.25, 0.25)
   }
-  SceneGeometry g() const { return SceneGeometry{nullptr, nullptr, s.triangles.data(), nullptr, nullptr, 0, 0, nullptr, nullptr, nullptr}; }
-  ShadingData sd() const { return ShadingData{s.materials.data(), s.lights.data(), s.triangle_attributes.data(), nullptr, nullptr}; }
+  SceneGeometry g() const {
+    return SceneGeometry{nullptr, nullptr, s.triangles.data(), nullptr, nullptr, 0, 0, nullptr, nullptr, nullptr};
+  }
+  ShadingData sd() const {
+    return ShadingData{s.materials.data(), s.lights.data(), s.triangle_attributes.data(), nullptr, nullptr};
+  }
   float shade_red() {
     ShadowRay shadow[1];
     Ray cr[2];
     PathState cp[2];
     MediumStack cm[2];
     uint counters[NUM_COUNTERS] = {};
-    shade_surface_point(g(), sd(), scene_constants(s), ray, hit, test::camera_path_state(), air_medium(), shadow, cr, cp, cm,
-                        counters);
+    shade_surface_point(g(), sd(), scene_constants(s), ray, hit, test::camera_path_state(), air_medium(), shadow, cr,
+                        cp, cm, counters);
     return shadow[0].ray.dir.w < 0 ? 0.0f : shadow[0].radiance.x;
   }
 };
@@ -55,8 +59,9 @@ TEST(Surface, FlatUsesTheFaceNormal) {
 TEST(Surface, PhongInterpolatesVertexNormals) {
   TriangleScene t(SHADING_PHONG);
   SurfacePoint sp = surface_point(t.g(), t.sd(), t.ray, t.hit);
-  glm::vec3 expected = glm::normalize(0.5f * glm::normalize(glm::vec3(-1, -1, 2)) + 0.25f * glm::normalize(glm::vec3(1, 0, 2)) +
-                                      0.25f * glm::normalize(glm::vec3(0, 1, 2)));
+  glm::vec3 expected =
+      glm::normalize(0.5f * glm::normalize(glm::vec3(-1, -1, 2)) + 0.25f * glm::normalize(glm::vec3(1, 0, 2)) +
+                     0.25f * glm::normalize(glm::vec3(0, 1, 2)));
   EXPECT_NEAR(sp.n.x, expected.x, 1e-6f);
   EXPECT_NEAR(sp.n.z, expected.z, 1e-6f);
   EXPECT_FLOAT_EQ(sp.ng.z, 1.0f);
@@ -77,7 +82,8 @@ TEST(Surface, PhongShadingUsesTheInterpolatedNormal) {
 TEST(Surface, GouraudInterpolatesTheVertexIntensities) {
   TriangleScene t(SHADING_GOURAUD);
   glm::vec3 light(0.2f, 0.3f, 3.0f), verts[3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  glm::vec3 normals[3] = {glm::normalize(glm::vec3(-1, -1, 2)), glm::normalize(glm::vec3(1, 0, 2)), glm::normalize(glm::vec3(0, 1, 2))};
+  glm::vec3 normals[3] = {glm::normalize(glm::vec3(-1, -1, 2)), glm::normalize(glm::vec3(1, 0, 2)),
+                          glm::normalize(glm::vec3(0, 1, 2))};
   float w[3] = {0.5f, 0.25f, 0.25f}, expected = 0.0f;
   for (int k = 0; k < 3; ++k) expected += w[k] * glm::dot(normals[k], glm::normalize(light - verts[k]));
   EXPECT_NEAR(t.shade_red(), expected, 1e-5f);
@@ -96,7 +102,8 @@ TEST(Surface, ShadingNormalsNeverLightTheBack) {
 TEST(Texture, BilinearAndRepeating) {
   std::vector<TextureInfo> info{{0, 2, 2, 1}};  // no mip levels
   // Row 0 is the top: (0,0) red, (1,0) green; row 1: (0,1) blue, (1,1) white.
-  std::vector<float4> texels{make_float4(1, 0, 0, 0), make_float4(0, 1, 0, 0), make_float4(0, 0, 1, 0), make_float4(1, 1, 1, 0)};
+  std::vector<float4> texels{make_float4(1, 0, 0, 0), make_float4(0, 1, 0, 0), make_float4(0, 0, 1, 0),
+                             make_float4(1, 1, 1, 0)};
   ShadingData sd{nullptr, nullptr, nullptr, info.data(), texels.data()};
   float3 top_left = sample_texture(sd, 0, 0.25f, 0.75f, 0.0f);  // v = 1 is the top row
   EXPECT_FLOAT_EQ(top_left.x, 1.0f);

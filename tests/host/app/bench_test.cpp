@@ -1,20 +1,20 @@
 // bench_test.cpp: the `raytree bench` machinery (host/app/bench.h) on a small scene, and the ray recorder it
 // replays (render.h: RayRecorder). No timing is asserted: only that every figure is there, that the two
 // sides agree on every primary ray, and that the recording holds each ray of the render once.
-#include <algorithm>
 #include <gtest/gtest.h>
+#include <algorithm>
 
+#include <unistd.h>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
-#include "kernels/camera.h"
 #include "app/bench.h"
-#include "render/render.h"
 #include "embree/render_embree.h"
+#include "kernels/camera.h"
+#include "render/render.h"
 
 namespace {
 
@@ -30,7 +30,8 @@ std::set<std::string> keys_of(const json& j) {
 }
 
 TEST(Bench, WhittedAt32x32HasEveryFigure) {
-  std::filesystem::path file = std::filesystem::temp_directory_path() / ("raytree-bench-test-" + std::to_string(::getpid()) + ".json");
+  std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("raytree-bench-test-" + std::to_string(::getpid()) + ".json");
   BenchOptions o;
   o.scenes = {whitted()};
   o.width = o.height = 32;
@@ -46,10 +47,11 @@ TEST(Bench, WhittedAt32x32HasEveryFigure) {
   for (const char* k : {"device", "driver", "commit"}) EXPECT_FALSE(doc[k].get<std::string>().empty()) << k;
   ASSERT_TRUE(doc["scenes"].contains("whitted.json")) << doc.dump(2);
   const json& s = doc["scenes"]["whitted.json"];
-  EXPECT_EQ(keys_of(s), (std::set<std::string>{"primary", "shadow", "reflection", "refraction", "build", "render", "variants"}));
+  EXPECT_EQ(keys_of(s),
+            (std::set<std::string>{"primary", "shadow", "reflection", "refraction", "build", "render", "variants"}));
 
-  const std::set<std::string> packet_kind = {"opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches",
-                                             "embree16_mrays", "ratio_vs_embree16", "rays"};
+  const std::set<std::string> packet_kind = {
+      "opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches", "embree16_mrays", "ratio_vs_embree16", "rays"};
   const std::set<std::string> single_kind = {"opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches", "rays"};
   for (const char* kind : {"primary", "shadow", "reflection", "refraction"}) {
     const json& k = s[kind];
@@ -91,7 +93,8 @@ TEST(Bench, SkipsScenesThatDoNotLoad) {
   std::ostringstream out, log;
   json doc = run_bench(o, out, log);
   EXPECT_EQ(doc["scenes"].size(), 1u);
-  EXPECT_NE(log.str().find("skipping a scene that does not load: no-such-scene.obj.gz"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("skipping a scene that does not load: no-such-scene.obj.gz"), std::string::npos)
+      << log.str();
 }
 
 RayRecorder record(const Scene& scene, const RenderOptions& o, RenderStats* stats) {

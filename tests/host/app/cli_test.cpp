@@ -47,14 +47,16 @@ TEST_F(Cli, DevicesListsPocl) {
 
 TEST_F(Cli, RendersPngAndExrWithStats) {
   fs::path png = dir_ / "w.png", exr = dir_ / "w.exr";
-  Result r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 64 --height 48 --stats --quiet");
+  Result r =
+      run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 64 --height 48 --stats --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(png));
   EXPECT_NE(r.out.find("camera rays: 3072\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("refraction rays: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rays at depth 1: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stage intersect_shadow"), std::string::npos) << r.out;
-  r = run("render " + scenes("whitted.json") + " -o " + exr.string() + " --width 64 --height 48 --backend embree --quiet");
+  r = run("render " + scenes("whitted.json") + " -o " + exr.string() +
+          " --width 64 --height 48 --backend embree --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(exr));
   EXPECT_EQ(r.out, "");  // --quiet
@@ -77,12 +79,15 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
   EXPECT_NE(r.out.find("samples per pixel: mean "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" max 9\n"), std::string::npos) << r.out;  // the cap on a pixel's share
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-depth 9").code, 2);
-  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-contrast gamma").code, 2);
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --aa adaptive --aa-contrast gamma").code,
+            2);
   r = run("render " + scenes("whitted.json") + " -o " + png.string() +
-          " --width 32 --height 24 --aa adaptive --aa-depth 3 --aa-centre --aa-neighbours --aa-contrast display --spp 16 --stats --quiet");
+          " --width 32 --height 24 --aa adaptive --aa-depth 3 --aa-centre --aa-neighbours --aa-contrast display --spp "
+          "16 --stats --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find(" max 16\n"), std::string::npos) << r.out;
-  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --spp 4 --filter gaussian --filter-radius 2 --quiet");
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+          " --width 32 --height 24 --spp 4 --filter gaussian --filter-radius 2 --quiet");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter mitchell").code, 2);
   EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --texture-filter mipmap").code, 2);
@@ -91,10 +96,14 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
     std::string common = " --width 32 --height 24 --quiet --texture-filter ";
     ASSERT_EQ(run("render " + scenes("whitted.json") + " -o " + none.string() + common + "none").code, 0);
     ASSERT_EQ(run("render " + scenes("whitted.json") + " -o " + cone.string() + common + "cone").code, 0);
-    EXPECT_GT(raytree::test::share_of_pixels_differing(raytree::read_image(none.string()), raytree::read_image(cone.string())), 0.02);
+    EXPECT_GT(raytree::test::share_of_pixels_differing(raytree::read_image(none.string()),
+                                                       raytree::read_image(cone.string())),
+              0.02);
   }
-  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter tent --filter-radius 20").code, 2);
-  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --aa adaptive --filter tent --quiet");
+  EXPECT_EQ(run("render " + scenes("whitted.json") + " -o " + png.string() + " --filter tent --filter-radius 20").code,
+            2);
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+          " --width 32 --height 24 --aa adaptive --filter tent --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("box filter only"), std::string::npos) << r.out;
   r = run("info " + scenes("soft_shadows.json"));
@@ -105,7 +114,8 @@ TEST_F(Cli, SamplingOptionsAndTheirStats) {
 // The knobs of bench/speed_error.sh: --precision, --intersect and --min-weight reach the render and its stats.
 TEST_F(Cli, RenderPrecisionIntersectionAndWeightCutoff) {
   fs::path png = dir_ / "p.png";
-  std::string base = "render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --stats --quiet";
+  std::string base =
+      "render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --stats --quiet";
   Result r = run(base + " --precision double --min-weight 0.25");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find(", float64\n"), std::string::npos) << r.out;
@@ -123,11 +133,13 @@ TEST_F(Cli, StatsGiveTheSceneItsLoadTimeAndDeviceMemory) {
   EXPECT_NE(r.out.find("scene: 0 triangles, 2 spheres, 1 planes, 2 lights, load "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("image: 40x30,"), std::string::npos) << r.out;  // 640x480 scaled down to fit 40x40
   EXPECT_NE(r.out.find("device memory: geometry "), std::string::npos) << r.out;
-  r = run("render " + scenes("teapot.json") + " -o " + png.string() + " --max-size 40x40 --stats --quiet --backend embree");
+  r = run("render " + scenes("teapot.json") + " -o " + png.string() +
+          " --max-size 40x40 --stats --quiet --backend embree");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find(" triangles, 0 spheres, "), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("device memory"), std::string::npos) << r.out;  // the Embree path has none
-  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --max-size 4000x4000 --width 30 --height 20 --stats --quiet");
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+          " --max-size 4000x4000 --width 30 --height 20 --stats --quiet");
   EXPECT_NE(r.out.find("image: 30x20,"), std::string::npos) << r.out;  // never scaled up
   r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --max-size 40");
   EXPECT_EQ(r.code, 2) << r.out;
@@ -136,9 +148,10 @@ TEST_F(Cli, StatsGiveTheSceneItsLoadTimeAndDeviceMemory) {
 
 TEST_F(Cli, RunsFromAnyWorkingDirectory) {
   fs::path png = dir_ / "c.png";
-  Result r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 16 --height 16 --quiet --no-kernel-cache");
-  std::string cmd = "cd / && " + std::string(RAYTREE_EXE) + " render " + scenes("whitted.json") + " -o " + png.string() +
-                    " --width 16 --height 16 --quiet";
+  Result r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+                 " --width 16 --height 16 --quiet --no-kernel-cache");
+  std::string cmd = "cd / && " + std::string(RAYTREE_EXE) + " render " + scenes("whitted.json") + " -o " +
+                    png.string() + " --width 16 --height 16 --quiet";
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(std::system(cmd.c_str()), 0);
 }
@@ -171,7 +184,8 @@ TEST_F(Cli, UnwritableOutputExitsOneAndLeavesNothing) {
   fs::path ro = dir_ / "ro";
   fs::create_directories(ro);
   fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
-  Result r = run("render " + scenes("whitted.json") + " -o " + (ro / "w.png").string() + " --width 16 --height 16 --quiet");
+  Result r =
+      run("render " + scenes("whitted.json") + " -o " + (ro / "w.png").string() + " --width 16 --height 16 --quiet");
   bool root_can_write = ::geteuid() == 0;  // root ignores directory permissions: use a missing directory too
   if (!root_can_write) {
     EXPECT_EQ(r.code, 1) << r.out;
@@ -184,11 +198,13 @@ TEST_F(Cli, UnwritableOutputExitsOneAndLeavesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "no"));
   // A path that is a directory: the render fails at the end, and the directory is untouched.
   fs::create_directories(dir_ / "isdir.png");
-  r = run("render " + scenes("whitted.json") + " -o " + (dir_ / "isdir.png").string() + " --width 16 --height 16 --quiet");
+  r = run("render " + scenes("whitted.json") + " -o " + (dir_ / "isdir.png").string() +
+          " --width 16 --height 16 --quiet");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(fs::is_directory(dir_ / "isdir.png"));
   EXPECT_TRUE(fs::is_empty(dir_ / "isdir.png"));
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST_F(Cli, InfoPrintsCountsFeaturesAndTheVariant) {
@@ -220,9 +236,11 @@ TEST_F(Cli, CastWritesOneLinePerRayOnEveryBackend) {
                                       "\n"
                                       "0 0.5 5 0 -1e-40 -1\n"
                                       "0 3 0 0 -1 0\n";
-  for (std::string flags : {"", " --precision double", " --backend embree", " --backend embree --embree-triangles raytree"}) {
+  for (std::string flags :
+       {"", " --precision double", " --backend embree", " --backend embree --embree-triangles raytree"}) {
     fs::path out = dir_ / "hits.txt";
-    Result r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.txt").string() + " -o " + out.string() + flags + " --quiet");
+    Result r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.txt").string() + " -o " +
+                   out.string() + flags + " --quiet");
     ASSERT_EQ(r.code, 0) << flags << r.out;
     std::vector<std::string> l = lines_of(out);
     ASSERT_EQ(l.size(), 7u) << flags;
@@ -230,7 +248,8 @@ TEST_F(Cli, CastWritesOneLinePerRayOnEveryBackend) {
     EXPECT_NE(l[0].find(" 0 1 0 0"), std::string::npos) << flags << l[0];
     for (int i : {1, 2, 3, 4, 5}) EXPECT_EQ(l[size_t(i)], "miss") << flags << " ray " << i;
     EXPECT_EQ(l[6], "3 2 0 0 0") << flags;  // the floor plane: prim id after the two spheres, object 0
-    r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.txt").string() + " -o " + out.string() + flags + " --any --quiet");
+    r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.txt").string() + " -o " + out.string() +
+            flags + " --any --quiet");
     ASSERT_EQ(r.code, 0) << r.out;
     l = lines_of(out);
     EXPECT_EQ(l, (std::vector<std::string>{"1", "0", "0", "0", "0", "0", "1"})) << flags;
@@ -241,7 +260,8 @@ TEST_F(Cli, CastReadsBinaryRaysAndRejectsBadRayFiles) {
   float ray[8] = {0, 1, 5, 0, 0, -1, 0, INFINITY};
   std::ofstream(dir_ / "rays.bin", std::ios::binary).write(reinterpret_cast<const char*>(ray), sizeof ray);
   fs::path out = dir_ / "hits.txt";
-  Result r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.bin").string() + " -o " + out.string() + " --quiet");
+  Result r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "rays.bin").string() + " -o " + out.string() +
+                 " --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_EQ(lines_of(out).size(), 1u);
   std::ofstream(dir_ / "short.bin", std::ios::binary).write(reinterpret_cast<const char*>(ray), 20);
@@ -249,12 +269,16 @@ TEST_F(Cli, CastReadsBinaryRaysAndRejectsBadRayFiles) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("short.bin: 20 bytes is not a whole number of rays"), std::string::npos) << r.out;
   std::ofstream(dir_ / "bad.txt") << "0 0 0 0 0 1\n0 0 0 0 x 1\n";
-  r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "bad.txt").string() + " -o " + (dir_ / "h2.txt").string());
+  r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "bad.txt").string() + " -o " +
+          (dir_ / "h2.txt").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("bad.txt:2: expected"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "h2.txt"));
   std::ofstream(dir_ / "seven.txt") << "0 0 0 0 0 1 0\n";
-  EXPECT_EQ(run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "seven.txt").string() + " -o " + (dir_ / "h3.txt").string()).code, 2);
+  EXPECT_EQ(run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "seven.txt").string() + " -o " +
+                (dir_ / "h3.txt").string())
+                .code,
+            2);
 }
 
 TEST_F(Cli, PickPrintsWhatEachPixelSees) {
@@ -265,7 +289,8 @@ TEST_F(Cli, PickPrintsWhatEachPixelSees) {
   EXPECT_NE(r.out.find("\n10 10: miss\n"), std::string::npos) << r.out;
   std::ofstream(dir_ / "pixels.txt") << "320 400\n# sky\n10 10\n";
   for (const char* backend : {"opencl", "embree"}) {
-    r = run("pick " + scenes("whitted.json") + " --pixels " + (dir_ / "pixels.txt").string() + " --json --backend " + backend);
+    r = run("pick " + scenes("whitted.json") + " --pixels " + (dir_ / "pixels.txt").string() + " --json --backend " +
+            backend);
     ASSERT_EQ(r.code, 0) << r.out;
     nlohmann::json j = nlohmann::json::parse(r.out);
     ASSERT_EQ(j.size(), 2u) << backend;
@@ -295,7 +320,8 @@ TEST_F(Cli, RenderWritesAovs) {
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"B", "G", "N.X", "N.Y", "N.Z", "P.X", "P.Y", "P.Z", "R", "Z", "albedo.B",
                                              "albedo.G", "albedo.R", "materialId", "objectId"}));
-  r = run("render " + scenes("whitted.json") + " -o " + png.string() + " --width 32 --height 24 --aov object,depth --quiet --backend embree");
+  r = run("render " + scenes("whitted.json") + " -o " + png.string() +
+          " --width 32 --height 24 --aov object,depth --quiet --backend embree");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(fs::exists(png));
   EXPECT_TRUE(fs::exists(dir_ / "b.depth.exr"));

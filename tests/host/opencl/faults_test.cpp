@@ -8,9 +8,9 @@
 
 #include "opencl/device_scene.h"
 #include "opencl/program_loader.h"
-#include "util/run_limits.h"
-#include "test_util.h"
 #include "opencl/render_opencl.h"
+#include "test_util.h"
+#include "util/run_limits.h"
 
 namespace raytree {
 namespace {
@@ -31,24 +31,32 @@ class Faults : public ::testing::Test {
 
 std::string scene(const char* f) { return std::string(RAYTREE_SCENES) + "/" + f; }
 
-void expect_has(const std::string& text, const std::string& what) { EXPECT_NE(text.find(what), std::string::npos) << text; }
+void expect_has(const std::string& text, const std::string& what) {
+  EXPECT_NE(text.find(what), std::string::npos) << text;
+}
 
 TEST_F(Faults, NoOpenClPlatformExitsOneAndWritesNothing) {
   fs::create_directories(dir_ / "no-icds");
   std::string env = "OCL_ICD_VENDORS=" + (dir_ / "no-icds").string();
-  test::CliResult r = run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") + " --width 8 --height 8 --quiet", env);
+  test::CliResult r =
+      run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") + " --width 8 --height 8 --quiet", env);
   EXPECT_EQ(r.code, 1);
   expect_has(r.out, "no OpenCL device found");
   EXPECT_FALSE(fs::exists(out("w.png")));
   EXPECT_EQ(run_raytree("devices", env).code, 1);
   // The Embree path needs no OpenCL.
-  EXPECT_EQ(run_raytree("render " + scene("whitted.json") + " -o " + out("e.png") + " --width 8 --height 8 --quiet --backend embree", env).code, 0);
+  EXPECT_EQ(run_raytree("render " + scene("whitted.json") + " -o " + out("e.png") +
+                            " --width 8 --height 8 --quiet --backend embree",
+                        env)
+                .code,
+            0);
 }
 
 TEST_F(Faults, SceneLargerThanTheDeviceMemoryExitsOneNamingTheDevice) {
   DeviceInfo dev = select_device("");
-  test::CliResult r = run_raytree("render " + scene("teapot.json") + " -o " + out("t.png") + " --width 8 --height 8 --quiet",
-                                  "RAYTREE_DEVICE_MEMORY_MIB=0.05");
+  test::CliResult r =
+      run_raytree("render " + scene("teapot.json") + " -o " + out("t.png") + " --width 8 --height 8 --quiet",
+                  "RAYTREE_DEVICE_MEMORY_MIB=0.05");
   EXPECT_EQ(r.code, 1);
   expect_has(r.out, "the scene does not fit '" + dev.name + "'");
   expect_has(r.out, "its geometry needs");
@@ -109,11 +117,15 @@ TEST_F(Faults, EnqueueErrorNamesTheErrorTheKernelAndTheDevice) {
 }
 
 TEST_F(Faults, ImagesPastThePixelLimitExitTwo) {
-  test::CliResult r = run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") + " --width 17 --height 16 --max-pixels 256 --quiet");
+  test::CliResult r = run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") +
+                                  " --width 17 --height 16 --max-pixels 256 --quiet");
   EXPECT_EQ(r.code, 2);
   expect_has(r.out, "the image 17x16 has 272 pixels, more than the limit of 256 (--max-pixels raises it)");
   EXPECT_FALSE(fs::exists(out("w.png")));
-  EXPECT_EQ(run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") + " --width 16 --height 16 --max-pixels 256 --quiet").code, 0);
+  EXPECT_EQ(run_raytree("render " + scene("whitted.json") + " -o " + out("w.png") +
+                        " --width 16 --height 16 --max-pixels 256 --quiet")
+                .code,
+            0);
 }
 
 TEST_F(Faults, InputsPastTheSizeLimitExitTwoNamingTheFile) {

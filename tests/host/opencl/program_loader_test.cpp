@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "util/errors.h"
 #include "opencl/program_loader.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -25,7 +25,8 @@ TEST(ProgramLoader, BuildFailureNamesTheKernelFileAndLine) {
   DeviceInfo dev = select_device("");
   ProgramLoader loader(cl::Context(dev.device), dev, false);
   try {
-    loader.load_text("broken.cl", "#include \"types.h\"\n\n__kernel void k(__global uint* o) { o[0] = no_such_function(); }\n");
+    loader.load_text("broken.cl",
+                     "#include \"types.h\"\n\n__kernel void k(__global uint* o) { o[0] = no_such_function(); }\n");
     FAIL() << "the build should fail";
   } catch (const RuntimeError& e) {
     std::string msg = e.what();
@@ -38,7 +39,8 @@ TEST(ProgramLoader, BuildFailureNamesTheKernelFileAndLine) {
 }
 
 TEST(ProgramLoader, SecondLoadComesFromTheBinaryCache) {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("raytree-cache-test-" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("raytree-cache-test-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   setenv("XDG_CACHE_HOME", dir.c_str(), 1);
   DeviceInfo dev = select_device("");

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "kernels/camera.h"
-#include "test_util.h"
 #include "query/pick.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -80,8 +80,12 @@ TEST_F(PickScene, TextAndJsonOutput) {
   std::vector<Pick> p = pick_pixels(scene, {left, {32, 24}}, PickOptions{});
   std::string text = format_picks(scene, p, false);
   std::string first = text.substr(0, text.find('\n'));
-  EXPECT_EQ(first.rfind(std::to_string(left.x) + " " + std::to_string(left.y) + ": object 0 \"left ball\", sphere 0, material " +
-                            std::to_string(material("red")) + " \"red\", point ", 0), 0u) << text;
+  EXPECT_EQ(first.rfind(std::to_string(left.x) + " " + std::to_string(left.y) +
+                            ": object 0 \"left ball\", sphere 0, material " + std::to_string(material("red")) +
+                            " \"red\", point ",
+                        0),
+            0u)
+      << text;
   EXPECT_NE(first.find(", distance "), std::string::npos);
   EXPECT_NE(first.find(", normal "), std::string::npos);
   EXPECT_NE(text.find("\n32 24: miss\n"), std::string::npos) << text;

@@ -1,16 +1,16 @@
 // robustness_test.cpp: every class of ../shared/ROBUSTNESS.md on the OpenCL backend in float32 (one ray per
-// work-item, and in packets) and float64 and on the Embree path, each with its pass criterion: zero wrong answers (tests/robustness_cases.h).
-// Class 7 (sphere tracing) waits for SDF objects; class 5 (refraction) is tested on the host in
-// tests/kernels/refraction_test.cpp and on the devices below.
+// work-item, and in packets) and float64 and on the Embree path, each with its pass criterion: zero wrong answers
+// (tests/robustness_cases.h). Class 7 (sphere tracing) waits for SDF objects; class 5 (refraction) is tested on the
+// host in tests/kernels/refraction_test.cpp and on the devices below.
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <sstream>
 
+#include "embree/render_embree.h"
+#include "opencl/render_opencl.h"
 #include "robustness_cases.h"
 #include "test_util.h"
-#include "opencl/render_opencl.h"
-#include "embree/render_embree.h"
 
 namespace raytree {
 namespace {
@@ -66,7 +66,9 @@ void expect_no_failures(robustness::Case c) {
   }
 }
 
-TEST(Robustness, WatertightSphereNearTheOrigin) { expect_no_failures(robustness::watertight_sphere({0, 0, 0}, 1.0f, 56)); }
+TEST(Robustness, WatertightSphereNearTheOrigin) {
+  expect_no_failures(robustness::watertight_sphere({0, 0, 0}, 1.0f, 56));
+}
 TEST(Robustness, WatertightSphereFarFromTheOrigin) {
   expect_no_failures(robustness::watertight_sphere({148376.0f, 1234.0f, -223423.0f}, 10.0f, 56));
 }
@@ -102,8 +104,10 @@ unsigned long long total_internal_reflections(const char* backend, float ior, do
   RenderOptions o;
   o.width = o.height = 1;
   RenderStats st;
-  if (std::string(backend) == "embree") render_embree(s, o, &st);
-  else render_opencl(s, o, &st);
+  if (std::string(backend) == "embree")
+    render_embree(s, o, &st);
+  else
+    render_opencl(s, o, &st);
   return st.total_internal;
 }
 
@@ -132,8 +136,10 @@ TEST(Robustness, NoTotalInternalReflectionOnTheFirstExitOfASphere) {
   o.width = o.height = 96;
   for (int backend = 0; backend < 2; ++backend) {
     RenderStats st;
-    if (backend) render_embree(s, o, &st);
-    else render_opencl(s, o, &st);
+    if (backend)
+      render_embree(s, o, &st);
+    else
+      render_opencl(s, o, &st);
     EXPECT_GT(st.refraction_rays, 1000u);
     EXPECT_EQ(st.total_internal, 0u) << (backend ? "embree" : "opencl");
   }

@@ -5,8 +5,8 @@
 
 #include <iomanip>
 
-#include "test_util.h"
 #include "embree/render_embree.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -27,8 +27,8 @@ std::string case_name(const ::testing::TestParamInfo<AdaptiveCase>& i) {
   const AdaptiveCase& c = i.param;
   std::string scene = c.scene;
   return scene.substr(0, scene.find('.')) + "_" + std::to_string(c.width) + "x" + std::to_string(c.height) + "_t" +
-         std::to_string(int(c.threshold * 100 + 0.5f)) + "_depth" + std::to_string(c.depth) + (c.centre ? "_centre" : "") +
-         (c.neighbours ? "_neighbours" : "") + (c.display ? "_display" : "");
+         std::to_string(int(c.threshold * 100 + 0.5f)) + "_depth" + std::to_string(c.depth) +
+         (c.centre ? "_centre" : "") + (c.neighbours ? "_neighbours" : "") + (c.display ? "_display" : "");
 }
 
 void PrintTo(const AdaptiveCase& c, std::ostream* os) { *os << case_name({c, 0}); }
@@ -71,12 +71,13 @@ TEST_P(AdaptiveTarget, FewSamplesAndTheErrorOfSixteen) {
 // pixel), so a smaller image would test another scene. The others are regression bounds a few percent above what
 // was measured (README.md, "Antialiasing and area lights"): plain corner sampling (Whitted's) and the mesh scene,
 // whose floor's dim checks, below a linear threshold, need the pixel centres and display contrast.
-INSTANTIATE_TEST_SUITE_P(Scenes, AdaptiveTarget,
-                         ::testing::Values(AdaptiveCase{"whitted.json", 320, 240, 0.06f, 2, false, true, false, 4.0, 1.1},
-                                           AdaptiveCase{"whitted.json", 64, 48, 0.1f, 2, false, false, false, 6.5, 1.95},
-                                           AdaptiveCase{"teapot.json", 64, 48, 0.05f, 2, true, true, false, 7.7, 1.22},
-                                           AdaptiveCase{"teapot.json", 64, 48, 0.1f, 2, true, true, true, 7.0, 1.47}),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, AdaptiveTarget,
+    ::testing::Values(AdaptiveCase{"whitted.json", 320, 240, 0.06f, 2, false, true, false, 4.0, 1.1},
+                      AdaptiveCase{"whitted.json", 64, 48, 0.1f, 2, false, false, false, 6.5, 1.95},
+                      AdaptiveCase{"teapot.json", 64, 48, 0.05f, 2, true, true, false, 7.7, 1.22},
+                      AdaptiveCase{"teapot.json", 64, 48, 0.1f, 2, true, true, true, 7.0, 1.47}),
+    case_name);
 
 }  // namespace
 }  // namespace raytree

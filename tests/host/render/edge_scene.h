@@ -32,7 +32,8 @@ struct EdgeScene {
       return make_float4(cam.corner.x + float(x) * cam.du.x + float(y) * cam.dv.x,
                          cam.corner.y + float(x) * cam.du.y + float(y) * cam.dv.y, -1.0f, 0.0f);
     };
-    float4 a = world(edge_x(-10), -10), b = world(edge_x(h + 10), h + 10), c = world(w + 50, h + 10), d = world(w + 50, -10);
+    float4 a = world(edge_x(-10), -10), b = world(edge_x(h + 10), h + 10), c = world(w + 50, h + 10),
+           d = world(w + 50, -10);
     scene.object_names.push_back("edge");
     scene.triangles.push_back(make_triangle(a, b, c, m, 0));
     scene.triangles.push_back(make_triangle(a, c, d, m, 0));

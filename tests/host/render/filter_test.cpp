@@ -5,11 +5,11 @@
 
 #include <iomanip>
 
-#include "kernels/filter.h"
-#include "test_util.h"
 #include "edge_scene.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "kernels/filter.h"
+#include "opencl/render_opencl.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -74,8 +74,8 @@ TEST_P(FilteredEdge, MatchesTheFilterIntegratedOverTheHalfPlane) {
       worst = std::max(worst, std::fabs(img.at(x, y)[0] - expected));
       edge_pixels += expected > 0.001 && expected < 0.999;
     }
-  std::cout << case_name({GetParam(), 0}) << ": worst error " << std::setprecision(3) << worst << " over " << edge_pixels
-            << " pixels the filter sees the edge from\n";
+  std::cout << case_name({GetParam(), 0}) << ": worst error " << std::setprecision(3) << worst << " over "
+            << edge_pixels << " pixels the filter sees the edge from\n";
   EXPECT_GE(edge_pixels, 2 * (e.h - 2 * margin));  // the filter reaches beyond the pixels the edge crosses
   EXPECT_LE(worst, 0.02);
 }
@@ -95,12 +95,13 @@ TEST_P(FilteredEdge, KeepsAConstantImageConstant) {
   EXPECT_LE(worst, 4e-6f);
 }
 
-INSTANTIATE_TEST_SUITE_P(Filters, FilteredEdge,
-                         ::testing::Values(FilterCase{"opencl", FILTER_TENT, 1.0f}, FilterCase{"embree", FILTER_TENT, 1.0f},
-                                           FilterCase{"opencl", FILTER_GAUSSIAN, 1.5f}, FilterCase{"embree", FILTER_GAUSSIAN, 1.5f},
-                                           FilterCase{"opencl", FILTER_TENT, 2.0f}, FilterCase{"opencl", FILTER_BOX, 1.0f},
-                                           FilterCase{"embree", FILTER_BOX, 1.0f}),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(
+    Filters, FilteredEdge,
+    ::testing::Values(FilterCase{"opencl", FILTER_TENT, 1.0f}, FilterCase{"embree", FILTER_TENT, 1.0f},
+                      FilterCase{"opencl", FILTER_GAUSSIAN, 1.5f}, FilterCase{"embree", FILTER_GAUSSIAN, 1.5f},
+                      FilterCase{"opencl", FILTER_TENT, 2.0f}, FilterCase{"opencl", FILTER_BOX, 1.0f},
+                      FilterCase{"embree", FILTER_BOX, 1.0f}),
+    case_name);
 
 // Filtered renders of the Whitted scene are bit-identical run after run on OpenCL and agree with the Embree path
 // (at most 0.1% of pixels more than 2/255 apart, as the other parity tests).
@@ -116,7 +117,8 @@ TEST(FilterParity, WhittedSceneAgreesAcrossBackendsAndRuns) {
     Image a = render_opencl(s, o), b = render_opencl(s, o), c = render_embree(s, o);
     EXPECT_EQ(a.rgb, b.rgb) << type;
     double share = test::share_of_pixels_differing(a, c);
-    std::cout << "filter " << type << " parity whitted.json 64x48: " << 100.0 * share << "% of pixels differ by more than 2/255\n";
+    std::cout << "filter " << type << " parity whitted.json 64x48: " << 100.0 * share
+              << "% of pixels differ by more than 2/255\n";
     EXPECT_LE(share, 0.001) << type;
   }
 }

@@ -3,11 +3,11 @@
 // supersampling rule (the centre sample), the AOV channels and files, and bad AOV names.
 #include <gtest/gtest.h>
 
-#include "kernels/camera.h"
-#include "test_util.h"
-#include "render/gbuffer.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "kernels/camera.h"
+#include "opencl/render_opencl.h"
+#include "render/gbuffer.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -163,7 +163,8 @@ TEST(GBuffer, OpenClMatchesEmbree) {
       if (p.prim == PRIM_NONE) continue;
       ++hits;
       bool same = std::fabs(p.position.w - q.position.w) <= 1e-4f * q.position.w &&
-                  glm::length(xyz(p.normal) - xyz(q.normal)) <= 1e-3f && glm::length(xyz(p.albedo) - xyz(q.albedo)) <= 1e-5f;
+                  glm::length(xyz(p.normal) - xyz(q.normal)) <= 1e-3f &&
+                  glm::length(xyz(p.albedo) - xyz(q.albedo)) <= 1e-5f;
       differ += !same;
     }
     std::printf("OpenCL vs Embree AOVs, 64x48 %s: %zu pixels see another object, %zu of %zu hits differ\n", file,

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <numeric>
 
-#include "kernels/bvh4.h"
-#include "test_util.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "kernels/bvh4.h"
+#include "opencl/render_opencl.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {

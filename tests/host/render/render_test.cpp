@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <sstream>
 
-#include "kernels/camera.h"
-#include "test_util.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "kernels/camera.h"
+#include "opencl/render_opencl.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -98,7 +98,6 @@ TEST_P(AnalyticPixels, MatchTheHandComputedModel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, AnalyticPixels, ::testing::Values("opencl", "embree"));
-
 
 // Every scene in scenes/ (JSON and NFF): at most 0.1% of pixels may differ by more than 2/255 in any channel.
 TEST(Parity, OpenClMatchesEmbreeOnEveryScene) {

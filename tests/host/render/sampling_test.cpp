@@ -5,11 +5,11 @@
 #include <iomanip>
 #include <sstream>
 
-#include "kernels/camera.h"
-#include "test_util.h"
 #include "edge_scene.h"
-#include "opencl/render_opencl.h"
 #include "embree/render_embree.h"
+#include "kernels/camera.h"
+#include "opencl/render_opencl.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -19,7 +19,8 @@ Image render_with(const std::string& backend, const Scene& s, const RenderOption
 }
 
 struct CoverageError {
-  double max_abs = 0.0, mean = 0.0, mean_abs = 0.0;  // over the pixels the edge crosses: worst, signed and absolute mean
+  double max_abs = 0.0, mean = 0.0,
+         mean_abs = 0.0;  // over the pixels the edge crosses: worst, signed and absolute mean
   int edge_pixels = 0;
 };
 
@@ -65,8 +66,8 @@ TEST_P(Coverage, SixteenJitteredSamplesGiveTheAnalyticCoverage) {
   o.spp = 16;
   o.sampling = SAMPLING_JITTERED;
   CoverageError err = coverage_error(e, render_with(GetParam(), e.scene, o));
-  std::cout << GetParam() << " jittered: mean error " << std::setprecision(4) << err.mean << ", mean absolute " << err.mean_abs << ", worst " << err.max_abs << " over "
-            << err.edge_pixels << " edge pixels\n";
+  std::cout << GetParam() << " jittered: mean error " << std::setprecision(4) << err.mean << ", mean absolute "
+            << err.mean_abs << ", worst " << err.max_abs << " over " << err.edge_pixels << " edge pixels\n";
   EXPECT_GE(err.edge_pixels, e.h);  // one per row at least
   EXPECT_LE(std::fabs(err.mean), 0.02);
   EXPECT_LE(err.max_abs, 5.0 / 16.0);
@@ -98,7 +99,8 @@ TEST_P(Adaptive, RefinesOnlyAlongTheEdge) {
   Image img = std::string(GetParam()) == "embree" ? render_embree(e.scene, o, &st) : render_opencl(e.scene, o, &st);
   CoverageError err = coverage_error(e, img);
   std::cout << GetParam() << " adaptive depth 3: samples per pixel mean " << st.samples_per_pixel_mean << " max "
-            << st.samples_per_pixel_max << "; coverage mean absolute error " << err.mean_abs << ", worst " << err.max_abs << "\n";
+            << st.samples_per_pixel_max << "; coverage mean absolute error " << err.mean_abs << ", worst "
+            << err.max_abs << "\n";
   EXPECT_GT(st.samples_per_pixel_max, 16);  // split 3 deep somewhere: more than a full 2-deep split's share, 16
   EXPECT_LE(st.samples_per_pixel_max, 64);  // a full 3-deep split's share
   EXPECT_LT(st.samples_per_pixel_mean, 12.0);
@@ -129,7 +131,8 @@ TEST(AdaptiveSampling, CapDeterminismAndParity) {
   EXPECT_GT(st.samples_per_pixel_max, 4);
   EXPECT_EQ(st.samples_per_pixel_mean, se.samples_per_pixel_mean);
   double share = test::share_of_pixels_differing(a, e);
-  std::cout << "adaptive parity soft_shadows.json 96x72: " << 100.0 * share << "% of pixels differ by more than 2/255\n";
+  std::cout << "adaptive parity soft_shadows.json 96x72: " << 100.0 * share
+            << "% of pixels differ by more than 2/255\n";
   EXPECT_LE(share, 0.001);
 }
 
@@ -344,7 +347,8 @@ TEST(SamplingStats, ShadowRaysPerLightAddUpOnBothBackends) {
   }
   for (size_t j = 0; j < s.lights.size(); ++j)
     EXPECT_NEAR(double(sc.shadow_rays_per_light[j]), double(se.shadow_rays_per_light[j]),
-                0.002 * double(se.shadow_rays_per_light[j]) + 2.0) << j;
+                0.002 * double(se.shadow_rays_per_light[j]) + 2.0)
+        << j;
 }
 
 }  // namespace

@@ -7,13 +7,13 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "embree/render_embree.h"
 #include "kernels/sdf.h"
-#include "test_util.h"
+#include "opencl/render_opencl.h"
 #include "query/cast.h"
 #include "scene/scene_features.h"
 #include "scene/sdf_build.h"
-#include "opencl/render_opencl.h"
-#include "embree/render_embree.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -103,8 +103,8 @@ TEST(SdfRender, ShowcaseMatchesBetweenBackendsAndCountsMarchesAlike) {
 // `raytree cast` answers SDF hits alike on OpenCL (float and double) and Embree, numbered after the planes.
 TEST(SdfRender, CastNumbersSdfHitsAfterThePlanes) {
   Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/sdf_csg.json");
-  std::vector<Ray> rays = {Ray{make_float4(0, 1.05f, 5, 0), make_float4(0, 0, -1, INFINITY)},    // the carved cube
-                           Ray{make_float4(0, 0.55f, 5, 0), make_float4(0, 0, -1, INFINITY)}};   // the glass blob
+  std::vector<Ray> rays = {Ray{make_float4(0, 1.05f, 5, 0), make_float4(0, 0, -1, INFINITY)},   // the carved cube
+                           Ray{make_float4(0, 0.55f, 5, 0), make_float4(0, 0, -1, INFINITY)}};  // the glass blob
   uint first_sdf = uint(s.triangles.size() + s.spheres.size() + s.planes.size());
   CastOptions o;
   std::vector<Hit> cl = cast_rays(s, rays, o);

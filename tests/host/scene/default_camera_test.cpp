@@ -3,9 +3,9 @@
 // along the camera's view from above and to the right.
 #include <gtest/gtest.h>
 
+#include "embree/render_embree.h"
 #include "kernels/camera.h"
 #include "test_util.h"
-#include "embree/render_embree.h"
 
 namespace raytree {
 namespace {
@@ -16,7 +16,9 @@ Scene box_scene(glm::vec3 lo, glm::vec3 hi) {
   s.path = "box";
   uint m = default_material_index(s);
   s.object_names.push_back("box");
-  auto corner = [&](int i) { return to_float4(glm::vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z)); };
+  auto corner = [&](int i) {
+    return to_float4(glm::vec3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z));
+  };
   const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& q : quads) {
     s.triangles.push_back(make_triangle(corner(q[0]), corner(q[1]), corner(q[2]), m, 0));

@@ -5,8 +5,8 @@
 #include <array>
 #include <cmath>
 
-#include "test_util.h"
 #include "scene/scene_loaders.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -34,7 +34,8 @@ void add_cube(Scene& s) {
 // A UV sphere of radius 2 around c, with `rings` bands of latitude and `segments` of longitude.
 void add_sphere(Scene& s, glm::vec3 c, int rings, int segments) {
   auto point = [&](int i, int j) {
-    float theta = float(M_PI) * float(i) / float(rings), phi = 2.0f * float(M_PI) * float(j % segments) / float(segments);
+    float theta = float(M_PI) * float(i) / float(rings),
+          phi = 2.0f * float(M_PI) * float(j % segments) / float(segments);
     if (i == 0 || i == rings) phi = 0.0f;  // one pole vertex, bit for bit
     return c + 2.0f * glm::vec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
   };
@@ -131,7 +132,8 @@ class MeshShadingKeys : public ::testing::Test {
 
   Scene load(const std::string& mesh_keys) {
     return load_scene(dir_.write("s.json", R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
-        "objects": [{"type": "mesh", "file": "m.obj")" + mesh_keys + "}]}"));
+        "objects": [{"type": "mesh", "file": "m.obj")" +
+                                               mesh_keys + "}]}"));
   }
 };
 
@@ -140,8 +142,9 @@ const char* kCubeObj =
     "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 2 3 7 6\nf 1 5 8 4\n";
 
 TEST_F(MeshShadingKeys, ObjVertexNormalsAndTextureCoordinatesAreUsed) {
-  dir_.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 1 0 1\nvn 0 0 1\nvn 0 0 1\nvt 0.25 0.5\nvt 1 0\nvt 0 1\n"
-                      "f 1/1/1 2/2/2 3/3/3\nf 1/1 3/3 2/2\n");
+  dir_.write("m.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 1 0 1\nvn 0 0 1\nvn 0 0 1\nvt 0.25 0.5\nvt 1 0\nvt 0 1\n"
+             "f 1/1/1 2/2/2 3/3/3\nf 1/1 3/3 2/2\n");
   Scene s = load(R"(, "transform": {"scale": [2, 1, 1]})");
   ASSERT_EQ(s.triangles.size(), 2u);
   const Triangle& t = s.triangles[0];
@@ -182,8 +185,10 @@ TEST_F(MeshShadingKeys, FlatKeepsEveryTriangleFlat) {
 
 TEST_F(MeshShadingKeys, RejectsBadValuesWithTheJsonPath) {
   dir_.write("m.obj", kCubeObj);
-  test::expect_input_error([&] { load(R"(, "shading": "smooth")"); }, {"s.json", "/objects/0/shading", "must be \"flat\""});
-  test::expect_input_error([&] { load(R"(, "crease_angle": 200)"); }, {"s.json", "/objects/0/crease_angle", "between 0 and 180"});
+  test::expect_input_error([&] { load(R"(, "shading": "smooth")"); },
+                           {"s.json", "/objects/0/shading", "must be \"flat\""});
+  test::expect_input_error([&] { load(R"(, "crease_angle": 200)"); },
+                           {"s.json", "/objects/0/crease_angle", "between 0 and 180"});
   test::expect_input_error([&] { load(R"(, "crease_angle": -1)"); }, {"/objects/0/crease_angle", ">= 0"});
   dir_.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n");
   test::expect_input_error([&] { load(""); }, {"m.obj", "face 1 refers to a normal (vn) that does not exist"});

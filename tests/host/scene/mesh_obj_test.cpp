@@ -7,8 +7,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "test_util.h"
 #include "scene/scene_loaders.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {

@@ -8,8 +8,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "test_util.h"
 #include "scene/scene_loaders.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -88,7 +88,8 @@ struct PlyWriter {
       if (extras) value(out, "uchar", 1), value(out, "double", 0.25);
       end_line(out);
     }
-    if (extras) value(out, "int", 3), value(out, "uint8", 1), value(out, "uint8", 2), value(out, "uint8", 3), end_line(out);
+    if (extras)
+      value(out, "int", 3), value(out, "uint8", 1), value(out, "uint8", 2), value(out, "uint8", 3), end_line(out);
     return out;
   }
 
@@ -154,7 +155,7 @@ TEST_F(MeshPly, AsciiBinaryAndGzipGiveIdenticalTriangles) {
 }
 
 TEST_F(MeshPly, ReadsEveryScalarType) {
-  const char* types[] = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+  const char* types[] = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
                          "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::vector<float> expected;
   for (const char* format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
@@ -221,14 +222,18 @@ const char* kHeader =
 
 TEST_F(MeshPly, RejectsMalformedAsciiWithFileAndLine) {
   std::string h = kHeader;
-  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", {"bad.ply:13: face 0: vertex index 7 is out of range (there are 3 vertices)"});
-  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n", {"bad.ply:13: face 0: the line ends before the header's properties do"});
+  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+               {"bad.ply:13: face 0: vertex index 7 is out of range (there are 3 vertices)"});
+  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n",
+               {"bad.ply:13: face 0: the line ends before the header's properties do"});
   expect_error(h + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n", {"bad.ply:11: vertex 1: the line ends before"});
   expect_error(h + "0 0 0\n1 0 0 5\n0 1 0\n3 0 1 2\n", {"bad.ply:11: vertex 1: more values on the line"});
   expect_error(h + "0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", {"bad.ply:11: vertex 1: 'x' is not a number"});
-  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", {"bad.ply:13: face 0: a face of 2 vertices (at least 3 are needed)"});
+  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+               {"bad.ply:13: face 0: a face of 2 vertices (at least 3 are needed)"});
   expect_error(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0 0 0\n", {"bad.ply:14: data after the last element"});
-  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n", {"bad.ply:", "face 0: the file ends early (the header promises 1 face elements)"});
+  expect_error(h + "0 0 0\n1 0 0\n0 1 0\n",
+               {"bad.ply:", "face 0: the file ends early (the header promises 1 face elements)"});
   std::string four = h;
   four.replace(four.find("vertex 3"), 8, "vertex 4");  // the face line is read as a fourth vertex
   expect_error(four + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", {"bad.ply:13: vertex 3: more values on the line"});
@@ -246,12 +251,15 @@ TEST_F(MeshPly, RejectsBadHeadersWithFileAndLine) {
   expect_error(with("float y", "flaot y"), {"bad.ply:5: expected 'property TYPE NAME'"});
   expect_error(with("property float z\n", ""), {"bad.ply:3: the vertex element has no scalar property 'z'"});
   expect_error(with("vertex 3", "vertex -3"), {"bad.ply:3: the element count '-3' is not a non-negative integer"});
-  expect_error(with("vertex 3", "vertex 1000"), {"bad.ply:3: the header promises 1000 vertex elements, more than the file can hold"});
-  expect_error(with("uchar int vertex_indices", "uchar float vertex_indices"), {"bad.ply:7: the face element has no integer list"});
+  expect_error(with("vertex 3", "vertex 1000"),
+               {"bad.ply:3: the header promises 1000 vertex elements, more than the file can hold"});
+  expect_error(with("uchar int vertex_indices", "uchar float vertex_indices"),
+               {"bad.ply:7: the face element has no integer list"});
   expect_error(with("element face 1\nproperty list uchar int vertex_indices\n", ""), {"bad.ply:", "no face element"});
   expect_error(with("end_header\n", "end_heder\n"), {"bad.ply:9: unknown header line 'end_heder'"});
   expect_error("ply\nformat ascii 1.0\nelement vertex 3\n", {"bad.ply:3: the header has no end_header line"});
-  expect_error(with("format ascii 1.0\n", "element vertex 1\nformat ascii 1.0\n"), {"bad.ply:2: the format line must come first"});
+  expect_error(with("format ascii 1.0\n", "element vertex 1\nformat ascii 1.0\n"),
+               {"bad.ply:2: the format line must come first"});
 }
 
 TEST_F(MeshPly, RejectsMalformedBinaryWithFileAndElement) {
@@ -268,7 +276,8 @@ TEST_F(MeshPly, RejectsMalformedBinaryWithFileAndElement) {
   w.faces[1] = {};
   std::string truncated = w.file();
   expect_error(truncated, {"bad.ply: face 1: a face of 0 vertices"});
-  expect_error(truncated.substr(0, truncated.size() - 1), {"bad.ply: face 1: the data ends early (the header promises 2 face elements)"});
+  expect_error(truncated.substr(0, truncated.size() - 1),
+               {"bad.ply: face 1: the data ends early (the header promises 2 face elements)"});
 }
 
 TEST_F(MeshPly, RejectsATruncatedGzipFile) {
@@ -293,7 +302,8 @@ TEST_F(MeshPly, HugeCountsOfEmptyOrLargeElementsAreReadPastOrRejectedAtOnce) {
     std::string good = w.file();
     std::string empty = good;
     empty.insert(empty.find("end_header"), "element pad 18446744073709551615\n");
-    EXPECT_EQ(geometry(load_mesh(dir_.write("empty.ply", empty))), geometry(load_mesh(dir_.write("good.ply", good)))) << format;
+    EXPECT_EQ(geometry(load_mesh(dir_.write("empty.ply", empty))), geometry(load_mesh(dir_.write("good.ply", good))))
+        << format;
     std::string big = good;  // a vertex takes 6 floats (24 bytes, or 11 ascii characters): 5 + 1 do not fit
     big.replace(big.find("vertex 5"), 8, "vertex " + std::to_string(good.size() - good.find("end_header") + 1));
     expect_error(big, {"bad.ply:4: the header promises", "vertex elements, more than the file can hold"});

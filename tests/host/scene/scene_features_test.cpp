@@ -7,14 +7,16 @@
 #include <sstream>
 
 #include "opencl/program_loader.h"
+#include "opencl/render_opencl.h"
 #include "scene/scene_features.h"
 #include "test_util.h"
-#include "opencl/render_opencl.h"
 
 namespace raytree {
 namespace {
 
-bool has(const std::vector<std::string>& v, const std::string& name) { return std::find(v.begin(), v.end(), name) != v.end(); }
+bool has(const std::vector<std::string>& v, const std::string& name) {
+  return std::find(v.begin(), v.end(), name) != v.end();
+}
 
 Scene matte_teapot() {
   Scene s = load_scene(std::string(RAYTREE_SCENES) + "/teapot.obj");  // a bare mesh: default material and light
@@ -26,7 +28,8 @@ TEST(SceneFeatures, MatteMeshNeedsNoRefractionFresnelOrSpheres) {
   Scene s = matte_teapot();
   SceneConstants sc = render_constants(s, RenderOptions{});
   std::vector<std::string> names = scene_feature_names(s, sc);
-  for (const char* absent : {"refraction", "fresnel", "spheres", "planes", "reflection", "spot-lights", "transparent-shadows"})
+  for (const char* absent :
+       {"refraction", "fresnel", "spheres", "planes", "reflection", "spot-lights", "transparent-shadows"})
     EXPECT_FALSE(has(names, absent)) << absent;
   EXPECT_TRUE(has(names, "triangles"));
   EXPECT_TRUE(has(names, "point-lights"));
@@ -60,7 +63,8 @@ TEST(SceneFeatures, SpecializedKernelsRenderExactlyWhatGenericOnesDo) {
     Image generic = render_opencl(s, o, &sg);
     EXPECT_EQ(sg.features, FEATURE_ALL);
     float worst = 0.0f;
-    for (size_t i = 0; i < generic.rgb.size(); ++i) worst = std::max(worst, std::fabs(generic.rgb[i] - specialized.rgb[i]));
+    for (size_t i = 0; i < generic.rgb.size(); ++i)
+      worst = std::max(worst, std::fabs(generic.rgb[i] - specialized.rgb[i]));
     std::cout << std::filesystem::path(f).filename().string() << ": variant " << feature_build_option(ss.features)
               << ", max difference from generic " << worst << "\n";
     EXPECT_LE(worst, 1e-6f) << f;
@@ -68,7 +72,8 @@ TEST(SceneFeatures, SpecializedKernelsRenderExactlyWhatGenericOnesDo) {
 }
 
 TEST(SceneFeatures, TheCacheKeyChangesWithTheFeatureSet) {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("raytree-variant-cache-" + std::to_string(::getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("raytree-variant-cache-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   setenv("XDG_CACHE_HOME", dir.c_str(), 1);
   DeviceInfo dev = select_device("");

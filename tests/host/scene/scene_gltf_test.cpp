@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "util/errors.h"
+#include "embree/render_embree.h"
+#include "opencl/render_opencl.h"
 #include "scene/scene_loaders.h"
 #include "test_util.h"
-#include "opencl/render_opencl.h"
-#include "embree/render_embree.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -51,8 +51,10 @@ class GltfWriter {
   template <class T>
   int accessor(const std::vector<T>& values, int ctype, const std::string& type, bool normalized = false) {
     size_t comps = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : 3;
-    json a = {{"bufferView", view(values.data(), values.size() * sizeof(T))}, {"componentType", ctype},
-              {"count", values.size() / comps}, {"type", type}};
+    json a = {{"bufferView", view(values.data(), values.size() * sizeof(T))},
+              {"componentType", ctype},
+              {"count", values.size() / comps},
+              {"type", type}};
     if (normalized) a["normalized"] = true;
     doc["accessors"].push_back(a);
     return int(doc["accessors"].size() - 1);
@@ -283,13 +285,15 @@ TEST_F(SceneGltf, ReadsTheFirstPerspectiveCameraAndThePunctualLights) {
 }
 
 TEST_F(SceneGltf, DefaultsFillOnlyWhatIsMissing) {
-  Scene cam = load_scene(triangle_file("cam", R"({"cameras": [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.1}}],
+  Scene cam = load_scene(
+      triangle_file("cam", R"({"cameras": [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.1}}],
       "nodes": [{"mesh": 0}, {"camera": 0, "translation": [0, 0, 7]}]})"));
   expect_vec3(cam.camera.position, {0, 0, 7}, "the file's camera is kept");
   EXPECT_EQ(cam.camera.width, 640);
   EXPECT_EQ(cam.camera.height, 480);
   EXPECT_EQ(cam.lights.size(), 1u);  // the default headlight
-  Scene lit = load_scene(triangle_file("lit", R"({"extensions": {"KHR_lights_punctual": {"lights": [{"type": "point"}]}},
+  Scene lit =
+      load_scene(triangle_file("lit", R"({"extensions": {"KHR_lights_punctual": {"lights": [{"type": "point"}]}},
       "nodes": [{"mesh": 0}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}]})"));
   ASSERT_EQ(lit.lights.size(), 1u);
   EXPECT_EQ(lit.lights[0].type, LIGHT_POINT);
@@ -301,15 +305,18 @@ TEST_F(SceneGltf, MapsMetallicRoughnessOntoPhong) {
   GltfWriter w;
   w.doc["materials"] = {
       {{"name", "plastic"},
-       {"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}}},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}}},
       {{"name", "mirror"},
-       {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0.5, 0.25, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0}}}},
+       {"pbrMetallicRoughness",
+        {{"baseColorFactor", {1, 0.5, 0.25, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0}}}},
       {{"name", "glass"},
        {"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 0.5, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0}}},
        {"emissiveFactor", {1, 0.5, 0}},
-       {"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
-                       {"KHR_materials_ior", {{"ior", 1.33}}},
-                       {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}},
+       {"extensions",
+        {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+         {"KHR_materials_ior", {{"ior", 1.33}}},
+         {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}},
       {{"pbrMetallicRoughness", {{"metallicFactor", 0}}}}};
   for (int m = -1; m < 4; ++m) add_triangle_mesh(w, m);
   for (int m = 0; m < 5; ++m) w.doc["nodes"].push_back({{"mesh", m}});
@@ -321,7 +328,7 @@ TEST_F(SceneGltf, MapsMetallicRoughnessOntoPhong) {
   Material plastic = mat(1), mirror = mat(2), glass = mat(3);
   expect_vec3(v3(plastic.color), {0.5, 0.25, 1}, "baseColorFactor");
   EXPECT_FLOAT_EQ(plastic.kd, 1.0f);
-  EXPECT_NEAR(plastic.ks, 0.04f, 1e-6f);  // F0 of ior 1.5
+  EXPECT_NEAR(plastic.ks, 0.04f, 1e-6f);         // F0 of ior 1.5
   EXPECT_NEAR(plastic.shininess, 30.0f, 1e-3f);  // alpha = 0.25: 2 / alpha^2 - 2
   EXPECT_EQ(plastic.specular_model, SPECULAR_BLINN);
   EXPECT_EQ(plastic.highlight, HIGHLIGHT_PLASTIC);
@@ -349,9 +356,11 @@ TEST_F(SceneGltf, LoadsBaseColourTexturesFromFilesAndBufferViews) {
   std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
   GltfWriter w;
   int embedded = w.view(bytes.data(), bytes.size());
-  w.doc["images"] = {{{"uri", "tex.png"}}, {{"bufferView", embedded}, {"mimeType", "image/png"}}, {{"uri", "unused-missing.png"}}};
+  w.doc["images"] = {
+      {{"uri", "tex.png"}}, {{"bufferView", embedded}, {"mimeType", "image/png"}}, {{"uri", "unused-missing.png"}}};
   w.doc["textures"] = {{{"source", 0}}, {{"source", 1}}, {{"source", 0}}};
-  for (int t : {0, 1, 2}) w.doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", t}}}}}});
+  for (int t : {0, 1, 2})
+    w.doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", t}}}}}});
   for (int m : {0, 1, 2}) add_triangle_mesh(w, m);
   for (int m : {0, 1, 2}) w.doc["nodes"].push_back({{"mesh", m}});
   Scene s = load_scene(w.write(dir_, "textured"));
@@ -383,20 +392,23 @@ TEST_F(SceneGltf, UnsampledTexturesEnterAsTheirMeanTexel) {
   w.doc["nodes"] = {{{"mesh", 0}}};
   Scene s = load_scene(w.write(dir_, "mr"));
   const Material& m = s.materials[s.triangles[0].material];
-  EXPECT_FLOAT_EQ(m.kd, 0.0f);                    // metallic 1 * mean B 1
-  EXPECT_NEAR(m.shininess, 30.0f, 1e-3f);         // roughness 1 * mean G 0.5
+  EXPECT_FLOAT_EQ(m.kd, 0.0f);             // metallic 1 * mean B 1
+  EXPECT_NEAR(m.shininess, 30.0f, 1e-3f);  // roughness 1 * mean G 0.5
   expect_vec3(v3(m.emission), {0, 0.5, 1}, "emission");
   EXPECT_TRUE(s.textures.empty());
 }
 
 TEST_F(SceneGltf, JsonScenesIncludeGltfMeshes) {
   std::string box = sample("Box/Box.glb");
-  std::string path = write_text("inc.json", R"({"version": 1,
+  std::string path = write_text(
+      "inc.json", R"({"version": 1,
       "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0]},
       "materials": {"blue": {"color": [0, 0, 1]}, "green": {"color": [0, 1, 0]}},
       "objects": [
-        {"type": "mesh", "file": ")" + box + R"(", "name": "box", "materials": {"Red": "blue"}, "transform": {"translate": [3, 0, 0]}},
-        {"type": "mesh", "file": ")" + box + R"(", "material": "green"}]})");
+        {"type": "mesh", "file": ")" +
+                      box + R"(", "name": "box", "materials": {"Red": "blue"}, "transform": {"translate": [3, 0, 0]}},
+        {"type": "mesh", "file": ")" +
+                      box + R"(", "material": "green"}]})");
   Scene s = load_scene(path);
   ASSERT_EQ(s.triangles.size(), 24u);
   EXPECT_EQ(s.object_names[s.triangles[0].object], "box");
@@ -428,17 +440,22 @@ TEST_F(SceneGltf, RejectsMalformedFilesWithFileElementAndProblem) {
   expect_error(v.write(dir_, "range"), "accessors[0] (meshes[0].primitives[0].attributes.POSITION)",
                "extend past the end of bufferViews[0]");
 
-  expect_error(triangle_file("accidx", R"({"meshes": [{"primitives": [{"attributes": {"POSITION": 9}}]}], "nodes": [{"mesh": 0}]})"),
-               "meshes[0].primitives[0].attributes.POSITION", "refers to accessors[9], but the file has 3 accessors");
-  expect_error(triangle_file("cycle", R"({"nodes": [{"children": [1]}, {"children": [0], "mesh": 0}], "scenes": [{"nodes": [0]}]})"),
-               "nodes[1].children[0]", "reached twice");
+  expect_error(
+      triangle_file("accidx",
+                    R"({"meshes": [{"primitives": [{"attributes": {"POSITION": 9}}]}], "nodes": [{"mesh": 0}]})"),
+      "meshes[0].primitives[0].attributes.POSITION", "refers to accessors[9], but the file has 3 accessors");
+  expect_error(
+      triangle_file("cycle",
+                    R"({"nodes": [{"children": [1]}, {"children": [0], "mesh": 0}], "scenes": [{"nodes": [0]}]})"),
+      "nodes[1].children[0]", "reached twice");
   expect_error(triangle_file("node", R"({"scenes": [{"nodes": [5]}], "nodes": [{"mesh": 0}]})"), "scenes[0].nodes[0]",
                "refers to nodes[5]");
   expect_error(triangle_file("lines", R"({"meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 1}]}],
                                           "nodes": [{"mesh": 0}]})"),
                "lines.gltf", "no triangle primitives");
-  expect_error(triangle_file("draco", R"({"extensionsRequired": ["KHR_draco_mesh_compression"], "nodes": [{"mesh": 0}]})"),
-               "extensionsRequired[0]", "\"KHR_draco_mesh_compression\" is not supported");
+  expect_error(
+      triangle_file("draco", R"({"extensionsRequired": ["KHR_draco_mesh_compression"], "nodes": [{"mesh": 0}]})"),
+      "extensionsRequired[0]", "\"KHR_draco_mesh_compression\" is not supported");
 
   GltfWriter t;
   add_triangle_mesh(t, 0);
@@ -464,8 +481,10 @@ TEST_F(SceneGltf, OpenClMatchesEmbreeOnGltfScenes) {
       "ambient": [0.1, 0.1, 0.1],
       "materials": {"clay": {"color": [0.8, 0.7, 0.6], "ks": 0.3, "shininess": 40}},
       "lights": [{"type": "point", "position": [2, 4, 3], "intensity": [25, 25, 25], "attenuation": [0, 0, 1]}],
-      "objects": [{"type": "mesh", "file": ")" + sample("Suzanne/Suzanne.gltf") + R"(", "material": "clay"},
-                  {"type": "mesh", "file": ")" + sample("Box/Box.glb") + R"(",
+      "objects": [{"type": "mesh", "file": ")" + sample("Suzanne/Suzanne.gltf") +
+                                                         R"(", "material": "clay"},
+                  {"type": "mesh", "file": ")" + sample("Box/Box.glb") +
+                                                         R"(",
                    "transform": {"translate": [0, -1.2, 0], "scale": [6, 0.2, 6]}}]})");
   for (const std::string& f : {sample("Suzanne/Suzanne.gltf"), composed}) {
     Scene s = load_scene(f);

@@ -3,9 +3,8 @@
 // loader and by `raytree render` (exit 2).
 #include <gtest/gtest.h>
 
-
-#include "test_util.h"
 #include "scene/sdf_build.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -14,7 +13,8 @@ std::string scene_with(const std::string& object) {
   return R"({"format": "raytree-scene", "version": 1,
     "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "width": 32, "height": 24},
     "materials": {"red": {"color": [1, 0, 0]}},
-    "objects": [)" + object + "]}";
+    "objects": [)" +
+         object + "]}";
 }
 
 std::string sdf_object(const std::string& tree, const std::string& extra = "") {
@@ -56,7 +56,8 @@ TEST(SceneJsonSdf, BoundsFollowTheOperations) {
     e.children = {a, b};
     return sdf_bounds(e);
   };
-  SdfBounds u = with(SDF_UNION, 0), i = with(SDF_INTERSECTION, 0), d = with(SDF_DIFFERENCE, 0), su = with(SDF_SMOOTH_UNION, 0.5f);
+  SdfBounds u = with(SDF_UNION, 0), i = with(SDF_INTERSECTION, 0), d = with(SDF_DIFFERENCE, 0),
+            su = with(SDF_SMOOTH_UNION, 0.5f);
   EXPECT_EQ(u.lo, glm::vec3(-1, -1, -1));
   EXPECT_EQ(u.hi, glm::vec3(2.5f, 1, 1));
   EXPECT_EQ(i.lo, glm::vec3(0.5f, -1, -1));
@@ -100,12 +101,13 @@ struct BadTree {
 
 std::vector<BadTree> bad_trees() {
   return {
-      {sdf_object(R"({"op": "xor", "a": {"sphere": {"radius": 1}}, "b": {"sphere": {"radius": 1}}})"), "/objects/0/sdf/op",
-       "unknown op \"xor\""},
+      {sdf_object(R"({"op": "xor", "a": {"sphere": {"radius": 1}}, "b": {"sphere": {"radius": 1}}})"),
+       "/objects/0/sdf/op", "unknown op \"xor\""},
       {sdf_object(R"({"op": "union", "a": {"sphere": {"radius": 1}}})"), "/objects/0/sdf", "missing required key 'b'"},
       {sdf_object(R"({"op": "union", "a": {"sphere": {"radius": -1}}, "b": {"box": {"size": [1, 1, 1]}}})"),
        "/objects/0/sdf/a/sphere/radius", "must be > 0"},
-      {sdf_object(R"({"torus": {"major_radius": 1, "minor_radius": 0}})"), "/objects/0/sdf/torus/minor_radius", "must be > 0"},
+      {sdf_object(R"({"torus": {"major_radius": 1, "minor_radius": 0}})"), "/objects/0/sdf/torus/minor_radius",
+       "must be > 0"},
       {sdf_object(R"({"op": "smooth_union", "a": {"sphere": {"radius": 1}}, "b": {"sphere": {"radius": 1}}})"),
        "/objects/0/sdf", "missing required key 'k'"},
       {sdf_object(R"({"rounded_box": {"size": [1, 1, 1], "radius": 0.6}})"), "/objects/0/sdf/rounded_box/radius",
@@ -115,7 +117,8 @@ std::vector<BadTree> bad_trees() {
       {sdf_object(R"({"sphere": {"radius": 1}, "transform": {"scale": [1, 2, 1]}})"), "/objects/0/sdf/transform/scale",
        "must be uniform"},
       {sdf_object(R"({"plane": {"normal": [0, 1, 0]}})"), "/objects/0/sdf", "unbounded"},
-      {sdf_object(R"({"op": "intersection", "a": {"sphere": {"radius": 1}}, "b": {"sphere": {"radius": 1}, "transform": {"translate": [5, 0, 0]}}})"),
+      {sdf_object(
+           R"({"op": "intersection", "a": {"sphere": {"radius": 1}}, "b": {"sphere": {"radius": 1}, "transform": {"translate": [5, 0, 0]}}})"),
        "/objects/0/sdf", "the intersection is empty"},
       {sdf_object(chain(16)), sixteen_levels_down(), "too deep"},
       {sdf_object(balanced(6)), "/objects/0/sdf", "too many nodes (127, at most 64)"},

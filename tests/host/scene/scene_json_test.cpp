@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "util/errors.h"
 #include "scene/scene.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -30,7 +30,8 @@ class SceneJson : public ::testing::Test {
   std::string scene(const std::string& objects, const std::string& extra = "") {
     return R"({"format": "raytree-scene", "version": 1,
       "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "width": 32, "height": 24},
-      "materials": {"red": {"color": [1, 0, 0]}},)" + extra + R"("objects": [)" + objects + "]}";
+      "materials": {"red": {"color": [1, 0, 0]}},)" +
+           extra + R"("objects": [)" + objects + "]}";
   }
 
   void expect_error(const std::string& text, const std::string& where, const std::string& what) {
@@ -50,9 +51,10 @@ class SceneJson : public ::testing::Test {
 };
 
 TEST_F(SceneJson, ReadsSpheresPlanesLightsAndMaterials) {
-  std::string path = write("ok.json", scene(R"({"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "material": "red"},
+  std::string path =
+      write("ok.json", scene(R"({"type": "sphere", "center": [1, 2, 3], "radius": 0.5, "material": "red"},
       {"type": "plane", "point": [0, -1, 0], "normal": [0, 2, 0]})",
-                                            R"("lights": [{"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0],
+                             R"("lights": [{"type": "spot", "position": [0, 5, 0], "direction": [0, -1, 0],
       "intensity": [1, 1, 1], "inner_angle": 20, "outer_angle": 40, "attenuation": [1, 0.1, 0.01]}],)"));
   Scene s = load_scene(path);
   ASSERT_EQ(s.spheres.size(), 1u);
@@ -72,12 +74,14 @@ TEST_F(SceneJson, RejectsBadInputWithFileAndPath) {
   expect_error(scene(R"({"type": "sphere", "center": [0, 0, 0], "radius": -1})"), "/objects/0/radius", "must be > 0");
   expect_error(scene(R"({"type": "sphere", "center": [0, 0, 0], "radius": 0})"), "/objects/0/radius", "must be > 0");
   expect_error(scene(R"({"type": "sphere", "centre": [0, 0, 0], "radius": 1})"), "/objects/0", "unknown key 'centre'");
-  expect_error(scene(R"({"type": "sphere", "center": [0, "a", 0], "radius": 1})"), "/objects/0/center/1", "expected a number");
-  expect_error(scene(R"({"type": "sphere", "center": [0, 1e999, 0], "radius": 1})"), "not valid JSON", "number overflow");
+  expect_error(scene(R"({"type": "sphere", "center": [0, "a", 0], "radius": 1})"), "/objects/0/center/1",
+               "expected a number");
+  expect_error(scene(R"({"type": "sphere", "center": [0, 1e999, 0], "radius": 1})"), "not valid JSON",
+               "number overflow");
   expect_error(scene(R"({"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 0]})"), "/objects/0/normal", "non-zero");
   expect_error(scene(R"({"type": "cube"})"), "/objects/0/type", "unknown object type");
-  expect_error(scene(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "blue"})"), "/objects/0/material",
-               "no material named \"blue\"");
+  expect_error(scene(R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "blue"})"),
+               "/objects/0/material", "no material named \"blue\"");
   expect_error(scene(R"({"type": "mesh", "file": "missing.obj"})"), "missing.obj", "does not exist");
   expect_error(scene("", R"("lights": [{"type": "directional", "direction": [0, 0, 0], "intensity": [1, 1, 1]}],)"),
                "/lights/0/direction", "non-zero");
@@ -85,8 +89,8 @@ TEST_F(SceneJson, RejectsBadInputWithFileAndPath) {
                "/lights/0/intensity", ">= 0");
   expect_error(R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "width": 0}, "objects": []})",
                "/camera/width", "integer from 1");
-  expect_error(R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 5]}, "objects": []})", "/camera/look_at",
-               "must differ");
+  expect_error(R"({"version": 1, "camera": {"position": [0, 0, 5], "look_at": [0, 0, 5]}, "objects": []})",
+               "/camera/look_at", "must differ");
   expect_error(R"({"version": 2, "camera": {}, "objects": []})", "/version", "unsupported scene version");
   expect_error(R"({"camera": {}, "objects": []})", "/", "missing required key 'version'");
 }
@@ -101,8 +105,10 @@ TEST_F(SceneJson, ReadsSamplingAndAreaAndLineLights) {
   EXPECT_EQ(s.sampling.spp, 9);
   EXPECT_EQ(s.sampling.mode, SAMPLING_JITTERED);
   EXPECT_EQ(s.sampling.filter, FILTER_BOX);
-  EXPECT_EQ(load_scene(write("tent.json", scene("", R"("sampling": {"filter": "tent"},)"))).sampling.filter, FILTER_TENT);
-  Scene g = load_scene(write("gauss.json", scene("", R"("sampling": {"filter": {"type": "gaussian", "radius": 2, "sigma": 0.6}},)")));
+  EXPECT_EQ(load_scene(write("tent.json", scene("", R"("sampling": {"filter": "tent"},)"))).sampling.filter,
+            FILTER_TENT);
+  Scene g = load_scene(
+      write("gauss.json", scene("", R"("sampling": {"filter": {"type": "gaussian", "radius": 2, "sigma": 0.6}},)")));
   EXPECT_EQ(g.sampling.filter, FILTER_GAUSSIAN);
   EXPECT_EQ(g.sampling.filter_radius, 2.0f);
   EXPECT_FLOAT_EQ(g.sampling.filter_sigma, 0.6f);
@@ -125,15 +131,21 @@ TEST_F(SceneJson, ReadsSamplingAndAreaAndLineLights) {
 TEST_F(SceneJson, RejectsBadSamplingAndAreaLights) {
   expect_error(scene("", R"("sampling": {"spp": 8},)"), "/sampling/spp", "must be a square");
   expect_error(scene("", R"("sampling": {"aa": "random"},)"), "/sampling/aa", "\"regular\" or \"jittered\"");
-  expect_error(scene("", R"("sampling": {"filter": "mitchell"},)"), "/sampling/filter", "\"box\", \"tent\" or \"gaussian\"");
-  expect_error(scene("", R"("sampling": {"filter": {"type": "tent", "radius": 20}},)"), "/sampling/filter/radius", "0.5 to 8");
-  expect_error(scene("", R"("sampling": {"filter": {"radius": 1}},)"), "/sampling/filter", "missing required key 'type'");
+  expect_error(scene("", R"("sampling": {"filter": "mitchell"},)"), "/sampling/filter",
+               "\"box\", \"tent\" or \"gaussian\"");
+  expect_error(scene("", R"("sampling": {"filter": {"type": "tent", "radius": 20}},)"), "/sampling/filter/radius",
+               "0.5 to 8");
+  expect_error(scene("", R"("sampling": {"filter": {"radius": 1}},)"), "/sampling/filter",
+               "missing required key 'type'");
   expect_error(scene("", R"("lights": [{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [2, 0, 0],
-      "intensity": [1, 1, 1]}],)"), "/lights/0", "no area");
-  expect_error(scene("", R"("lights": [{"type": "line", "from": [0, 0, 0], "to": [0, 0, 0], "intensity": [1, 1, 1]}],)"),
-               "/lights/0/to", "must differ");
+      "intensity": [1, 1, 1]}],)"),
+               "/lights/0", "no area");
+  expect_error(
+      scene("", R"("lights": [{"type": "line", "from": [0, 0, 0], "to": [0, 0, 0], "intensity": [1, 1, 1]}],)"),
+      "/lights/0/to", "must differ");
   expect_error(scene("", R"("lights": [{"type": "disc", "center": [0, 0, 0], "normal": [0, 1, 0], "radius": 1,
-      "intensity": [1, 1, 1], "samples": 0}],)"), "/lights/0/samples", "integer from 1");
+      "intensity": [1, 1, 1], "samples": 0}],)"),
+               "/lights/0/samples", "integer from 1");
 }
 
 TEST_F(SceneJson, MissingSceneFileIsAnInputError) {

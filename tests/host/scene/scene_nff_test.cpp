@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 
-#include "test_util.h"
 #include "scene/scene_loaders.h"
+#include "test_util.h"
 
 namespace raytree {
 namespace {
@@ -118,7 +118,8 @@ TEST_F(SceneNff, ConcavePolygonsAreEarClippedNotFanned) {
     for (const Triangle& t : s.triangles) {
       glm::vec3 n = glm::cross(vec(t.v1) - vec(t.v0), vec(t.v2) - vec(t.v0));
       EXPECT_GT(reversed ? -n.z : n.z, 0.0f) << "the triangles keep the polygon's winding";
-      for (glm::vec3 w : {glm::vec3(1, 1, 1) / 3.0f, glm::vec3(0.8f, 0.1f, 0.1f), glm::vec3(0.1f, 0.8f, 0.1f), glm::vec3(0.1f, 0.1f, 0.8f)}) {
+      for (glm::vec3 w : {glm::vec3(1, 1, 1) / 3.0f, glm::vec3(0.8f, 0.1f, 0.1f), glm::vec3(0.1f, 0.8f, 0.1f),
+                          glm::vec3(0.1f, 0.1f, 0.8f)}) {
         glm::vec3 p = w.x * vec(t.v0) + w.y * vec(t.v1) + w.z * vec(t.v2);
         EXPECT_TRUE(inside_xy(glm::vec2(p), poly)) << "a triangle leaves the polygon at " << p.x << ", " << p.y;
       }
@@ -150,8 +151,10 @@ TEST_F(SceneNff, PatchesGetNormalisedVertexNormalsAndPhongShading) {
     for (int k = 0; k < 3; ++k) {  // each corner keeps its own vertex's normal
       float4 p = k == 0 ? t.v0 : (k == 1 ? t.v1 : t.v2);
       float4 n = k == 0 ? a.n0 : (k == 1 ? a.n1 : a.n2);
-      if (p.x == 1 && p.y == 1) EXPECT_NEAR(n.y, std::sqrt(0.5f), 1e-6f);
-      else EXPECT_FLOAT_EQ(n.z, 1.0f);
+      if (p.x == 1 && p.y == 1)
+        EXPECT_NEAR(n.y, std::sqrt(0.5f), 1e-6f);
+      else
+        EXPECT_FLOAT_EQ(n.z, 1.0f);
     }
   }
 }
@@ -191,19 +194,23 @@ TEST_F(SceneNff, RejectsMalformedInputWithFileAndLine) {
   expect_error("s 0 0 0", "1", "the file ends early: expected the sphere's radius");
   expect_error("s 1 2 three 4\n", "1", "expected the sphere's centre (z), found 'three'");
   expect_error("s 1 2 3 nan\n", "1", "must be a finite number");
-  expect_error("p 4\n0 0 0\n1 0 0\n1 1 0\ns 0 0 0 1\n", "5", "expected vertex 4 of the polygon on line 1 (x), found 's'");
+  expect_error("p 4\n0 0 0\n1 0 0\n1 1 0\ns 0 0 0 1\n", "5",
+               "expected vertex 4 of the polygon on line 1 (x), found 's'");
   expect_error("p 2\n0 0 0\n1 0 0\n", "1", "vertex count must be from 3");
   expect_error("p 3.5\n", "1", "expected the polygon's vertex count (an integer), found '3.5'");
   expect_error("p 3\n0 0 0\n1 1 1\n2 2 2\n", "1", "the polygon has no area");
-  expect_error("pp 3\n0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n", "3", "the normal of vertex 2 of the patch on line 1 is zero");
+  expect_error("pp 3\n0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n", "3",
+               "the normal of vertex 2 of the patch on line 1 is zero");
   expect_error("c\n0 0 0 1\n0 0 0 1\n", "1", "base and apex coincide");
   expect_error("s 0 0 0 0\n", "1", "radius must not be 0");
   expect_error("f 1 1 1 0.5 0.5 10 0.5 0\n", "1", "needs an index of refraction");
   expect_error("f 1 -1 1 0.5 0.5 10 0 0\n", "1", "must not be negative");
   expect_error("v\nfrom 0 0 5\nlook 0 0 0\n", "3", "expected 'at' in the viewpoint, found 'look'");
-  expect_error("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 200\nhither 1\nresolution 8 8\n", "1", "view angle must be between");
+  expect_error("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 200\nhither 1\nresolution 8 8\n", "1",
+               "view angle must be between");
   expect_error("v\nfrom 0 0 5\nat 0 0 0\nup 0 0 1\nangle 45\nhither 1\nresolution 8 8\n", "1", "not parallel");
-  expect_error("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 1\nresolution 8 0\n", "7", "y resolution must be from 1");
+  expect_error("v\nfrom 0 0 5\nat 0 0 0\nup 0 1 0\nangle 45\nhither 1\nresolution 8 0\n", "7",
+               "y resolution must be from 1");
   expect_error(std::string(kView) + kView, "8", "a second viewpoint");
   test::expect_input_error([&] { load_scene(dir_.path("missing.nff")); }, {"missing.nff", "cannot open"});
 }
