@@ -67,8 +67,8 @@ add_custom_command(
   COMMENT "Embedding kernels/"
   VERBATIM)
 raytree_module(opencl
-  SOURCES opencl/device_scene.cpp opencl/opencl.cpp opencl/program_loader.cpp opencl/ray_caster.cpp
-          opencl/render_opencl.cpp ${KERNEL_CPP}
+  SOURCES opencl/device_scene.cpp opencl/kernels.cpp opencl/opencl.cpp opencl/program_loader.cpp
+          opencl/ray_caster.cpp opencl/ray_queues.cpp opencl/render_opencl.cpp ${KERNEL_CPP}
   DEPS render
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)

@@ -4,6 +4,7 @@
  * kernels/reconstruct.cl's filters). Queues are kept in pixel order and, within a pixel, in sample order, so the
  * items of one slot are contiguous: the first item of each run sums the run and is the only writer of that slot
  * in this pass. The order of every sum is fixed, so the image is the same bit for bit run after run. */
+#include "stages.h"
 #include "types.h"
 
 INLINE float4 item_radiance(uint i, uint shadow_slots, __global const float4* local_radiance,
@@ -20,9 +21,7 @@ INLINE uint frame_slot(__global const PathState* p, uint sample_slots) {
   return sample_slots > 1u ? p->pixel * sample_slots + p->sample : p->pixel;
 }
 
-__kernel void accumulate(uint first, uint count, uint shadow_slots, uint sample_slots, __global const PathState* paths,
-                         __global const float4* local_radiance, __global const ShadowRay* shadow_rays,
-                         __global float4* frame) {
+__kernel void accumulate(KERNEL_PARAMS(accumulate)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   uint slot = frame_slot(&paths[first + i], sample_slots);

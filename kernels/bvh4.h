@@ -9,10 +9,10 @@
 #define RAYTREE_BVH4_H
 
 #include "sdf.h"
+#include "stages.h"
 
 #define BVH4_MAX_DEPTH 32
 #define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
-#define PACKET_SIZE 16 /* rays per packet of bvh4_packet.h (here for the host, which launches them) */
 
 typedef struct SceneGeometry {
   GLOBAL const Bvh4Node* nodes;

@@ -3,16 +3,16 @@
  * cast_rays_packet: the same answers for coherent rays, PACKET_SIZE consecutive rays per work-item
  * (bvh4_packet.h; float32 builds only). */
 #include "bvh4_packet.h"
+#include "stages.h"
 
-__kernel void cast_rays(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits, SCENE_GEOMETRY_PARAMS) {
+__kernel void cast_rays(KERNEL_PARAMS(cast_rays)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[i], (int)any_hit);
 }
 
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
-__kernel void cast_rays_packet(uint count, uint any_hit, __global const Ray* rays, __global Hit* hits,
-                               SCENE_GEOMETRY_PARAMS) {
+__kernel void cast_rays_packet(KERNEL_PARAMS(cast_rays_packet)) {
   intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays, hits, get_global_id(0) * PACKET_SIZE, count,
                         (int)any_hit);
 }

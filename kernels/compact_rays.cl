@@ -4,12 +4,9 @@
  *   scan_tile_counts: one work-group turns the tile counts into exclusive offsets and writes the total
  *   scatter_rays:     each live slot goes to its tile's offset plus its rank within the tile (its ray, path state
  *                     and, with FEATURE_REFRACTION, its medium stack)
- * Every kernel runs with work-groups of SCAN_GROUP items (the host's fixed work-group size). */
+ * Every kernel runs with work-groups of SCAN_GROUP items (stages.h: LAUNCH_TILES, LAUNCH_GROUP). */
+#include "stages.h"
 #include "types.h"
-
-#define SCAN_GROUP 64
-#define SCAN_PER_ITEM 8
-#define SCAN_TILE (SCAN_GROUP * SCAN_PER_ITEM)
 
 /* Exclusive prefix sum of v over the work-group (Hillis-Steele in local memory); *total gets the sum. */
 INLINE uint group_exclusive_scan(__local uint* s, uint lid, uint v, uint* total) {
@@ -33,7 +30,7 @@ INLINE uint live_in_run(uint n, __global const Ray* slots, uint begin) {
   return c;
 }
 
-__kernel void count_tiles(uint n, __global const Ray* slots, __global uint* tile_counts) {
+__kernel void count_tiles(KERNEL_PARAMS(count_tiles)) {
   __local uint s[SCAN_GROUP];
   uint lid = get_local_id(0), tile = get_group_id(0);
   uint c = live_in_run(n, slots, tile * SCAN_TILE + lid * SCAN_PER_ITEM);
@@ -42,7 +39,7 @@ __kernel void count_tiles(uint n, __global const Ray* slots, __global uint* tile
   if (lid == 0) tile_counts[tile] = total;
 }
 
-__kernel void scan_tile_counts(uint num_tiles, __global uint* tile_counts, __global uint* total_out) {
+__kernel void scan_tile_counts(KERNEL_PARAMS(scan_tile_counts)) {
   __local uint s[SCAN_GROUP];
   uint lid = get_local_id(0);
   uint per = (num_tiles + SCAN_GROUP - 1) / SCAN_GROUP;
@@ -59,9 +56,7 @@ __kernel void scan_tile_counts(uint num_tiles, __global uint* tile_counts, __glo
   if (lid == 0) total_out[0] = total;
 }
 
-__kernel void scatter_rays(uint n, __global const Ray* slots, __global const PathState* slot_paths,
-                           __global const MediumStack* slot_media, __global const uint* tile_offsets,
-                           __global Ray* out_rays, __global PathState* out_paths, __global MediumStack* out_media) {
+__kernel void scatter_rays(KERNEL_PARAMS(scatter_rays)) {
   __local uint s[SCAN_GROUP];
   uint lid = get_local_id(0), tile = get_group_id(0);
   uint begin = tile * SCAN_TILE + lid * SCAN_PER_ITEM;

@@ -4,9 +4,9 @@
  * weight 1 / spp, in air (media: with FEATURE_REFRACTION only). */
 #include "camera.h"
 #include "ray_tree.h"
+#include "stages.h"
 
-__kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, uint tiled, __global Ray* rays,
-                                   __global PathState* paths, __global MediumStack* media) {
+__kernel void generate_camera_rays(KERNEL_PARAMS(generate_camera_rays)) {
   uint i = get_global_id(0);
   uint spp = camera_spp(cam);
   if (i >= count * spp) return;
@@ -21,8 +21,7 @@ __kernel void generate_camera_rays(Camera cam, uint first_pixel, uint count, uin
 /* generate_point_rays: the camera rays through image points points[first, first + count) (xy; z the side in pixels
  * of the square the point stands for, its ray cone's footprint; adaptive supersampling, host/render/adaptive.h), unit
  * weight; item i's "pixel" is its point's index, first + i. */
-__kernel void generate_point_rays(Camera cam, uint first, uint count, __global const float4* points, __global Ray* rays,
-                                  __global PathState* paths, __global MediumStack* media) {
+__kernel void generate_point_rays(KERNEL_PARAMS(generate_point_rays)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   float4 p = points[first + i];

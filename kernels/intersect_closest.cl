@@ -3,17 +3,16 @@
  * intersect_closest_packet: the same for coherent rays (camera rays), PACKET_SIZE consecutive queue items
  * per work-item (bvh4_packet.h). */
 #include "bvh4_packet.h"
+#include "stages.h"
 
-__kernel void intersect_closest(uint first, uint count, __global const Ray* rays, __global Hit* hits,
-                                SCENE_GEOMETRY_PARAMS) {
+__kernel void intersect_closest(KERNEL_PARAMS(intersect_closest)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);
 }
 
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
-__kernel void intersect_closest_packet(uint first, uint count, __global const Ray* rays, __global Hit* hits,
-                                       SCENE_GEOMETRY_PARAMS) {
+__kernel void intersect_closest_packet(KERNEL_PARAMS(intersect_closest_packet)) {
   intersect_packet_item(scene_geometry(SCENE_GEOMETRY_ARGS), rays + first, hits, get_global_id(0) * PACKET_SIZE, count,
                         0);
 }

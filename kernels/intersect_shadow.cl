@@ -5,9 +5,9 @@
  * (ray j of item i at i * slots + j), so packet p holds slot p % slots of PACKET_SIZE consecutive items. */
 #include "bvh4_packet.h"
 #include "shade.h"
+#include "stages.h"
 
-__kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __global const Material* materials,
-                               uint transmissive, __global uint* counters, SCENE_GEOMETRY_PARAMS) {
+__kernel void intersect_shadow(KERNEL_PARAMS(intersect_shadow)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   Ray r = shadow_rays[i].ray;
@@ -18,8 +18,7 @@ __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __gl
 }
 
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
-__kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay* shadow_rays, __global uint* counters,
-                                      SCENE_GEOMETRY_PARAMS) {
+__kernel void intersect_shadow_packet(KERNEL_PARAMS(intersect_shadow_packet)) {
   uint p = get_global_id(0), items = count / slots;
   uint base = (p / slots) * PACKET_SIZE, slot = p % slots;
   if (base >= items) return;

@@ -8,13 +8,9 @@
  */
 #include "gbuffer.h"
 #include "shade.h"
+#include "stages.h"
 
-__kernel void shade_surface(uint first, uint count, __global const Ray* rays, __global const PathState* paths,
-                            __global const MediumStack* media, __global const Hit* hits, SceneConstants sc,
-                            __global float4* local_radiance, __global ShadowRay* shadow_rays, __global Ray* child_rays,
-                            __global PathState* child_paths, __global MediumStack* child_media, __global uint* counters,
-                            SHADING_DATA_PARAMS, SCENE_GEOMETRY_PARAMS, __global GBufferSample* gbuffer,
-                            uint gbuffer_sample_index) {
+__kernel void shade_surface(KERNEL_PARAMS(shade_surface)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   SceneGeometry g = scene_geometry(SCENE_GEOMETRY_ARGS);

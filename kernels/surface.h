@@ -10,29 +10,26 @@
 
 #include "bvh4.h"
 #include "cone.h"
+#include "params.h"
 
-/* Everything shading reads besides the geometry. */
+/* Everything shading reads besides the geometry: a parameter group (kernels/params.h) of the kernels that shade. */
+#define SHADING_DATA_LIST(VALUE, BUFFER)       \
+  BUFFER(const Material, materials)            \
+  BUFFER(const Light, lights)                  \
+  BUFFER(const TriangleAttributes, attributes) \
+  BUFFER(const TextureInfo, textures)          \
+  BUFFER(const float4, texels)
+#define SHADING_DATA_PARAMS GROUP_PARAMS(SHADING_DATA_LIST)
+#define SHADING_DATA_ARGS GROUP_ARGS(SHADING_DATA_LIST)
+
 typedef struct ShadingData {
-  GLOBAL const Material* materials;
-  GLOBAL const Light* lights;
-  GLOBAL const TriangleAttributes* attributes;
-  GLOBAL const TextureInfo* textures;
-  GLOBAL const float4* texels;
+  GROUP_FIELDS(SHADING_DATA_LIST)
 } ShadingData;
 
-#define SHADING_DATA_PARAMS                                                                                  \
-  GLOBAL const Material *materials, GLOBAL const Light *lights, GLOBAL const TriangleAttributes *attributes, \
-      GLOBAL const TextureInfo *textures, GLOBAL const float4 *texels
-#define SHADING_DATA_ARGS materials, lights, attributes, textures, texels
-
 INLINE ShadingData shading_data(SHADING_DATA_PARAMS) {
-  ShadingData sd;
-  sd.materials = materials;
-  sd.lights = lights;
-  sd.attributes = attributes;
-  sd.textures = textures;
-  sd.texels = texels;
-  return sd;
+  ShadingData s;
+  GROUP_ASSIGN(SHADING_DATA_LIST)
+  return s;
 }
 
 typedef struct SurfacePoint {

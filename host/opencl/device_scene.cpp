@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "render/render.h"
 #include "util/errors.h"
 
 namespace raytree {
@@ -59,6 +60,26 @@ cl_uint DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
   k.setArg(i++, sdf_nodes);
   k.setArg(i++, sdf_counters);
   return i;
+}
+
+cl_uint DeviceShadingData::set_args(cl::Kernel& k, cl_uint i) const {
+#define RT_SHADING_ARG_(T, n) k.setArg(i++, n);
+  SHADING_DATA_LIST(RT_SHADING_ARG_, RT_SHADING_ARG_)
+#undef RT_SHADING_ARG_
+  return i;
+}
+
+DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, const std::vector<Light>& lights) {
+  DeviceShadingData d;
+  d.materials = upload_buffer(cl, scene.materials, "materials");
+  d.lights = upload_buffer(cl, lights, "lights");
+  d.attributes = upload_buffer(cl, scene.triangle_attributes, "triangle attributes");
+  TextureBuffers tex = texture_buffers(scene);
+  d.textures = upload_buffer(cl, tex.info, "texture descriptors");
+  d.texels = upload_buffer(cl, tex.texels, "texels");
+  d.texel_bytes = tex.texels.size() * sizeof(float4);
+  cl.queue.finish();  // the texture buffers are written from `tex`, which goes now
+  return d;
 }
 
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "kernels/surface.h"
 #include "opencl/opencl.h"
 
 namespace raytree {
@@ -47,6 +48,21 @@ struct DeviceGeometry {
   // index of the argument after them.
   cl_uint set_args(cl::Kernel& k, cl_uint first) const;
 };
+
+// The SHADING_DATA parameter group (kernels/surface.h) on the device: materials, lights, triangle attributes,
+// texture descriptors and texels.
+struct DeviceShadingData {
+#define RT_SHADING_BUFFER_(T, n) cl::Buffer n;
+  SHADING_DATA_LIST(RT_SHADING_BUFFER_, RT_SHADING_BUFFER_)
+#undef RT_SHADING_BUFFER_
+  size_t texel_bytes = 0;
+  // Sets the SHADING_DATA_PARAMS arguments of k from argument index `first` on; returns the index after them.
+  cl_uint set_args(cl::Kernel& k, cl_uint first) const;
+};
+
+// Uploads the scene's materials, triangle attributes and textures (texture_buffers), and `lights` (the render's
+// lights, render_lights), which must stay alive until the queue has finished the upload.
+DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, const std::vector<Light>& lights);
 
 // Builds the BVH and uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size
 // if they exceed the device's global memory or one of them its largest allocation.

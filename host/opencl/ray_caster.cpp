@@ -3,28 +3,14 @@
 
 #include <chrono>
 
-#include "kernels/bvh4.h"
-#include "opencl/program_loader.h"
-
 namespace raytree {
-namespace {
 
-constexpr size_t kGroupSize = 64;
-constexpr size_t kPacketGroupSize = 8;  // packets per work-group: fewer, smaller groups spread better over the cores
-
-}  // namespace
-
-RayCaster::RayCaster(const Scene& scene, const CastOptions& o)
-    : cl_(o.device), double_precision_(o.double_precision), naive_(o.naive_intersection) {
+RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
   try {
-    if (o.double_precision) require_fp64(cl_.device, "--precision double");
-    std::string options =
-        std::string(o.double_precision ? "-DRT_DOUBLE " : "") + (o.naive_intersection ? "-DRT_NAIVE_INTERSECT" : "");
-    ProgramLoader loader(cl_.context, cl_.device, o.kernel_cache, options);
-    cl_.doing = "building kernels/cast_rays.cl";
-    cl::Program program = loader.load("cast_rays.cl");
-    kernel_ = cl::Kernel(program, "cast_rays");
-    if (!o.double_precision && !o.naive_intersection) packet_kernel_ = cl::Kernel(program, "cast_rays_packet");
+    KernelVariant v;  // generic: ray queries do not depend on a scene's features
+    v.double_precision = o.double_precision;
+    v.naive_intersection = o.naive_intersection;
+    kernels_.emplace(cl_, v, o.kernel_cache, std::initializer_list<Stage>{Stage::cast_rays});
     geometry_ = upload_geometry(cl_, scene, o.bvh_quality);
   } catch (const cl::Error& e) {
     cl_.fail(e);
@@ -32,7 +18,9 @@ RayCaster::RayCaster(const Scene& scene, const CastOptions& o)
 }
 
 std::string RayCaster::describe() const {
-  return cl_.describe() + (double_precision_ ? ", float64" : ", float32") + (naive_ ? ", naive intersection" : "");
+  const KernelVariant& v = kernels_->variant();
+  return cl_.describe() + (v.double_precision ? ", float64" : ", float32") +
+         (v.naive_intersection ? ", naive intersection" : "");
 }
 
 std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays, bool any_hit, CastStats* stats, bool packets) {
@@ -41,7 +29,7 @@ std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays, bool any_hit, Cas
   st.device = describe();
   auto t0 = std::chrono::steady_clock::now();
   try {
-    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets && packet_kernel_());
+    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets && kernels_->variant().has_packets());
     st.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return hits;
   } catch (const cl::Error& e) {
@@ -55,23 +43,18 @@ std::vector<Hit> RayCaster::cast_all(const std::vector<Ray>& rays, bool any_hit,
   if (rays.empty()) return hits;
   cl::Buffer ray_buf = upload_buffer(cl_, rays, "rays");
   cl::Buffer hit_buf(cl_.context, CL_MEM_WRITE_ONLY, rays.size() * sizeof(Hit));
-  cl::Kernel& k = packets ? packet_kernel_ : kernel_;
-  k.setArg(0, uint(rays.size()));
-  k.setArg(1, uint(any_hit ? 1 : 0));
-  k.setArg(2, ray_buf);
-  k.setArg(3, hit_buf);
-  geometry_.set_args(k, 4);
-  cl_.doing = packets ? "launching kernel cast_rays_packet" : "launching kernel cast_rays";
-  size_t items = packets ? (rays.size() + PACKET_SIZE - 1) / PACKET_SIZE : rays.size();
-  size_t group = packets ? kPacketGroupSize : kGroupSize;
-  size_t global = (items + group - 1) / group * group;
-  cl::Event ev;
-  cl_.queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(global), cl::NDRange(group), nullptr, &ev);
+  if (packets) {
+    KernelArgs<Kernel::cast_rays_packet> a;
+    a.count = uint(rays.size()), a.any_hit = uint(any_hit), a.rays = ray_buf, a.hits = hit_buf, a.geometry = &geometry_;
+    kernels_->launch(a, (rays.size() + PACKET_SIZE - 1) / PACKET_SIZE);
+  } else {
+    KernelArgs<Kernel::cast_rays> a;
+    a.count = uint(rays.size()), a.any_hit = uint(any_hit), a.rays = ray_buf, a.hits = hit_buf, a.geometry = &geometry_;
+    kernels_->launch(a, rays.size());
+  }
   cl_.doing = "reading back the hits";
   cl_.queue.enqueueReadBuffer(hit_buf, CL_TRUE, 0, hits.size() * sizeof(Hit), hits.data());
-  st.kernel_ms =
-      double(ev.getProfilingInfo<CL_PROFILING_COMMAND_END>() - ev.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
-      1e-6;
+  for (auto& [stage, ms] : kernels_->collect_times()) st.kernel_ms += ms;
   return hits;
 }
 

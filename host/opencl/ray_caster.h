@@ -2,9 +2,11 @@
 // device, in float32 or float64.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "opencl/device_scene.h"
+#include "opencl/kernels.h"
 #include "render/ray_query.h"
 
 namespace raytree {
@@ -26,8 +28,7 @@ class RayCaster {
   std::vector<Hit> cast_all(const std::vector<Ray>& rays, bool any_hit, CastStats& st, bool packets);
 
   OpenClSession cl_;
-  bool double_precision_, naive_;
-  cl::Kernel kernel_, packet_kernel_;  // packet_kernel_: null in float64 and naive builds
+  std::optional<Kernels> kernels_;  // kernels/cast_rays.cl (packets: float32 and robust only)
   DeviceGeometry geometry_;
 };
 

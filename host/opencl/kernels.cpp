@@ -1,0 +1,139 @@
+// kernels.cpp: see kernels.h.
+#include "opencl/kernels.h"
+
+#include <chrono>
+
+#include "opencl/program_loader.h"
+#include "render/render.h"
+#include "scene/scene_features.h"
+#include "util/errors.h"
+
+namespace raytree {
+namespace {
+
+struct KernelInfo {
+  const char* name;
+  Stage stage;
+  int shape;
+};
+#define RT_KERNEL_INFO_(name, stage, shape) {#name, Stage::stage, shape},
+constexpr KernelInfo kKernelInfo[] = {RT_KERNELS(RT_KERNEL_INFO_)};
+#undef RT_KERNEL_INFO_
+#define RT_STAGE_NAME_(name) #name,
+constexpr const char* kStageNames[] = {RT_STAGES(RT_STAGE_NAME_)};
+#undef RT_STAGE_NAME_
+
+size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
+
+}  // namespace
+
+const char* stage_name(Stage s) { return kStageNames[size_t(s)]; }
+const char* kernel_name(Kernel k) { return kKernelInfo[size_t(k)].name; }
+Stage kernel_stage(Kernel k) { return kKernelInfo[size_t(k)].stage; }
+int kernel_shape(Kernel k) { return kKernelInfo[size_t(k)].shape; }
+
+// Each kernel's binding: its parameters in list order, values and buffers one argument each, a group as many
+// as its object binds. Returns the number of arguments bound.
+#define RT_BIND_VALUE_(T, n) k.setArg(i++, n);
+#define RT_BIND_BUFFER_(T, n) k.setArg(i++, n);
+#define RT_BIND_GROUP_(G, n) i = n->set_args(k, i);
+#define RT_KERNEL_BIND_(name, stage, shape)                                  \
+  cl_uint KernelArgs<Kernel::name>::bind(cl::Kernel& k) const {              \
+    cl_uint i = 0;                                                           \
+    name##_PARAMS(RT_BIND_VALUE_, RT_BIND_BUFFER_, RT_BIND_GROUP_) return i; \
+  }
+RT_KERNELS(RT_KERNEL_BIND_)
+#undef RT_KERNEL_BIND_
+#undef RT_BIND_VALUE_
+#undef RT_BIND_BUFFER_
+#undef RT_BIND_GROUP_
+
+std::string kernel_build_options(const KernelVariant& v) {
+  std::string o = v.generic ? "" : feature_build_option(v.features);
+  if (v.double_precision) o += " -DRT_DOUBLE";
+  if (v.naive_intersection) o += " -DRT_NAIVE_INTERSECT";
+  if (!v.extra.empty()) o += " " + v.extra;
+  return o;
+}
+
+Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, std::initializer_list<Stage> stages)
+    : cl_(cl), variant_(variant) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (variant.double_precision) require_fp64(cl.device, "--precision double");
+  ProgramLoader loader(cl.context, cl.device, use_cache, kernel_build_options(variant));
+  for (Stage s : stages) {
+    cl.doing = std::string("building kernels/") + stage_name(s) + ".cl";
+    cl::Program program = loader.load(std::string(stage_name(s)) + ".cl");
+    std::vector<cl::Kernel> ks;
+    program.createKernels(&ks);
+    for (cl::Kernel& k : ks) {
+      std::string name = k.getInfo<CL_KERNEL_FUNCTION_NAME>();
+      name = name.c_str();  // some implementations count the terminating NUL in the name's length
+      for (size_t j = 0; j < kNumKernels; ++j)
+        if (name == kKernelInfo[j].name && kKernelInfo[j].stage == s) {
+          kernels_[j] = k;
+          num_args_[j] = k.getInfo<CL_KERNEL_NUM_ARGS>();
+        }
+    }
+  }
+  build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+cl::Kernel& Kernels::kernel(Kernel k) {
+  cl::Kernel& kernel = kernels_[size_t(k)];
+  if (!kernel())
+    throw RuntimeError(std::string("kernel ") + kernel_name(k) + " is not in this build of kernels/" +
+                       stage_name(kernel_stage(k)) + ".cl (options '" + kernel_build_options(variant_) + "') on '" +
+                       cl_.device.name + "'");
+  return kernel;
+}
+
+void Kernels::check_bound(Kernel k, cl_uint bound) {
+  if (bound == num_args_[size_t(k)]) return;
+  throw RuntimeError(std::string("kernel ") + kernel_name(k) + " takes " + std::to_string(num_args_[size_t(k)]) +
+                     " arguments on '" + cl_.device.name + "', and its parameter list (kernels/stages.h) binds " +
+                     std::to_string(bound));
+}
+
+cl::Event Kernels::enqueue(Kernel k, size_t n) {
+  size_t global = 0, local = 0;
+  switch (kernel_shape(k)) {
+    case LAUNCH_ITEMS:
+      local = STAGE_GROUP_SIZE, global = round_up(n, local);
+      break;
+    case LAUNCH_PACKETS:
+      local = PACKET_GROUP_SIZE, global = round_up(n, local);
+      break;
+    case LAUNCH_TILES:
+      local = SCAN_GROUP, global = n * SCAN_GROUP;
+      break;
+    default:
+      local = global = SCAN_GROUP;
+      break;  // LAUNCH_GROUP
+  }
+  cl_.doing = std::string("launching kernel ") + kernel_name(k);
+  cl::Event ev;
+  cl_.queue.enqueueNDRangeKernel(kernels_[size_t(k)], cl::NullRange, cl::NDRange(global), cl::NDRange(local), nullptr,
+                                 &ev);
+  events_.emplace_back(kernel_stage(k), ev);
+  return ev;
+}
+
+std::vector<std::pair<Stage, double>> Kernels::collect_times() {
+  cl_.doing = "reading kernel profiling events";
+  cl_.queue.finish();
+  std::vector<std::pair<Stage, double>> times;
+  for (auto& [stage, ev] : events_) {
+    cl_ulong start = ev.getProfilingInfo<CL_PROFILING_COMMAND_START>();
+    cl_ulong end = ev.getProfilingInfo<CL_PROFILING_COMMAND_END>();
+    times.emplace_back(stage, double(end - start) * 1e-6);
+  }
+  events_.clear();
+  return times;
+}
+
+void Kernels::collect_times(RenderStats& stats) {
+  for (auto& [stage, ms] : collect_times()) stats.add_stage(stage_name(stage), ms);
+}
+
+}  // namespace raytree

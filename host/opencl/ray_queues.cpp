@@ -1,0 +1,63 @@
+// ray_queues.cpp: see ray_queues.h.
+#include "opencl/ray_queues.h"
+
+#include <algorithm>
+#include <string>
+
+#include "kernels/stages.h"
+
+namespace raytree {
+
+RayQueues::RayQueues(OpenClSession& cl, const QueuePlan& plan) : cl_(cl), plan_(plan), chunk_(chunk_size()) {
+  cl_.doing = "allocating the wavefront queues";
+  size_t shadow = std::max<size_t>(1, chunk_ * plan_.shadow_slots);
+  hits = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, chunk_ * sizeof(Hit));
+  local_radiance = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, chunk_ * sizeof(float4));
+  shadow_rays = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, shadow * sizeof(ShadowRay));
+  size_t slots = plan_.secondary ? 2 * chunk_ : 1;  // no child slots without secondary rays
+  child_rays = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(Ray));
+  child_paths = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(PathState));
+  if (plan_.media) child_media = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(MediumStack));
+  tile_counts = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, ((slots + SCAN_TILE - 1) / SCAN_TILE) * sizeof(uint));
+  total = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, sizeof(uint));
+}
+
+RayQueue& RayQueues::wave(size_t w) {
+  while (waves_.size() <= w) {
+    cl_.doing = "allocating the queue of wave " + std::to_string(waves_.size());
+    size_t capacity = plan_.secondary ? 2 * chunk_ : chunk_;
+    waves_.push_back(
+        {cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(Ray)),
+         cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(PathState)),
+         plan_.media ? cl::Buffer(cl_.context, CL_MEM_READ_WRITE, capacity * sizeof(MediumStack)) : cl::Buffer()});
+  }
+  return waves_[w];
+}
+
+// Device bytes of one ray's state in a queue: its ray, path state and, in variants that keep one, medium stack.
+size_t RayQueues::ray_state_bytes() const {
+  return sizeof(Ray) + sizeof(PathState) + (plan_.media ? sizeof(MediumStack) : 0);
+}
+
+// Device bytes per ray of a chunk: its scratch plus one wave queue for each level the tree may reach.
+size_t RayQueues::bytes_per_chunk_ray(size_t levels) const {
+  size_t queue = (plan_.secondary ? 2 : 1) * ray_state_bytes();
+  size_t scratch =
+      sizeof(Hit) + sizeof(float4) + plan_.shadow_slots * sizeof(ShadowRay) + (plan_.secondary ? queue : 0);
+  return scratch + levels * queue;
+}
+
+size_t RayQueues::chunk_size() const {
+  size_t spp = plan_.spp;
+  if (plan_.max_batch_pixels) return std::min(plan_.pixels, plan_.max_batch_pixels) * spp;
+  size_t rays = plan_.pixels * spp;
+  size_t levels = plan_.secondary ? 2 * (size_t(plan_.max_depth) + 1) : 1;
+  size_t by_memory = size_t(cl_.device.global_mem / 4) / bytes_per_chunk_ray(levels);
+  size_t biggest = std::max({2 * sizeof(PathState), std::max<size_t>(1, plan_.shadow_slots) * sizeof(ShadowRay)});
+  size_t by_alloc = size_t(cl_.device.max_alloc) / biggest;
+  size_t chunk = std::min({rays, by_memory, by_alloc, size_t(1) << 20});
+  chunk = std::max<size_t>(STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE);
+  return std::max<size_t>(spp, chunk / spp * spp);
+}
+
+}  // namespace raytree

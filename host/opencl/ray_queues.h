@@ -1,0 +1,55 @@
+// ray_queues.h: the wavefront's memory, sized by construction. A wave works on chunks of at most chunk() rays;
+// a chunk of n rays has at most 2n children (two child slots per ray), which is the capacity of every wave's
+// queue, and the next wave of a chunk is traced before the next chunk (depth first), so whatever the ray tree,
+// memory stays within what was sized here: the chunk's scratch buffers and one queue per wave reached.
+#pragma once
+
+#include <vector>
+
+#include "opencl/device_scene.h"
+
+namespace raytree {
+
+// A wave's rays and their states; media (the medium stacks) only in variants that keep them (else a null
+// buffer, which the kernels never touch).
+struct RayQueue {
+  cl::Buffer rays, paths, media;
+};
+
+// What the sizes depend on.
+struct QueuePlan {
+  size_t pixels = 0;            // of the whole render (or adaptive sample points)
+  uint spp = 1;                 // camera samples per pixel: a chunk holds whole pixels
+  uint shadow_slots = 0;        // shadow rays per item
+  uint max_depth = 0;           // the deepest ray of the tree
+  bool secondary = false;       // the variant spawns children (child slots, next-wave queues, compaction)
+  bool media = false;           // the variant keeps medium stacks
+  size_t max_batch_pixels = 0;  // a cap on the pixels per chunk (tests); 0: sized from the device's memory
+};
+
+class RayQueues {
+ public:
+  RayQueues(OpenClSession& cl, const QueuePlan& plan);
+
+  // The most rays per chunk whose buffers fit a quarter of the device memory and its largest allocation: a whole
+  // number of pixels' camera samples, and a multiple of the work-group size when it can be.
+  size_t chunk() const { return chunk_; }
+  // The queue of wave `w`, allocated when first reached (most scenes never reach deep waves).
+  RayQueue& wave(size_t w);
+
+  // A chunk's scratch: each ray's hit and local radiance, its shadow rays (shadow_slots each), its two child
+  // slots, and the compaction's tile counts and total.
+  cl::Buffer hits, local_radiance, shadow_rays, child_rays, child_paths, child_media, tile_counts, total;
+
+ private:
+  size_t ray_state_bytes() const;
+  size_t bytes_per_chunk_ray(size_t levels) const;
+  size_t chunk_size() const;
+
+  OpenClSession& cl_;
+  QueuePlan plan_;
+  size_t chunk_ = 0;
+  std::vector<RayQueue> waves_;
+};
+
+}  // namespace raytree
