@@ -32,6 +32,14 @@ INLINE float4 camera_sample_offset(Camera cam, uint x, uint y, uint s) {
   return make_float4(((float)(s % n) + jx) * inv, ((float)(s / n) + jy) * inv, 0.0f, 0.0f);
 }
 
+/* The samples a render traces per pixel: the whole grid, or one sample of it in a progressive pass
+ * (cam.sample_pass = s + 1). A pass traces sample s exactly as the whole render does (same ray, weight 1 / spp and
+ * random keys), so the passes s = 0 .. spp - 1 of a box-filtered render sum to it. */
+INLINE uint camera_traced_samples(Camera cam) { return cam.sample_pass > 0u ? 1u : camera_spp(cam); }
+
+/* The grid index of the j-th traced sample of a pixel (0 <= j < camera_traced_samples). */
+INLINE uint camera_traced_sample(Camera cam, uint j) { return cam.sample_pass > 0u ? cam.sample_pass - 1u : j; }
+
 /* The camera ray of sample s of pixel (x, y), through camera_sample_offset. Every sample starts with the same
  * weight, 1 / spp: with the box filter the pixel is their sum. */
 INLINE Ray camera_sample_ray(Camera cam, uint x, uint y, uint s) {

@@ -1,16 +1,16 @@
 /* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count) of the image in row
- * order, or with `tiled` in tile order (camera.h: tile_order_pixel; for packets): cam.spp per pixel,
- * consecutive in the depth-0 ray queue (so a pixel's items stay contiguous, as accumulate needs), each with
- * weight 1 / spp, in air (media: with FEATURE_REFRACTION only). */
+ * order, or with `tiled` in tile order (camera.h: tile_order_pixel; for packets): cam.spp per pixel (one in a
+ * progressive pass: camera_traced_samples), consecutive in the depth-0 ray queue (so a pixel's items stay
+ * contiguous, as accumulate needs), each with weight 1 / spp, in air (media: with FEATURE_REFRACTION only). */
 #include "camera.h"
 #include "ray_tree.h"
 #include "stages.h"
 
 __kernel void generate_camera_rays(KERNEL_PARAMS(generate_camera_rays)) {
   uint i = get_global_id(0);
-  uint spp = camera_spp(cam);
+  uint spp = camera_traced_samples(cam);
   if (i >= count * spp) return;
-  uint pixel = first_pixel + i / spp, s = i % spp;
+  uint pixel = first_pixel + i / spp, s = camera_traced_sample(cam, i % spp);
   if (tiled) pixel = tile_order_pixel(pixel, cam.width, cam.height);
   uint x = pixel % cam.width, y = pixel / cam.width;
   rays[i] = camera_sample_ray(cam, x, y, s);

@@ -266,10 +266,11 @@ typedef struct Camera {
   float4 du;
   float4 dv;
   uint width, height;
-  uint spp;      /* camera samples per pixel: a square n x n; 0 means 1 */
-  uint sampling; /* SAMPLING_REGULAR or SAMPLING_JITTERED */
-  float cone;    /* ray cones (kernels/cone.h): 1 gives each sample the cone of its share of the pixel; 0 none */
-  uint pad0, pad1, pad2;
+  uint spp;         /* camera samples per pixel: a square n x n; 0 means 1 */
+  uint sampling;    /* SAMPLING_REGULAR or SAMPLING_JITTERED */
+  float cone;       /* ray cones (kernels/cone.h): 1 gives each sample the cone of its share of the pixel; 0 none */
+  uint sample_pass; /* 0: every sample of the grid; s + 1: only sample s of it (a progressive pass, camera.h) */
+  uint pad1, pad2;
 } Camera;
 
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */

@@ -2,11 +2,14 @@
 // rtcIntersect1/rtcOccluded1 (triangles as an Embree triangle mesh, spheres as a user geometry calling the
 // kernels' ray_sphere, planes tested beside with the kernels' ray_plane), over all cores with TBB, and
 // shaded with the same functions as the kernels (kernels/shade.h), so the images differ only by
-// intersection rounding.
+// intersection rounding. An EmbreeRenderer keeps the Embree scene and the host shading data across renders;
+// render_embree uses one once.
 #include <tbb/parallel_for.h>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
+#include <optional>
 
 #include "embree/embree_scene.h"
 #include "embree/render_embree.h"
@@ -96,32 +99,55 @@ struct PixelTracer {
   }
 };
 
+void check_embree_options(const RenderOptions& options) {
+  if (options.double_precision || options.naive_intersection)
+    throw InputError("--precision and --intersect apply to the OpenCL backend only");
+  check_gbuffer_options(options);
+}
+
 }  // namespace
 
-Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+struct EmbreeRenderer::Session {
+  EmbreeDevice device;
+  std::optional<EmbreeScene> rtc;
+  double build_ms = 0.0;
+  int light_samples = -1;             // the RenderOptions::light_samples of `host`
+  std::unique_ptr<HostShading> host;  // render_lights and the texels, as the kernels read them
+};
+
+EmbreeRenderer::EmbreeRenderer(const Scene& scene) : scene_(scene), session_(std::make_unique<Session>()) {
+  auto t0 = std::chrono::steady_clock::now();
+  session_->rtc.emplace(session_->device, scene);
+  session_->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+EmbreeRenderer::~EmbreeRenderer() = default;
+
+Image EmbreeRenderer::render(const RenderOptions& options, RenderStats* stats) {
+  const Scene& scene = scene_;
   RenderStats local;
   RenderStats& st = stats ? *stats : local;
   st.backend = "embree";
-  if (options.double_precision || options.naive_intersection)
-    throw InputError("--precision and --intersect apply to the OpenCL backend only");
+  check_embree_options(options);
   st.device = "Embree " RTC_VERSION_STRING " on the host CPU (TBB)";
-  check_gbuffer_options(options);
-  EmbreeDevice device;
-  auto t0 = std::chrono::steady_clock::now();
-  EmbreeScene rtc(device, scene);
-  st.bvh_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const EmbreeDevice& device = session_->device;
+  const EmbreeScene& rtc = *session_->rtc;
+  st.bvh_build_ms = session_->build_ms;
 
   auto [w, h] = render_size(scene, options);
   check_image_size(w, h);
   Camera cam = render_camera(scene, options, w, h);
-  uint spp = cam.spp;
+  uint spp = camera_traced_samples(cam);  // camera rays per pixel: cam.spp, or 1 in a progressive pass
   Filter filter = render_filter(scene, options);
   bool gather = filter_gathers(filter);  // as render_opencl: one slot per sample, then reconstruct_pixel
   std::vector<float4> samples(gather ? size_t(w) * size_t(h) * spp : 0);
   SceneConstants sc = render_constants(scene, options);
-  HostShading host(scene, options);
-  const SceneGeometry& g = host.g;
-  const ShadingData& sd = host.sd;
+  if (!session_->host || session_->light_samples != options.light_samples) {
+    session_->host = std::make_unique<HostShading>(scene, options);
+    session_->light_samples = options.light_samples;
+  }
+  const SceneGeometry& g = session_->host->g;
+  const ShadingData& sd = session_->host->sd;
   if (options.gbuffer) options.gbuffer->reset(w, h);
   uint aov_sample = camera_gbuffer_sample(cam);
   Image img;
@@ -150,6 +176,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
     img = adaptive_supersample(w, h, options.adaptive, trace_points, st);
   } else {
     tbb::parallel_for(0, h, [&](int y) {
+      if (render_cancelled(options)) return;  // thrown below, once every row has stopped
       PixelTracer tracer{rtc, scene, g, sd, sc, std::vector<ShadowRay>(std::max<size_t>(1, sc.shadow_slots)), {}};
       if (options.recorder) tracer.record = &rows[size_t(y)];
       tracer.one_sample = spp == 1;
@@ -157,7 +184,8 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
         uint pixel = uint(y) * uint(w) + uint(x);
         float3 c = make_float3(0, 0, 0);
         GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
-        for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
+        for (uint j = 0; j < spp; ++j) {  // the same samples as generate_camera_rays, summed in sample order
+          uint s = camera_traced_sample(cam, j);
           float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s),
                                   camera_grid_path(cam, uint(x), uint(y), s), s == aov_sample ? aov : nullptr);
           if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
@@ -174,6 +202,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       if (y % 16 == 0) progress.update(double(done) / double(h));
     });
   }
+  if (render_cancelled(options)) throw RenderCancelled();
   if (gather)
     tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
@@ -201,6 +230,11 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   st.add_stage("trace_and_shade", st.render_ms);
   device.check("rendering");
   return img;
+}
+
+Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  check_embree_options(options);  // before building the Embree scene, as ever
+  return EmbreeRenderer(scene).render(options, stats);
 }
 
 }  // namespace raytree

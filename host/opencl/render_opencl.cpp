@@ -5,7 +5,8 @@
 // and, for filters wider than the one-pixel box, accumulate keeps one frame slot per camera sample and a last
 // stage, reconstruct, gathers each pixel from the samples around it (kernels/filter.h). The memory is sized by
 // RayQueues (opencl/ray_queues.h: chunks, depth first); kernels are bound and launched by Kernels
-// (opencl/kernels.h). Only counts are read back between waves.
+// (opencl/kernels.h). Only counts are read back between waves. A Wavefront is one render; what outlives it (the
+// device, the programs, the uploaded scene) is the OpenClRenderer's Session, which render_opencl uses once.
 #include "opencl/render_opencl.h"
 
 #include <algorithm>
@@ -24,6 +25,20 @@
 #include "util/run_limits.h"
 
 namespace raytree {
+
+// What an OpenClRenderer keeps across renders (render_opencl.h).
+struct OpenClRenderer::Session {
+  explicit Session(const std::string& device) : cl(device) {}
+  OpenClSession cl;
+  std::optional<Kernels> kernels;  // rebuilt when a render needs another variant (kernel_build_options)
+  bool uploaded = false;           // geometry holds the scene's BVH and primitives
+  DeviceGeometry geometry;
+  int light_samples = -1;     // the RenderOptions::light_samples of lights and shading; -1: none uploaded yet
+  std::vector<Light> lights;  // render_lights, kept alive for the upload
+  DeviceShadingData shading;
+  double shading_upload_ms = 0.0;
+};
+
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -32,8 +47,17 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 class Wavefront {
  public:
-  Wavefront(const Scene& scene, const RenderOptions& options, RenderStats& stats)
-      : scene_(scene), options_(options), stats_(stats), sc_(render_constants(scene, options)), cl_(options.device) {}
+  Wavefront(OpenClRenderer::Session& session, const Scene& scene, const RenderOptions& options, RenderStats& stats)
+      : scene_(scene),
+        options_(options),
+        stats_(stats),
+        sc_(render_constants(scene, options)),
+        session_(session),
+        cl_(session.cl),
+        kernels_(session.kernels),
+        geometry_(session.geometry),
+        lights_(session.lights),
+        shading_(session.shading) {}
 
   Image render() {
     try {
@@ -56,7 +80,7 @@ class Wavefront {
     auto [w, h] = render_size(scene_, options_);
     camera_ = render_camera(scene_, options_, w, h);
     filter_ = render_filter(scene_, options_);
-    spp_ = camera_.spp;
+    spp_ = camera_traced_samples(camera_);  // the rays per pixel: camera_.spp, or 1 in a progressive pass
     sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
     size_t pixels = size_t(w) * size_t(h);
     allocate(pixels);
@@ -72,6 +96,7 @@ class Wavefront {
     Progress progress(options_.progress);
     size_t batch = queues_->chunk() / spp_;  // whole pixels: a pixel's samples never straddle two batches
     for (size_t first = 0; first < pixels; first += batch) {
+      stop_if_cancelled();
       uint count = uint(std::min(batch, pixels - first));
       generate_camera_rays(uint(first), count);
       trace_wave(0, count * spp_);
@@ -90,6 +115,15 @@ class Wavefront {
   }
 
   uint shadow_slots() const { return sc_.shadow_slots; }
+
+  // RenderOptions::cancel: drains the queue (the session stays usable) and throws RenderCancelled.
+  void stop_if_cancelled() {
+    if (!render_cancelled(options_)) return;
+    cl_.queue.finish();
+    kernels_->collect_times();
+    if (features_ & FEATURE_SDF) read_sdf_counters();  // leave the session's counters at zero
+    throw RenderCancelled();
+  }
 
   // The radiance of the camera rays through image points (adaptive supersampling), in chunks.
   std::vector<float3> trace_points(const std::vector<float4>& points) {
@@ -120,6 +154,7 @@ class Wavefront {
   void trace_wave(size_t wave, uint count) {
     uint chunk = uint(queues_->chunk());
     for (uint off = 0; off < count; off += chunk) {
+      stop_if_cancelled();
       uint n = std::min(chunk, count - off);
       RayQueue& q = queues_->wave(wave);
       bool coherent = wave == 0 && packets_;  // camera rays, and their shadow rays
@@ -143,15 +178,18 @@ class Wavefront {
     v.extra = options_.extra_build_options;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
     packets_ = options_.packets && v.has_packets();
-    kernels_.emplace(cl_, v, options_.kernel_cache,
-                     std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
-                                                  Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
-                                                  Stage::compact_rays, Stage::reconstruct});
+    if (!kernels_ || kernel_build_options(kernels_->variant()) != kernel_build_options(v))
+      kernels_.emplace(cl_, v, options_.kernel_cache,
+                       std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
+                                                    Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
+                                                    Stage::compact_rays, Stage::reconstruct});
     stats_.kernel_build_ms = kernels_->build_ms();
   }
 
+  // Once per session; the shading data again when the light samples change.
   void upload_scene() {
-    geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality);
+    if (!session_.uploaded) geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality);
+    session_.uploaded = true;
     stats_.bvh_build_ms = geometry_.build_ms;
     stats_.bvh_flatten_ms = geometry_.flatten_ms;
     stats_.bvh_depth = geometry_.bvh_depth;
@@ -159,11 +197,15 @@ class Wavefront {
     stats_.geometry_bytes = geometry_.bytes;
     stats_.max_depth = int(sc_.max_depth);
     stats_.min_weight = render_min_weight(scene_, options_);
-    auto t0 = std::chrono::steady_clock::now();
-    lights_ = render_lights(scene_, options_);
-    shading_ = upload_shading_data(cl_, scene_, lights_);
+    if (session_.light_samples != options_.light_samples) {
+      auto t0 = std::chrono::steady_clock::now();
+      lights_ = render_lights(scene_, options_);
+      shading_ = upload_shading_data(cl_, scene_, lights_);
+      session_.light_samples = options_.light_samples;
+      session_.shading_upload_ms = ms_since(t0);
+    }
     stats_.texture_bytes = shading_.texel_bytes;
-    stats_.upload_ms = geometry_.upload_ms + ms_since(t0);
+    stats_.upload_ms = geometry_.upload_ms + session_.shading_upload_ms;
   }
 
   void allocate(size_t pixels) {
@@ -314,11 +356,12 @@ class Wavefront {
   const RenderOptions& options_;
   RenderStats& stats_;
   SceneConstants sc_;
-  OpenClSession cl_;
-  std::optional<Kernels> kernels_;
-  DeviceGeometry geometry_;
-  std::vector<Light> lights_;  // render_lights
-  DeviceShadingData shading_;
+  OpenClRenderer::Session& session_;
+  OpenClSession& cl_;
+  std::optional<Kernels>& kernels_;
+  DeviceGeometry& geometry_;
+  std::vector<Light>& lights_;  // render_lights
+  DeviceShadingData& shading_;
   std::optional<RayQueues> queues_;
   Camera camera_{};
   Filter filter_{};
@@ -327,20 +370,33 @@ class Wavefront {
   bool secondary_ = false;
   bool media_ = false;    // the kernel variant keeps medium stacks (FEATURE_REFRACTION)
   bool packets_ = false;  // camera rays and their shadow rays in packets (float32, robust intersection only)
-  uint spp_ = 1;
+  uint spp_ = 1;          // camera rays per pixel (camera_traced_samples)
   cl::Buffer counters_, frame_, image_;
   cl::Buffer gbuffer_;  // only when options_.gbuffer
 };
 
 }  // namespace
 
-Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+OpenClRenderer::OpenClRenderer(const Scene& scene, const std::string& device)
+    : scene_(scene), session_(std::make_unique<Session>(device)) {}
+
+OpenClRenderer::~OpenClRenderer() = default;
+
+std::string OpenClRenderer::device() const { return session_->cl.describe(); }
+
+Image OpenClRenderer::render(const RenderOptions& options, RenderStats* stats) {
   RenderStats local;
   RenderStats& s = stats ? *stats : local;
   s.backend = "opencl";
-  auto [w, h] = render_size(scene, options);
+  auto [w, h] = render_size(scene_, options);
   check_image_size(w, h);
-  return Wavefront(scene, options, s).render();
+  return Wavefront(*session_, scene_, options, s).render();
+}
+
+Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  auto [w, h] = render_size(scene, options);
+  check_image_size(w, h);  // before opening the device, as ever
+  return OpenClRenderer(scene, options.device).render(options, stats);
 }
 
 }  // namespace raytree

@@ -2,6 +2,8 @@
 // the Embree reference path (embree/render_embree.h), which shade with the same functions (kernels/shade.h).
 #pragma once
 
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,7 +52,23 @@ struct RenderOptions {
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
   GBuffer* gbuffer =
       nullptr;  // where to write the primary-hit AOVs (host/render/gbuffer.h), if wanted; grid sampling only
+  // A progressive pass (raytree view): trace only camera sample `sample_index` of each pixel's spp grid, with the
+  // ray, weight (1 / spp) and random numbers the whole render gives it, box-filtered. The passes 0 .. spp - 1 of
+  // a render sum to its box-filtered image (kernels/camera.h: camera_traced_samples). The G-buffer can be asked
+  // for only in the pass of its own sample (camera_gbuffer_sample). -1: every sample.
+  int sample_index = -1;
+  // When set and it becomes true, the render stops at its next batch, wave chunk or row and throws RenderCancelled
+  // (raytree view: input during a long frame).
+  const std::atomic<bool>* cancel = nullptr;
 };
+
+// What a render throws when RenderOptions::cancel stopped it; it leaves the renderer usable.
+struct RenderCancelled : std::runtime_error {
+  RenderCancelled() : std::runtime_error("render cancelled") {}
+};
+
+// Whether `o.cancel` asks the render to stop.
+inline bool render_cancelled(const RenderOptions& o) { return o.cancel && o.cancel->load(std::memory_order_relaxed); }
 
 // The rays of one render_embree by kind, for replay benchmarks (host/app/bench.h). Each list is in pixel order
 // (row by row; within a pixel, its tree depth first), the same run after run, and holds as many rays as
@@ -110,11 +128,13 @@ uint render_sampling(const Scene& scene, const RenderOptions& o);
 
 // The reconstruction filter of a render (kernels/filter.h), and whether it needs one frame slot per camera sample
 // and the reconstruct stage (every filter but the one-pixel box, which sums each pixel's samples in place).
-// Adaptive renders take only the one-pixel box.
+// Adaptive renders take only the one-pixel box; a progressive pass (RenderOptions::sample_index) is the box.
 Filter render_filter(const Scene& scene, const RenderOptions& o);
 inline bool filter_gathers(const Filter& f) { return !(f.type == FILTER_BOX && f.radius == 0.5f); }
 
-// The device camera of a render of width x height pixels: make_camera with the render's sampling.
+// The device camera of a render of width x height pixels: make_camera with the render's sampling and its
+// progressive pass (RenderOptions::sample_index; InputError if that is not a sample of the grid, is combined with
+// adaptive sampling, or asks for the G-buffer in another sample's pass).
 Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int height);
 
 // The scene constants of a render: the scene's, with the options' depth limit, the shadow slots of

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/camera.h"
 #include "util/errors.h"
 
 #include "render/render.h"
@@ -73,6 +74,10 @@ static float default_filter_radius(uint type) {
 Filter render_filter(const Scene& scene, const RenderOptions& o) {
   const SamplingSettings& s = scene.sampling;
   Filter f{};
+  if (o.sample_index >= 0) {  // a progressive pass: each pixel is its own sample (RenderOptions::sample_index)
+    f.type = FILTER_BOX, f.radius = 0.5f, f.alpha = 1.0f / (2.0f * s.filter_sigma * s.filter_sigma);
+    return f;
+  }
   f.type = o.filter >= 0 ? uint(o.filter) : s.filter;
   f.radius = o.filter_radius > 0.0f                   ? o.filter_radius
              : o.filter < 0 && s.filter_radius > 0.0f ? s.filter_radius
@@ -90,6 +95,16 @@ Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int 
   cam.spp = uint(render_spp(scene, o));
   cam.sampling = render_sampling(scene, o);
   cam.cone = o.ray_cones ? 1.0f : 0.0f;
+  if (o.sample_index >= 0) {
+    if (o.adaptive.on) throw InputError("a progressive pass (sample_index) needs grid sampling, not adaptive");
+    if (uint(o.sample_index) >= cam.spp)
+      throw InputError("progressive pass of sample " + std::to_string(o.sample_index) + ", but a pixel has " +
+                       std::to_string(cam.spp) + " samples");
+    if (o.gbuffer && uint(o.sample_index) != camera_gbuffer_sample(cam))
+      throw InputError("the G-buffer comes from sample " + std::to_string(camera_gbuffer_sample(cam)) +
+                       ", not from the pass of sample " + std::to_string(o.sample_index));
+    cam.sample_pass = uint(o.sample_index) + 1u;
+  }
   return cam;
 }
 
