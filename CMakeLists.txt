@@ -47,6 +47,15 @@ find_package(TBB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+# raytree view's window (host/app/view/view_window.cpp); without SDL2, raytree view says it has no window and
+# its window tests skip ("skipped: SDL2 missing"), but view --terminal and render --preview still work.
+find_package(SDL2 CONFIG QUIET)
+if(SDL2_FOUND)
+  message(STATUS "raytree view: window with SDL2 ${SDL2_VERSION}")
+else()
+  message(STATUS "raytree view: SDL2 not found (Debian libsdl2-dev): raytree view will have no window")
+endif()
 
 add_subdirectory(host)
 

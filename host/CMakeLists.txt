@@ -73,7 +73,16 @@ raytree_module(opencl
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
 raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
-raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp DEPS query LIBS CLI11::CLI11)
+raytree_module(app
+  SOURCES app/bench.cpp app/bench_variants.cpp app/view/display.cpp app/view/progressive.cpp
+          app/view/terminal_image.cpp app/view/view.cpp app/view/view_camera.cpp app/view/view_controls.cpp
+          app/view/view_terminal.cpp app/view/view_window.cpp app/view/viewer.cpp
+  DEPS query
+  LIBS CLI11::CLI11 Threads::Threads $<$<BOOL:${SDL2_FOUND}>:SDL2::SDL2>)
+target_compile_definitions(raytree_app PUBLIC RAYTREE_HAVE_SDL2=$<BOOL:${SDL2_FOUND}>)
+if(SDL2_FOUND)
+  target_sources(raytree_app PRIVATE app/view/sdl_window.cpp)
+endif()
 
 # `raytree bench` finds ../shared/scenes beside the source tree too, and names the commit it measured (the
 # source tree's HEAD at run time; this configure-time one if git cannot tell then).

@@ -7,7 +7,12 @@
 #include <cstdio>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "app/bench.h"
+#include "app/view/display.h"
+#include "app/view/terminal_image.h"
+#include "app/view/view.h"
 #include "embree/render_embree.h"
 #include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
@@ -141,6 +146,8 @@ struct RenderArgs {
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
+  bool preview = false;         // render: draw the image in the terminal too (-o - : only there)
+  std::string colors = "auto";  // render --preview, view --terminal: auto, 24bit, 256 or ascii
 };
 
 // "WxH" with both positive, as --max-size takes it.
@@ -159,13 +166,8 @@ void fit_max_size(const Scene& scene, const std::string& max_size, RenderOptions
   o.height = std::max(1, int(std::lround(h * scale)));
 }
 
-int cmd_render(const RenderArgs& a) {
-  check_output_path(a.out);
-  uint aovs = a.aov.empty() ? 0u : parse_aovs(a.aov);
-  auto t0 = std::chrono::steady_clock::now();
-  Scene scene = load_scene(a.scene);
-  drop_invalid_primitives(scene, std::cerr);
-  double load_ms = ms_since(t0);
+// The render options of the command line (render and view).
+RenderOptions render_options(const RenderArgs& a, const Scene& scene) {
   RenderOptions o;
   o.width = a.width;
   o.height = a.height;
@@ -200,21 +202,75 @@ int cmd_render(const RenderArgs& a) {
   o.bvh_quality = a.quality == "low"    ? BuildQuality::low
                   : a.quality == "high" ? BuildQuality::high
                                         : BuildQuality::medium;
+  return o;
+}
+
+// The image drawn on stdout in the terminal's colours, scaled down to fit it (less a line for the prompt).
+void print_preview(const Image& img, const std::string& colors) {
+  TermColors mode = parse_term_colors(colors);
+  TermSize ts = terminal_size(STDOUT_FILENO);
+  auto [w, h] = fit_to_terminal(img.width, img.height, ts.cols, std::max(1, ts.rows - 1));
+  std::vector<unsigned char> rgb = resize_rgb8(image_rgb8(img), img.width, img.height, w, h);
+  std::string text = terminal_image(rgb.data(), w, h, mode);
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
+}
+
+int cmd_render(const RenderArgs& a) {
+  bool to_terminal = a.out == "-";  // -o -: the preview only
+  if (!to_terminal) check_output_path(a.out);
+  uint aovs = a.aov.empty() ? 0u : parse_aovs(a.aov);
+  if (to_terminal && aovs) throw InputError("--aov needs -o FILE (the AOVs go to files beside it)");
+  if (a.preview || to_terminal) parse_term_colors(a.colors);  // a bad --colors fails before the render
+  auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(a.scene);
+  drop_invalid_primitives(scene, std::cerr);
+  double load_ms = ms_since(t0);
+  RenderOptions o = render_options(a, scene);
   GBuffer gbuffer;
   if (aovs) o.gbuffer = &gbuffer;
   RenderStats stats;
   Image img = a.backend == "embree" ? render_embree(scene, o, &stats) : render_opencl(scene, o, &stats);
-  write_image_and_aovs(a.out, img, gbuffer, aovs);
+  if (!to_terminal) write_image_and_aovs(a.out, img, gbuffer, aovs);
+  if (a.preview || to_terminal) print_preview(img, a.colors);
   if (a.stats) {
     print_scene_stats(scene, load_ms);
     print_stats(stats, img.width, img.height);
     print_sampling_stats(stats, render_lights(scene, o));
     print_device_memory(stats, scene);
   }
-  if (!a.quiet)
+  if (!a.quiet && !to_terminal)
     std::fprintf(stderr, "wrote %s (%dx%d, %s, %.1f ms)\n", a.out.c_str(), img.width, img.height, a.backend.c_str(),
                  stats.render_ms);
   return 0;
+}
+
+struct ViewCliArgs {
+  RenderArgs render;  // its out: where S saves
+  bool terminal = false, timings = false, benchmark = false;
+  int moves = 20;
+};
+
+int cmd_view(const ViewCliArgs& v, std::chrono::steady_clock::time_point start) {
+  const RenderArgs& a = v.render;
+  if (!a.out.empty()) check_output_path(a.out);
+  uint aovs = a.aov.empty() ? 0u : parse_aovs(a.aov);
+  if (v.terminal) parse_term_colors(a.colors);
+  Scene scene = load_scene(a.scene);
+  drop_invalid_primitives(scene, std::cerr);
+  ViewArgs va;
+  va.scene_name = a.scene;
+  va.render = render_options(a, scene);
+  va.backend = a.backend;
+  va.aovs = aovs;
+  if (!a.out.empty()) va.save_path = a.out;
+  va.terminal = v.terminal;
+  va.colors = a.colors;
+  va.timings = v.timings;
+  va.benchmark = v.benchmark;
+  va.benchmark_moves = v.moves;
+  va.start = start;
+  return run_view(std::move(scene), va);
 }
 
 int cmd_info(const std::string& path, int depth) {
@@ -317,23 +373,10 @@ int cmd_bench(const BenchOptions& o) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{"raytree: an OpenCL data-parallel Whitted ray tracer"};
-  app.require_subcommand(1);
-  app.fallthrough();  // the limits below may also follow the subcommand
-  uint64_t max_pixels = limits().max_pixels;
-  double max_input_mib = double(limits().max_input_bytes) / 1048576.0;
-  app.add_option("--max-pixels", max_pixels, "the most pixels an image may have (default 8192 x 8192)")
-      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
-  app.add_option("--max-input-mib", max_input_mib,
-                 "the largest input file, and gunzipped contents, in MiB (default 4096)")
-      ->check(CLI::Range(1e-6, 1e9));
-  CLI::App* devices = app.add_subcommand("devices", "list every OpenCL platform and device");
-  CLI::App* render = app.add_subcommand("render", "render a scene to an image");
-  RenderArgs ra;
+// The options of render, which view takes too.
+static void add_render_options(CLI::App* render, RenderArgs& ra) {
   render->add_option("scene", ra.scene, "scene file (.json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)")
       ->required();
-  render->add_option("-o,--output", ra.out, "output image (.png, .exr or .hdr)")->required();
   render->add_option("--backend", ra.backend, "opencl (default) or embree")->check(CLI::IsMember({"opencl", "embree"}));
   render->add_option(
       "--device", ra.device,
@@ -423,6 +466,39 @@ int main(int argc, char** argv) {
   render->add_flag("--stats", ra.stats, "print rays traced by kind and the time of each stage");
   render->add_flag("--quiet", ra.quiet, "no progress or summary on stderr");
   render->add_flag("--no-kernel-cache", ra.no_kernel_cache, "do not read or write the program-binary cache");
+  render->add_option("--colors", ra.colors, "terminal colours: auto (default), 24bit, 256 or ascii")
+      ->check(CLI::IsMember({"auto", "24bit", "truecolor", "256", "ascii"}));
+}
+
+int main(int argc, char** argv) {
+  auto start = std::chrono::steady_clock::now();
+  CLI::App app{"raytree: an OpenCL data-parallel Whitted ray tracer"};
+  app.require_subcommand(1);
+  app.fallthrough();  // the limits below may also follow the subcommand
+  uint64_t max_pixels = limits().max_pixels;
+  double max_input_mib = double(limits().max_input_bytes) / 1048576.0;
+  app.add_option("--max-pixels", max_pixels, "the most pixels an image may have (default 8192 x 8192)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
+  app.add_option("--max-input-mib", max_input_mib,
+                 "the largest input file, and gunzipped contents, in MiB (default 4096)")
+      ->check(CLI::Range(1e-6, 1e9));
+  CLI::App* devices = app.add_subcommand("devices", "list every OpenCL platform and device");
+  CLI::App* render = app.add_subcommand("render", "render a scene to an image");
+  RenderArgs ra;
+  add_render_options(render, ra);
+  render->add_option("-o,--output", ra.out, "output image (.png, .exr or .hdr); - draws it in the terminal only")
+      ->required();
+  render->add_flag("--preview", ra.preview, "also draw the image in the terminal (half blocks, fitted to it)");
+  CLI::App* view = app.add_subcommand("view", "look at a scene live: a window (or --terminal), refined progressively");
+  ViewCliArgs va;
+  add_render_options(view, va.render);
+  view->add_option("-o,--output", va.render.out, "where S saves the image (default raytree-view.png)");
+  view->add_flag("--terminal", va.terminal, "draw in the terminal instead of a window");
+  view->add_flag("--timings", va.timings, "print each frame's times on stderr (also $RAYTREE_VIEW_TIMINGS=1)");
+  view->add_flag("--benchmark", va.benchmark,
+                 "measure the first frame, the passes and mouse-move latency, print them and quit");
+  view->add_option("--benchmark-moves", va.moves, "mouse moves --benchmark times (default 20)")
+      ->check(CLI::Range(1, 1000));
   CLI::App* info = app.add_subcommand("info", "print a scene's counts, the features it uses and its kernel variant");
   std::string info_scene;
   int info_depth = -1;
@@ -483,6 +559,7 @@ int main(int argc, char** argv) {
   try {
     if (*devices) return cmd_devices();
     if (*render) return cmd_render(ra);
+    if (*view) return cmd_view(va, start);
     if (*cast) return cmd_cast(ca);
     if (*pick) return cmd_pick(pa);
     if (*info) return cmd_info(info_scene, info_depth);

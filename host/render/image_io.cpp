@@ -54,7 +54,7 @@ void write_image(const std::string& path, const Image& img) {
   OIIO::ImageSpec spec(img.width, img.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
   if (!png) return write_atomically(path, spec, OIIO::TypeDesc::FLOAT, img.rgb.data());
   std::vector<unsigned char> bytes(img.rgb.size());
-  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(img.rgb[i]));
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = srgb_byte(img.rgb[i]);
   write_atomically(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
 }
 

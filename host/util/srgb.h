@@ -12,6 +12,9 @@ inline float srgb_encode(float x) {
   return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
 }
 
+// Linear to the 8-bit sRGB value a PNG holds (and raytree view shows).
+inline unsigned char srgb_byte(float x) { return (unsigned char)std::lround(255.0f * srgb_encode(x)); }
+
 // sRGB-encoded [0, 1] to linear.
 inline float srgb_decode(float x) { return x <= 0.04045f ? x / 12.92f : std::pow((x + 0.055f) / 1.055f, 2.4f); }
 
