@@ -3,6 +3,8 @@
 
 #include <SDL.h>
 
+#include <cstdlib>
+
 #include "app/view/view_keys.h"
 #include "util/errors.h"
 
@@ -51,7 +53,24 @@ int translate_key(const SDL_Keysym& k) {
 
 SdlWindow::SdlWindow(const std::string& title, int width, int height) : width_(width), height_(height) {
   SDL_SetHint(SDL_HINT_RENDER_DRIVER, "software");
+  // No OpenGL behind the window either: by default SDL would show the software renderer's surface through an
+  // accelerated renderer (Mesa's llvmpipe under Xvfb); the X11 framebuffer (XShm) is the software path.
+  SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
+  // SDL's X11 keyboard probes IBus over D-Bus; without a session bus, libdbus would try to autolaunch one and keep
+  // what it allocated for that to the end (LeakSanitizer reports it). raytree view takes no text input.
+  if (!std::getenv("DBUS_SESSION_BUS_ADDRESS")) setenv("DBUS_SESSION_BUS_ADDRESS", "disabled:", 0);
   if (SDL_Init(SDL_INIT_VIDEO) != 0) fail("SDL_Init");
+  // Without a display SDL falls back to its offscreen driver, whose window nobody sees: refuse it unless asked
+  // for by name ($SDL_VIDEODRIVER, e.g. for --benchmark without X).
+  std::string driver = SDL_GetCurrentVideoDriver() ? SDL_GetCurrentVideoDriver() : "";
+  const char* asked = std::getenv("SDL_VIDEODRIVER");
+  if ((driver == "offscreen" || driver == "dummy") && !(asked && driver == asked)) {
+    SDL_Quit();
+    throw RuntimeError(
+        "cannot open a window: no display (DISPLAY and WAYLAND_DISPLAY are not set, so SDL found "
+        "only its " +
+        driver + " driver); raytree view --terminal draws in the terminal");
+  }
   SDL_Window* w = SDL_CreateWindow(title.c_str(), SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, width, height,
                                    SDL_WINDOW_SHOWN);
   window_ = w;
