@@ -197,10 +197,29 @@ std::string scene_with_camera(const test::TempDir& dir, const std::string& name,
 }
 
 bool skip_window_test(std::string& why) {
+  if (!view_has_window()) return why = "skipped: SDL2 missing", true;
   for (const char* tool : {"Xvfb", "xdotool", "import"})
     if (!have(tool)) return why = std::string("skipped: ") + tool + " missing", true;
-  if (!view_has_window()) return why = "skipped: SDL2 missing", true;
   return false;
+}
+
+// Without a window to open, raytree view says why and exits 1; bad options exit 2 before anything opens.
+TEST(ViewCli, NoWindowAndBadOptions) {
+  test::CliResult r = test::run_raytree("view " + scene_path("whitted.json"), "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(view_has_window() ? "cannot open a window" : "built without a window"), std::string::npos)
+      << r.out;
+  r = test::run_raytree("view " + scene_path("whitted.json") + " --aa adaptive");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("adaptive"), std::string::npos) << r.out;
+  r = test::run_raytree("view " + scene_path("whitted.json") + " --terminal", "</dev/null");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("needs a terminal"), std::string::npos) << r.out;
+  r = test::run_raytree("render " + scene_path("whitted.json") + " -o - --aov depth");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--aov needs -o FILE"), std::string::npos) << r.out;
+  r = test::run_raytree("render " + scene_path("whitted.json") + " -o x.png --preview --colors 16");
+  EXPECT_EQ(r.code, 2) << r.out;
 }
 
 TEST(ViewWindow, AsAPersonUsesIt) {
