@@ -115,4 +115,30 @@ double image_rmse(const Image& a, const Image& b) {
   return std::sqrt(sum / double(std::max<size_t>(1, a.rgb.size())));
 }
 
+double share_of_pixels_differing(const Image& a, const Image& b, float tol) {
+  if (a.rgb.size() != b.rgb.size()) throw RuntimeError("share_of_pixels_differing: the images differ in size");
+  size_t n = size_t(a.width) * size_t(a.height), bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    bool differs = false;
+    for (int c = 0; c < 3; ++c) {
+      float ea = std::round(255.0f * srgb_encode(a.rgb[3 * i + c])) / 255.0f;
+      float eb = std::round(255.0f * srgb_encode(b.rgb[3 * i + c])) / 255.0f;
+      differs = differs || std::fabs(ea - eb) > tol + 1e-6f;
+    }
+    bad += differs;
+  }
+  return double(bad) / double(std::max<size_t>(1, n));
+}
+
+double max_abs_difference(const Image& a, const Image& b) {
+  if (a.rgb.size() != b.rgb.size()) throw RuntimeError("max_abs_difference: the images differ in size");
+  double m = 0.0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) {
+    double d = std::fabs(double(a.rgb[i]) - double(b.rgb[i]));
+    if (std::isnan(d) && !(std::isnan(a.rgb[i]) && std::isnan(b.rgb[i]))) d = INFINITY;
+    if (d > m) m = d;
+  }
+  return m;
+}
+
 }  // namespace raytree

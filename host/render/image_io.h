@@ -36,4 +36,11 @@ Image read_image(const std::string& path);
 // The root-mean-square difference of two images of the same size, over every channel of every pixel (linear values).
 double image_rmse(const Image& a, const Image& b);
 
+// The parity metric of the tests (README.md, "Tests"): the share of pixels of two images of the same size that differ
+// by more than `tol` (in 8-bit sRGB steps / 255, as a PNG would store them) in any channel.
+double share_of_pixels_differing(const Image& a, const Image& b, float tol = 2.0f / 255.0f);
+
+// The largest difference of any channel of any pixel, in linear values (and infinity for NaN against a number).
+double max_abs_difference(const Image& a, const Image& b);
+
 }  // namespace raytree
