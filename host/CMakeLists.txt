@@ -41,11 +41,11 @@ raytree_module(util
   LIBS ZLIB::ZLIB)
 # The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone.
 raytree_module(scene
-  SOURCES scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp scene/scene.cpp
-          scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
+  SOURCES scene/floating_origin.cpp scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp
+          scene/scene.cpp scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
           scene/scene_nff.cpp scene/sdf_build.cpp
   DEPS util
-  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF glm::glm)
+  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF glm::glm)
 if(RAYTREE_FUZZ)
   return()
 endif()

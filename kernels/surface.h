@@ -204,15 +204,17 @@ INLINE float texture_footprint(ShadingData sd, uint index, SurfacePoint sp) {
 /* The object colour at the point: the texture (times color) if there is one, else the solid checker or
  * the plain colour. The checker cell is taken half a cell behind the surface, so a plane lying exactly on
  * a cell boundary gets one stable colour instead of rounding noise; it is box-filtered over the footprint of the
- * ray's cone (cone.h), so it is the colour at the point when sp.cone is 0. Textures take the mip level of that
- * footprint (sample_texture). */
+ * ray's cone (cone.h), so it is the colour at the point when sp.cone is 0. Its cells are anchored to world
+ * coordinates: the material's phase (types.h, Material) adds the working origin, in cells modulo 2
+ * (host/scene/floating_origin.h). Textures take the mip level of that footprint (sample_texture). */
 INLINE float3 material_color(ShadingData sd, GLOBAL const Material* m, SurfacePoint sp) {
   float3 od = to_float3(m->color);
   if (!FEATURE(FEATURE_SURFACE_DETAIL)) return od;
   if (m->texture != NO_INDEX)
     return od * sample_texture(sd, m->texture, sp.u, sp.v, texture_footprint(sd, m->texture, sp));
   if (m->pattern == PATTERN_CHECKER) {
-    float3 q = (sp.p - (0.5f * m->pattern_scale) * sp.ng) / m->pattern_scale;
+    float3 q = (sp.p - (0.5f * m->pattern_scale) * sp.ng) / m->pattern_scale +
+               make_float3(m->color.w, m->color2.w, m->emission.w);
     float3 h = cone_footprint(sp.cone / m->pattern_scale, sp.dir, sp.ng);
     float share = filtered_checker(q, h);
     od = od * (1.0f - share) + to_float3(m->color2) * share; /* exactly either colour at share 0 or 1 */

@@ -209,14 +209,16 @@ typedef struct TextureInfo {
 #define FRESNEL_SCHLICK 1u    /* Schlick's approximation */
 #define FRESNEL_DIELECTRIC 2u /* the exact unpolarised dielectric equations */
 
-/* Mirror reflection kr and transmission kt weight the reflected and refracted rays. With FRESNEL_NONE they are
- * used as given; otherwise the Fresnel reflectance F at the hit scales them: kr F and kt (1 - F). Inside a
- * dielectric, light is absorbed by exp(-absorption * distance) per channel (Beer-Lambert). Where dielectrics
+/* The checker's phase (color.w, color2.w, emission.w) is the scene's working origin in cells, modulo 2
+ * (host/scene/floating_origin.h: set_checker_phases), so its cells stay where they are in world coordinates; 0 for a
+ * scene at the origin. Mirror reflection kr and transmission kt weight the reflected and refracted rays. With
+ * FRESNEL_NONE they are used as given; otherwise the Fresnel reflectance F at the hit scales them: kr F and kt (1 - F).
+ * Inside a dielectric, light is absorbed by exp(-absorption * distance) per channel (Beer-Lambert). Where dielectrics
  * overlap, the one with the higher priority is the medium (nested dielectrics, Schmidt & Budge 2002). */
 typedef struct Material {
-  float4 color;      /* Od, rgb */
-  float4 color2;     /* the checker's second colour */
-  float4 emission;   /* ke, rgb radiance the surface emits toward the viewer */
+  float4 color;      /* Od, rgb; w: the checker's phase in x (below) */
+  float4 color2;     /* the checker's second colour; w: its phase in y */
+  float4 emission;   /* ke, rgb radiance the surface emits toward the viewer; w: the checker's phase in z */
   float4 kr;         /* mirror reflection weight, rgb */
   float4 kt;         /* transmission weight, rgb */
   float4 absorption; /* per unit length inside the medium, rgb */

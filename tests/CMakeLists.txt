@@ -5,6 +5,7 @@ include(GoogleTest)
 
 # tests/ mirrors the code: tests/kernels/ for kernels/, tests/host/FOLDER/ for host/FOLDER/.
 add_executable(raytree_tests
+  offset_scenes.cpp
   robustness_cases.cpp
   kernels/bvh4_packet_test.cpp
   kernels/camera_test.cpp
@@ -19,6 +20,7 @@ add_executable(raytree_tests
   host/app/cli_test.cpp
   host/opencl/faults_test.cpp
   host/opencl/program_loader_test.cpp
+  host/query/far_from_origin_test.cpp
   host/query/pick_test.cpp
   host/query/robustness_test.cpp
   host/render/adaptive_test.cpp
@@ -29,6 +31,7 @@ add_executable(raytree_tests
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp
   host/scene/default_camera_test.cpp
+  host/scene/floating_origin_test.cpp
   host/scene/mesh_normals_test.cpp
   host/scene/mesh_obj_test.cpp
   host/scene/mesh_ply_test.cpp

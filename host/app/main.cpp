@@ -16,6 +16,7 @@
 #include "render/gbuffer.h"
 #include "render/image_io.h"
 #include "render/render.h"
+#include "scene/floating_origin.h"
 #include "scene/ray_file.h"
 #include "scene/scene_features.h"
 #include "util/errors.h"
@@ -61,6 +62,7 @@ void print_scene_stats(const Scene& s, double load_ms) {
   std::printf("scene: %zu triangles, %zu spheres, %zu planes, %zu lights, load %.2f ms\n", s.triangles.size(),
               s.spheres.size(), s.planes.size(), s.lights.size(), load_ms);
   if (!s.sdf_objects.empty()) std::printf("sdf objects: %zu (%zu nodes)\n", s.sdf_objects.size(), s.sdf_nodes.size());
+  std::fputs(describe_frame(s).c_str(), stdout);
 }
 
 // The OpenCL device memory of the scene: the geometry (BVH nodes, primitive references, primitives), the triangle
@@ -201,6 +203,7 @@ int cmd_render(const RenderArgs& a) {
                   : a.quality == "high" ? BuildQuality::high
                                         : BuildQuality::medium;
   GBuffer gbuffer;
+  gbuffer.origin = scene.origin;
   if (aovs) o.gbuffer = &gbuffer;
   RenderStats stats;
   Image img = a.backend == "embree" ? render_embree(scene, o, &stats) : render_opencl(scene, o, &stats);
@@ -234,6 +237,7 @@ int cmd_info(const std::string& path, int depth) {
   std::printf("camera: %dx%d, fov %g\nray tree: depth limit %u, weight cutoff %g, %s shadows\n", s.camera.width,
               s.camera.height, double(s.camera.fov_deg), sc.max_depth, double(sc.min_weight),
               sc.transmissive_shadows ? "transmissive" : "opaque");
+  std::fputs(describe_frame(s).c_str(), stdout);
   std::printf("features: %s\n", join(scene_feature_names(s, sc)).c_str());
   uint mask = scene_features(s, sc);
   std::printf("kernel variant: %s (%s)\n", feature_build_option(mask).c_str(), join(feature_bit_names(mask)).c_str());
@@ -249,7 +253,7 @@ struct CastArgs {
 int cmd_cast(const CastArgs& a) {
   Scene scene = load_scene(a.scene);
   drop_invalid_primitives(scene, std::cerr);
-  std::vector<Ray> rays = read_rays(a.rays);
+  std::vector<Ray> rays = read_rays(a.rays, scene.origin);
   CastOptions o;
   o.backend = a.backend;
   o.device = a.device;

@@ -21,13 +21,23 @@ using nlohmann::json;
 
 json vec3_json(float4 v) { return json::array({v.x, v.y, v.z}); }
 
+// The hit point in world coordinates: its working-frame position plus the scene's origin, in double.
+glm::dvec3 world_point(const Scene& scene, const GBufferSample& h) {
+  return glm::dvec3(h.position.x, h.position.y, h.position.z) + scene.origin;
+}
+
 json pick_json(const Scene& scene, const Pick& p) {
   json j = {{"x", p.pixel.x}, {"y", p.pixel.y}, {"hit", p.hit.prim != PRIM_NONE}};
   if (p.hit.prim == PRIM_NONE) return j;
   j["object"] = {{"index", p.hit.object}, {"name", object_name(scene, p.hit.object)}};
   j["primitive"] = {{"kind", prim_kind_name(p.hit.prim >> PRIM_KIND_SHIFT)}, {"index", p.hit.prim & PRIM_INDEX_MASK}};
   j["material"] = {{"index", p.hit.material}, {"name", material_name(scene, p.hit.material)}};
-  j["point"] = vec3_json(p.hit.position);
+  if (scene.origin == glm::dvec3(0.0)) {
+    j["point"] = vec3_json(p.hit.position);
+  } else {
+    glm::dvec3 w = world_point(scene, p.hit);
+    j["point"] = json::array({w.x, w.y, w.z});
+  }
   j["distance"] = p.hit.position.w;
   j["normal"] = vec3_json(p.hit.normal);
   return j;
@@ -39,12 +49,14 @@ std::string pick_line(const Scene& scene, const Pick& p) {
   std::string line(buf, size_t(n));
   if (p.hit.prim == PRIM_NONE) return line + "miss\n";
   const GBufferSample& h = p.hit;
+  glm::dvec3 w = world_point(scene, h);
+  int digits = scene.origin == glm::dvec3(0.0) ? 7 : 17;  // a moved scene's points need double's digits
   std::snprintf(buf, sizeof buf,
-                "object %u %s, %s %u, material %u %s, point %.7g %.7g %.7g, distance %.7g, normal %.6g %.6g %.6g\n",
+                "object %u %s, %s %u, material %u %s, point %.*g %.*g %.*g, distance %.7g, normal %.6g %.6g %.6g\n",
                 h.object, json(object_name(scene, h.object)).dump().c_str(), prim_kind_name(h.prim >> PRIM_KIND_SHIFT),
-                h.prim & PRIM_INDEX_MASK, h.material, json(material_name(scene, h.material)).dump().c_str(),
-                double(h.position.x), double(h.position.y), double(h.position.z), double(h.position.w),
-                double(h.normal.x), double(h.normal.y), double(h.normal.z));
+                h.prim & PRIM_INDEX_MASK, h.material, json(material_name(scene, h.material)).dump().c_str(), digits,
+                w.x, digits, w.y, digits, w.z, double(h.position.w), double(h.normal.x), double(h.normal.y),
+                double(h.normal.z));
   return line + buf;
 }
 

@@ -24,7 +24,7 @@ struct PixelCoord {
 
 struct Pick {
   PixelCoord pixel;
-  GBufferSample hit;  // hit.prim == PRIM_NONE for a miss
+  GBufferSample hit;  // hit.prim == PRIM_NONE for a miss; hit.position in the scene's working frame (Scene::origin)
 };
 
 // Pixels from a text file, one "X Y" per line ('#' comments, blank lines skipped). InputError names file and line.
@@ -35,8 +35,10 @@ std::vector<Pick> pick_pixels(const Scene& scene, const std::vector<PixelCoord>&
 
 // Text: one line per pick, "X Y: miss" or
 //   "X Y: object I NAME, sphere J, material K NAME, point PX PY PZ, distance T, normal NX NY NZ"
-// (names JSON-quoted). JSON: one array of objects {"x", "y", "hit": false} or with "object": {"index", "name"},
-// "primitive": {"kind", "index"}, "material": {"index", "name"}, "point", "distance", "normal".
+// (names JSON-quoted). The point is in world coordinates (the working-frame hit plus Scene::origin, in double),
+// printed to 7 significant digits, or 17 for a scene that was moved to a working origin. JSON: one array of objects
+// {"x", "y", "hit": false} or with "object": {"index", "name"}, "primitive": {"kind", "index"}, "material": {"index",
+// "name"}, "point", "distance", "normal".
 std::string format_picks(const Scene& scene, const std::vector<Pick>& picks, bool json);
 
 }  // namespace raytree

@@ -30,14 +30,21 @@ const std::vector<AovInfo>& aov_table() {
 
 float id_value(uint id) { return id == NO_INDEX ? -1.0f : float(id); }
 
+// A hit's position in world coordinates: its working-frame position plus the origin, in double.
+void append_world_position(const GBufferSample& s, const glm::dvec3& origin, std::vector<float>& out) {
+  glm::dvec3 world =
+      glm::dvec3(s.position.x, s.position.y, s.position.z) + (s.prim == PRIM_NONE ? glm::dvec3(0.0) : origin);
+  out.insert(out.end(), {float(world.x), float(world.y), float(world.z)});
+}
+
 // Appends AOV `bit`'s channel values of sample s.
-void append_values(uint bit, const GBufferSample& s, std::vector<float>& out) {
+void append_values(uint bit, const GBufferSample& s, const glm::dvec3& origin, std::vector<float>& out) {
   switch (bit) {
     case AOV_DEPTH:
       out.push_back(s.position.w);
       break;
     case AOV_POSITION:
-      out.insert(out.end(), {s.position.x, s.position.y, s.position.z});
+      append_world_position(s, origin, out);
       break;
     case AOV_NORMAL:
       out.insert(out.end(), {s.normal.x, s.normal.y, s.normal.z});
@@ -93,7 +100,7 @@ Channels aov_channels(const GBuffer& g, uint aovs) {
   ch.data.reserve(g.samples.size() * ch.names.size());
   for (const GBufferSample& s : g.samples)
     for (const AovInfo& a : aov_table())
-      if (aovs & a.bit) append_values(a.bit, s, ch.data);
+      if (aovs & a.bit) append_values(a.bit, s, g.origin, ch.data);
   return ch;
 }
 

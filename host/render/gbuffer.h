@@ -3,6 +3,7 @@
 // EXR output, or beside a PNG or HDR output as one EXR per AOV (README.md, "AOVs").
 #pragma once
 
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,12 @@ enum AovBits : uint {
 // empty name and listing the valid ones.
 uint parse_aovs(const std::string& list);
 
-// One GBufferSample per pixel, (x, y) at y * width + x, (0, 0) top-left; the misses of gbuffer_miss().
+// One GBufferSample per pixel, (x, y) at y * width + x, (0, 0) top-left; the misses of gbuffer_miss(). The samples'
+// positions are in the scene's working frame (floating_origin.h); `origin` (the scene's, Scene::origin, set by whoever
+// asks for the G-buffer; reset() keeps it) takes them back to world coordinates, in double, when they are written.
 struct GBuffer {
   int width = 0, height = 0;
+  glm::dvec3 origin{0.0};
   std::vector<GBufferSample> samples;
   void reset(int w, int h);
   const GBufferSample& at(int x, int y) const { return samples[size_t(y) * size_t(width) + size_t(x)]; }
@@ -34,7 +38,8 @@ struct GBuffer {
 
 // The channels of the AOVs in `aovs`, in the order depth, position, normal, albedo, object, material:
 // Z; P.X P.Y P.Z; N.X N.Y N.Z; albedo.R albedo.G albedo.B; objectId; materialId. Ids are floats holding the
-// integer, -1 for misses.
+// integer, -1 for misses. P is in world coordinates (the sample's position plus g.origin, in double, rounded to the
+// float of the EXR channel); misses keep 0.
 Channels aov_channels(const GBuffer& g, uint aovs);
 
 // The file each AOV goes to beside a non-EXR output: OUT without its extension, then ".NAME.exr"

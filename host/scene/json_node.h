@@ -46,12 +46,15 @@ class Node {
     if (!j_.is_array()) fail("expected an array");
     return j_.size();
   }
-  float number() const {
+  // A number in double, as the file holds it (positions and transforms are kept in double until they are moved to
+  // the working frame, floating_origin.h); number() rounds it to float.
+  double real() const {
     if (!j_.is_number()) fail("expected a number");
     double v = j_.get<double>();
     if (!std::isfinite(v) || std::fabs(v) > 3.0e38) fail("must be a finite number");
-    return float(v);
+    return v;
   }
+  float number() const { return float(real()); }
   float positive() const {
     float v = number();
     if (!(v > 0.0f)) fail("must be > 0");
@@ -75,6 +78,11 @@ class Node {
     if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers");
     return glm::vec3(at(0).number(), at(1).number(), at(2).number());
   }
+  // A position in world coordinates, in double.
+  glm::dvec3 point() const {
+    if (!j_.is_array() || j_.size() != 3) fail("expected an array of 3 numbers");
+    return glm::dvec3(at(0).real(), at(1).real(), at(2).real());
+  }
   glm::vec3 colour() const {
     glm::vec3 c = vec3();
     if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) fail("colour components must be >= 0");
@@ -94,7 +102,7 @@ class Node {
 };
 
 // A "transform" object: {"translate": [x, y, z], "rotate": {"axis": [x, y, z], "degrees": a}, "scale": s or [sx, sy,
-// sz]}, applied scale first, then rotation, then translation.
-glm::mat4 read_transform(const Node& n);
+// sz]}, applied scale first, then rotation, then translation; composed in double.
+glm::dmat4 read_transform(const Node& n);
 
 }  // namespace raytree

@@ -9,6 +9,8 @@
 // The file is read into memory first, through zlib when its name ends in .gz (sponza.obj.gz), and parsed from
 // there; its mtllib files are looked up in the OBJ file's directory, and one that is missing is a warning (its
 // faces get the "default" material), as are tinyobjloader's other complaints.
+// Positions are read in double (Debian's tinyobjloader_double, real_t = double) and transformed in double, so a
+// mesh far from the origin reaches the working frame (floating_origin.h) with the precision its file gives it.
 #include <tiny_obj_loader.h>
 #include <cmath>
 #include <filesystem>
@@ -22,16 +24,16 @@
 
 namespace raytree {
 
-static float mean3(const float* v) { return (v[0] + v[1] + v[2]) / 3.0f; }
+static float mean3(const tinyobj::real_t* v) { return (float(v[0]) + float(v[1]) + float(v[2])) / 3.0f; }
 
 static Material from_mtl(const tinyobj::material_t& mtl) {
   Material m = default_material();
-  m.color = make_float4(mtl.diffuse[0], mtl.diffuse[1], mtl.diffuse[2], 0.0f);
+  m.color = make_float4(float(mtl.diffuse[0]), float(mtl.diffuse[1]), float(mtl.diffuse[2]), 0.0f);
   m.kd = mean3(mtl.diffuse) > 0.0f ? 1.0f : 0.0f;
   m.ka = mean3(mtl.ambient);
   m.ks = mean3(mtl.specular);
-  m.shininess = mtl.shininess > 0.0f ? mtl.shininess : 1.0f;
-  m.emission = make_float4(mtl.emission[0], mtl.emission[1], mtl.emission[2], 0.0f);
+  m.shininess = mtl.shininess > 0.0 ? float(mtl.shininess) : 1.0f;
+  m.emission = make_float4(float(mtl.emission[0]), float(mtl.emission[1]), float(mtl.emission[2]), 0.0f);
   return m;
 }
 
@@ -40,7 +42,7 @@ namespace {
 // The vertex normals and texture coordinates of a face, where all three corners have them (vn and vt).
 class FaceAttributes {
  public:
-  FaceAttributes(const tinyobj::attrib_t& attrib, const glm::mat4& xf, const std::string& path)
+  FaceAttributes(const tinyobj::attrib_t& attrib, const glm::dmat4& xf, const std::string& path)
       : attrib_(attrib), normal_xf_(glm::inverse(glm::transpose(glm::mat3(xf)))), path_(path) {}
 
   // Gives t (whose corners are corners[0..2]) its attributes, if its corners have any.
@@ -69,14 +71,15 @@ class FaceAttributes {
   // A unit normal; one that is zero or not finite is replaced by the face normal ng.
   glm::vec3 normal(int i, size_t face, glm::vec3 ng) const {
     if (size_t(i) >= attrib_.normals.size() / 3) missing("normal (vn)", face);
-    const float* v = &attrib_.normals[3 * size_t(i)];
-    glm::vec3 n = normal_xf_ * glm::vec3(v[0], v[1], v[2]);
+    const tinyobj::real_t* v = &attrib_.normals[3 * size_t(i)];
+    glm::vec3 n = normal_xf_ * glm::vec3(float(v[0]), float(v[1]), float(v[2]));
     float len = glm::length(n);
     return len > 0.0f && std::isfinite(len) ? n / len : ng;
   }
   float4 texcoord(int i, size_t face) const {
     if (size_t(i) >= attrib_.texcoords.size() / 2) missing("texture coordinate (vt)", face);
-    return make_float4(attrib_.texcoords[2 * size_t(i)], attrib_.texcoords[2 * size_t(i) + 1], 0.0f, 0.0f);
+    return make_float4(float(attrib_.texcoords[2 * size_t(i)]), float(attrib_.texcoords[2 * size_t(i) + 1]), 0.0f,
+                       0.0f);
   }
 
   const tinyobj::attrib_t& attrib_;
@@ -103,8 +106,9 @@ void print_obj_warnings(const std::string& path, const std::string& warnings) {
   std::string line;
   int count = 0;
   while (std::getline(lines, line))
-    if (!line.empty() && count++ < shown) std::cerr << "warning: " << path << ": " << line << "\n";
-  if (count > shown) std::cerr << "warning: " << path << ": " << (count - shown) << " more OBJ/MTL warning(s)\n";
+    if (!line.empty() && count++ < shown) loader_warnings() << "warning: " << path << ": " << line << "\n";
+  if (count > shown)
+    loader_warnings() << "warning: " << path << ": " << (count - shown) << " more OBJ/MTL warning(s)\n";
 }
 
 // Parses the OBJ text of the file (gunzipped if its name ends in .gz) with its polygons triangulated, and the
@@ -123,7 +127,7 @@ ObjFile parse_obj_file(const std::string& path) {
 
 }  // namespace
 
-uint append_obj_mesh(Scene& scene, const std::string& path, const glm::mat4& xf, const MeshMaterials& mm) {
+uint append_obj_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
   const ObjFile obj = parse_obj_file(path);
   const tinyobj::attrib_t& attrib = obj.attrib;
@@ -154,9 +158,9 @@ uint append_obj_mesh(Scene& scene, const std::string& path, const glm::mat4& xf,
   auto vertex = [&](const tinyobj::index_t& idx, size_t face) {
     if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= num_vertices)
       throw InputError(path + ": face " + std::to_string(face + 1) + " refers to a vertex that does not exist");
-    const float* p = &attrib.vertices[3 * size_t(idx.vertex_index)];
-    glm::vec4 q = xf * glm::vec4(p[0], p[1], p[2], 1.0f);
-    return make_float4(q.x, q.y, q.z, 0.0f);
+    const tinyobj::real_t* p = &attrib.vertices[3 * size_t(idx.vertex_index)];
+    glm::dvec4 q = xf * glm::dvec4(p[0], p[1], p[2], 1.0);
+    return make_float4(float(q.x), float(q.y), float(q.z), 0.0f);
   };
   FaceAttributes attributes(attrib, xf, path);
   size_t face_no = 0;

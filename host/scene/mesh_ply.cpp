@@ -4,7 +4,8 @@
 // nx ny nz (vertex normals, shaded with SHADING_PHONG), and the face element's vertex_indices (or vertex_index)
 // list; every other element and property is read past. Faces of more than 3 vertices become a fan from their
 // first vertex: PLY faces are convex by convention. Errors name the file and the line (ascii) or the element and
-// its 0-based index (binary), and what is wrong.
+// its 0-based index (binary), and what is wrong. Positions are read and transformed in double (a float64 property
+// keeps its precision until the working frame, floating_origin.h, rounds it once).
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -51,7 +52,7 @@ struct PlyHeader {
 
 // What raytree keeps of a PLY file.
 struct PlyMesh {
-  std::vector<glm::vec3> positions;
+  std::vector<glm::dvec3> positions;
   std::vector<glm::vec3> normals;   // one per position, or none
   std::vector<uint32_t> triangles;  // 3 vertex indices per triangle
 };
@@ -257,15 +258,15 @@ class AsciiSource {
     if (p_ == end_)
       fail("the file ends early (the header promises " + std::to_string(e.count) + " " + e.name + " elements)");
   }
-  float real(PlyType) {
+  double real(PlyType) {
     std::string_view t = token();
-    float v = 0.0f;
+    double v = 0.0;
     const char* first = t.data() + (t[0] == '+');
     auto [end, ec] = std::from_chars(first, t.data() + t.size(), v);
     if (ec == std::errc::invalid_argument || end != t.data() + t.size())
       fail("'" + std::string(t) + "' is not a number");
     if (ec == std::errc::result_out_of_range)
-      return std::strtof(std::string(t).c_str(), nullptr);  // 0, denormal or inf
+      return std::strtod(std::string(t).c_str(), nullptr);  // 0, denormal or inf
     return v;
   }
   int64_t integer(PlyType) {
@@ -320,7 +321,7 @@ class BinarySource {
         swap_((h.format == PlyFormat::binary_big_endian) != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)) {}
 
   void begin(const PlyElement& e, size_t index) { place_ = {&e, index}; }
-  float real(PlyType t) { return value<float>(t); }
+  double real(PlyType t) { return value<double>(t); }
   int64_t integer(PlyType t) { return value<int64_t>(t); }
   void skip(PlyType t) {
     static const size_t sizes[] = {1, 1, 2, 2, 4, 4, 4, 8};
@@ -404,7 +405,7 @@ void read_vertices(Source& src, const PlyElement& e, PlyMesh& mesh) {
   if (normals) mesh.normals.resize(e.count);
   for (size_t i = 0; i < e.count; ++i) {
     src.begin(e, i);
-    float v[6] = {};
+    double v[6] = {};
     for (size_t k = 0; k < e.properties.size(); ++k) {
       if (role[k] >= 0)
         v[role[k]] = src.real(e.properties[k].type);
@@ -412,8 +413,8 @@ void read_vertices(Source& src, const PlyElement& e, PlyMesh& mesh) {
         skip_property(src, e.properties[k]);
     }
     src.end();
-    mesh.positions[i] = glm::vec3(v[0], v[1], v[2]);
-    if (normals) mesh.normals[i] = glm::vec3(v[3], v[4], v[5]);
+    mesh.positions[i] = glm::dvec3(v[0], v[1], v[2]);
+    if (normals) mesh.normals[i] = glm::vec3(float(v[3]), float(v[4]), float(v[5]));
   }
 }
 
@@ -475,9 +476,9 @@ PlyMesh read_body(Source src, const PlyHeader& h) {
 
 // The triangles of a mesh, transformed by xf; with vertex normals (by the inverse transpose of xf, normalised; a
 // vertex normal that is zero or not finite is replaced by the face normal) and Phong shading if it has them.
-void append_triangles(Scene& scene, const PlyMesh& mesh, const glm::mat4& xf, uint material, uint object) {
+void append_triangles(Scene& scene, const PlyMesh& mesh, const glm::dmat4& xf, uint material, uint object) {
   std::vector<float4> p(mesh.positions.size());
-  for (size_t i = 0; i < p.size(); ++i) p[i] = to_float4(glm::vec3(xf * glm::vec4(mesh.positions[i], 1.0f)));
+  for (size_t i = 0; i < p.size(); ++i) p[i] = to_float4(glm::vec3(xf * glm::dvec4(mesh.positions[i], 1.0)));
   glm::mat3 nxf = glm::inverse(glm::transpose(glm::mat3(xf)));
   scene.triangles.reserve(scene.triangles.size() + mesh.triangles.size() / 3);
   for (size_t t = 0; t < mesh.triangles.size(); t += 3) {
@@ -501,7 +502,7 @@ void append_triangles(Scene& scene, const PlyMesh& mesh, const glm::mat4& xf, ui
 
 }  // namespace
 
-uint append_ply_mesh(Scene& scene, const std::string& path, const glm::mat4& xf, const MeshMaterials& mm) {
+uint append_ply_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
   std::string data = read_file_bytes(path);
   PlyHeader header = PlyHeaderParser(data, path).parse();

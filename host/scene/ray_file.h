@@ -2,6 +2,7 @@
 // that the loaders library (and its fuzz target) can read them without OpenCL or Embree.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,10 @@ namespace raytree {
 
 // Rays from a text file (one per line: ox oy oz dx dy dz [tmin tmax]; '#' comments; nan, inf, -inf and
 // denormals allowed) or a .bin file (little-endian float32, 8 per ray). InputError names file and line.
-std::vector<Ray> read_rays(const std::string& path);
+// Origins are world coordinates, moved to the working frame of `origin` (Scene::origin, floating_origin.h) in double
+// before they are rounded to float: text origins are parsed in double; .bin origins are float32 already, so they
+// carry float's rounding at their world position (ulp(|o|) / 2: 0.004 at 1e5) before they move. Directions and
+// tmin, tmax do not change, so neither do the t of the hits.
+std::vector<Ray> read_rays(const std::string& path, const glm::dvec3& origin = glm::dvec3(0.0));
 
 }  // namespace raytree

@@ -1,5 +1,6 @@
-// scene.cpp: scene-wide helpers: loading by extension, the device camera, constants, and dropping invalid
-// primitives before the BVH build.
+// scene.cpp: scene-wide helpers: loading by extension (one reading in a given frame; load_scene, which chooses the
+// frame, is in floating_origin.cpp), the device camera, constants, and dropping invalid primitives before the BVH
+// build.
 #include "scene/scene.h"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <ostream>
 #include <utility>
 
+#include "scene/floating_origin.h"
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
 
@@ -23,19 +25,20 @@ static std::string format_extension(const std::string& path) {
   return std::filesystem::path(name).extension().string();
 }
 
-Scene load_scene(const std::string& path) {
+Scene load_scene_in_frame(const std::string& path, const glm::dvec3& origin) {
   std::string ext = format_extension(path);
   Scene scene;
   if (ext == ".json") {
-    scene = load_json_scene(path);
+    scene = load_json_scene(path, origin);
   } else if (ext == ".nff") {
-    scene = load_nff_scene(path);
+    scene = load_nff_scene(path, origin);
   } else if (ext == ".obj" || ext == ".obj.gz" || ext == ".ply" || ext == ".ply.gz") {
     scene.path = path;
-    append_mesh_file(scene, path, glm::mat4(1.0f), MeshMaterials{});
+    scene.origin = origin;
+    append_mesh_file(scene, path, world_to_frame(origin), MeshMaterials{});
     add_default_camera_and_light(scene);
   } else if (ext == ".gltf" || ext == ".glb") {
-    scene = load_gltf_scene(path);
+    scene = load_gltf_scene(path, origin);
   } else {
     throw InputError(path + ": unknown scene format '" + ext +
                      "' (expected .json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)");
@@ -43,7 +46,7 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
-uint append_mesh_file(Scene& scene, const std::string& path, const glm::mat4& xf, const MeshMaterials& mm) {
+uint append_mesh_file(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
   std::string ext = format_extension(path);
   if (ext == ".obj" || ext == ".obj.gz") return append_obj_mesh(scene, path, xf, mm);
   if (ext == ".ply" || ext == ".ply.gz") return append_ply_mesh(scene, path, xf, mm);

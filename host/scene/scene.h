@@ -58,6 +58,9 @@ uint light_sample_count(uint type, int requested);
 
 struct Scene {
   std::string path;  // the file it was loaded from
+  // The working origin (host/scene/floating_origin.h): every position below is world - origin, rounded once to float
+  // from double; 0 for a scene around the world origin.
+  glm::dvec3 origin{0.0};
   CameraSpec camera;
   glm::vec3 background{0.0f};
   glm::vec3 ambient{0.0f};  // Ia
@@ -93,7 +96,10 @@ std::string material_name(const Scene& scene, uint index);
 
 // Loads a scene by file extension: .json (raytree's own format, README.md, "Scene format"), .nff (Haines' NFF),
 // .gltf/.glb (glTF 2.0, README.md, "glTF 2.0"), or .obj, .obj.gz, .ply, .ply.gz (a bare mesh, which gets a default
-// camera framing it and a headlight). Throws InputError naming the file and place.
+// camera framing it and a headlight). Throws InputError naming the file and place. Positions are read in double and
+// stored relative to the working origin (Scene::origin, chosen by choose_working_origin in floating_origin.h): a
+// scene away from the world origin is read again in its working frame (twice in all; three times for a scene smaller
+// than float's step at its position); a scene around the origin is read once.
 Scene load_scene(const std::string& path);
 
 // Drops triangles that are degenerate (zero area) or non-finite and spheres that are non-finite or have no

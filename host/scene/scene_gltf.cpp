@@ -29,6 +29,7 @@
 #include <limits>
 #include <optional>
 
+#include "scene/floating_origin.h"
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/run_limits.h"
@@ -51,7 +52,7 @@ const char* const kSupportedExtensions[] = {"KHR_lights_punctual", "KHR_material
 std::string idx(const char* array, size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
 void warn(const std::string& file, const std::string& where, const std::string& what) {
-  std::cerr << "warning: " << file << ": " << where << ": " << what << "\n";
+  loader_warnings() << "warning: " << file << ": " << where << ": " << what << "\n";
 }
 
 // The parsed file and what every step needs to report a problem in it.
@@ -320,9 +321,11 @@ std::optional<PrimitiveData> read_primitive(const Gltf& g, size_t mesh, size_t p
 // ---------------------------------------------------------------------------------------------------------
 // Nodes
 
+// A node's world transform is kept in double (node translations are doubles in the file), so a scene far from the
+// origin reaches the working frame (floating_origin.h) as precisely as the file places it.
 struct PlacedNode {
   size_t node;
-  glm::mat4 world;
+  glm::dmat4 world;
 };
 
 std::vector<double> checked_vector(const Gltf& g, const std::vector<double>& v, size_t size, const std::string& where) {
@@ -334,21 +337,23 @@ std::vector<double> checked_vector(const Gltf& g, const std::vector<double>& v, 
 
 glm::vec3 vec3_of(const std::vector<double>& v) { return glm::vec3(float(v[0]), float(v[1]), float(v[2])); }
 
-glm::mat4 local_transform(const Gltf& g, size_t index) {
+glm::dvec3 dvec3_of(const std::vector<double>& v) { return glm::dvec3(v[0], v[1], v[2]); }
+
+glm::dmat4 local_transform(const Gltf& g, size_t index) {
   const tinygltf::Node& n = g.model.nodes[index];
   std::string where = idx("nodes", index);
   if (!n.matrix.empty())
-    return glm::mat4(glm::make_mat4(checked_vector(g, n.matrix, 16, where + ".matrix").data()));  // column-major
-  glm::mat4 m(1.0f);
+    return glm::make_mat4(checked_vector(g, n.matrix, 16, where + ".matrix").data());  // column-major
+  glm::dmat4 m(1.0);
   if (!n.translation.empty())
-    m = glm::translate(m, vec3_of(checked_vector(g, n.translation, 3, where + ".translation")));
+    m = glm::translate(m, dvec3_of(checked_vector(g, n.translation, 3, where + ".translation")));
   if (!n.rotation.empty()) {
     std::vector<double> q = checked_vector(g, n.rotation, 4, where + ".rotation");  // x y z w
-    glm::quat r{float(q[3]), float(q[0]), float(q[1]), float(q[2])};                // glm takes w first
-    if (!(glm::length(r) > 0.0f)) g.fail(where + ".rotation", "must not be the zero quaternion");
+    glm::dquat r{q[3], q[0], q[1], q[2]};                                           // glm takes w first
+    if (!(float(glm::length(r)) > 0.0f)) g.fail(where + ".rotation", "must not be the zero quaternion");
     m = m * glm::mat4_cast(glm::normalize(r));
   }
-  if (!n.scale.empty()) m = glm::scale(m, vec3_of(checked_vector(g, n.scale, 3, where + ".scale")));
+  if (!n.scale.empty()) m = glm::scale(m, dvec3_of(checked_vector(g, n.scale, 3, where + ".scale")));
   return m;
 }
 
@@ -377,11 +382,11 @@ std::vector<PlacedNode> place_nodes(const Gltf& g) {
   struct Pending {
     int node;
     std::string where;
-    glm::mat4 parent;
+    glm::dmat4 parent;
   };
   std::vector<Pending> stack;
   std::vector<std::pair<int, std::string>> roots = root_nodes(g);
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({it->first, it->second, glm::mat4(1.0f)});
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({it->first, it->second, glm::dmat4(1.0)});
   std::vector<bool> seen(g.model.nodes.size(), false);
   std::vector<PlacedNode> placed;
   while (!stack.empty()) {
@@ -390,7 +395,7 @@ std::vector<PlacedNode> place_nodes(const Gltf& g) {
     size_t n = g.check_index(p.node, g.model.nodes.size(), "nodes", p.where);
     if (seen[n]) g.fail(p.where, idx("nodes", n) + " is reached twice (a node has one parent at most and no cycles)");
     seen[n] = true;
-    glm::mat4 world = p.parent * local_transform(g, n);
+    glm::dmat4 world = p.parent * local_transform(g, n);
     placed.push_back({n, world});
     const std::vector<int>& children = g.model.nodes[n].children;
     for (size_t c = children.size(); c-- > 0;)
@@ -550,7 +555,7 @@ Material phong_from_pbr(const PbrParams& p) {
 // Cameras and lights
 
 // The camera of a perspective camera node, looking down the node's -Z with +Y up; nothing for orthographic ones.
-std::optional<CameraSpec> read_camera(const Gltf& g, size_t node, const glm::mat4& world) {
+std::optional<CameraSpec> read_camera(const Gltf& g, size_t node, const glm::dmat4& world) {
   std::string where = idx("nodes", node) + ".camera";
   size_t c = g.check_index(g.model.nodes[node].camera, g.model.cameras.size(), "cameras", where);
   const tinygltf::Camera& cam = g.model.cameras[c];
@@ -572,7 +577,7 @@ std::optional<CameraSpec> read_camera(const Gltf& g, size_t node, const glm::mat
   glm::vec3 forward = axes * glm::vec3(0.0f, 0.0f, -1.0f), up = axes * glm::vec3(0.0f, 1.0f, 0.0f);
   if (!(glm::length(glm::cross(forward, up)) > 0.0f) || !std::isfinite(glm::length(forward) + glm::length(up)))
     g.fail(where, "the node's transform is singular: no view direction");
-  spec.position = glm::vec3(world[3]);
+  spec.position = glm::vec3(world[3]);  // world: already in the working frame
   spec.look_at = spec.position + glm::normalize(forward);
   spec.up = glm::normalize(up);
   return spec;
@@ -590,7 +595,7 @@ int node_light(const Gltf& g, size_t node) {
   return light;
 }
 
-Light read_light(const Gltf& g, size_t index, const glm::mat4& world) {
+Light read_light(const Gltf& g, size_t index, const glm::dmat4& world) {
   const tinygltf::Light& gl = g.model.lights[index];
   std::string where = "extensions.KHR_lights_punctual." + idx("lights", index);
   std::vector<double> color =
@@ -642,7 +647,7 @@ class GltfReader {
         textures_(g_.model.images.size(), -1) {}
 
   // Appends the triangles of every node with a mesh; returns the object index of the first.
-  uint append_meshes(const glm::mat4& xf) {
+  uint append_meshes(const glm::dmat4& xf) {
     std::optional<uint> first;
     for (const PlacedNode& p : nodes_) {
       int mesh = g_.model.nodes[p.node].mesh;
@@ -658,11 +663,11 @@ class GltfReader {
     return *first;
   }
 
-  // The first perspective camera node in the scene's depth-first order, if any.
-  bool read_first_camera() {
+  // The first perspective camera node in the scene's depth-first order, if any, in the frame of xf.
+  bool read_first_camera(const glm::dmat4& xf) {
     for (const PlacedNode& p : nodes_) {
       if (g_.model.nodes[p.node].camera < 0) continue;
-      if (std::optional<CameraSpec> c = read_camera(g_, p.node, p.world)) {
+      if (std::optional<CameraSpec> c = read_camera(g_, p.node, xf * p.world)) {
         scene_.camera = *c;
         return true;
       }
@@ -670,10 +675,10 @@ class GltfReader {
     return false;
   }
 
-  void read_lights() {
+  void read_lights(const glm::dmat4& xf) {
     for (const PlacedNode& p : nodes_)
       if (int light = node_light(g_, p.node); light >= 0)
-        scene_.lights.push_back(read_light(g_, size_t(light), p.world));
+        scene_.lights.push_back(read_light(g_, size_t(light), xf * p.world));
   }
 
  private:
@@ -695,11 +700,11 @@ class GltfReader {
     return uint(scene_.object_names.size() - 1);
   }
 
-  void append_primitive(const PrimitiveData& prim, const glm::mat4& world, uint object) {
+  void append_primitive(const PrimitiveData& prim, const glm::dmat4& world, uint object) {
     uint material = scene_material(prim.material);
     glm::mat3 normal_xf = glm::inverseTranspose(glm::mat3(world));
     std::vector<glm::vec3> p(prim.positions.size()), n(prim.normals.size());
-    for (size_t i = 0; i < p.size(); ++i) p[i] = glm::vec3(world * glm::vec4(prim.positions[i], 1.0f));
+    for (size_t i = 0; i < p.size(); ++i) p[i] = glm::vec3(world * glm::dvec4(prim.positions[i], 1.0));
     for (size_t i = 0; i < n.size(); ++i) n[i] = normal_xf * prim.normals[i];
     bool has_attributes = !n.empty() || !prim.uvs.empty();
     for (size_t t = 0; t < prim.indices.size(); t += 3) {
@@ -774,13 +779,15 @@ class GltfReader {
 
 }  // namespace
 
-Scene load_gltf_scene(const std::string& path) {
+Scene load_gltf_scene(const std::string& path, const glm::dvec3& origin) {
   Scene scene;
   scene.path = path;
+  scene.origin = origin;
   GltfReader reader(scene, path, MeshMaterials{});
-  reader.append_meshes(glm::mat4(1.0f));
-  bool has_camera = reader.read_first_camera();
-  reader.read_lights();
+  glm::dmat4 frame = world_to_frame(origin);
+  reader.append_meshes(frame);
+  bool has_camera = reader.read_first_camera(frame);
+  reader.read_lights(frame);
   if (!has_camera) add_default_camera(scene);  // add only what is missing
   if (scene.lights.empty()) {
     add_headlight(scene);  // for the file's camera, if it has one
@@ -789,7 +796,7 @@ Scene load_gltf_scene(const std::string& path) {
   return scene;
 }
 
-uint append_gltf_meshes(Scene& scene, const std::string& path, const glm::mat4& xf, const MeshMaterials& mm) {
+uint append_gltf_meshes(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
   return GltfReader(scene, path, mm).append_meshes(xf);
 }
 

@@ -1,6 +1,8 @@
 // scene_json.cpp: the raytree JSON scene format, version 1 (README.md, "Scene format"). Every value is checked:
 // unknown keys, wrong types, non-finite numbers, non-positive sizes and zero-length directions are errors
-// that name the file and the JSON path (e.g. "whitted.json: /objects/2/radius: must be > 0").
+// that name the file and the JSON path (e.g. "whitted.json: /objects/2/radius: must be > 0"). Positions and
+// transforms are read in double and moved to the working frame (floating_origin.h) before they become float; the
+// checks on positions are made in double, so they do not depend on the frame.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +10,7 @@
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 
+#include "scene/floating_origin.h"
 #include "scene/json_node.h"
 #include "scene/scene_json_sdf.h"
 #include "scene/scene_loaders.h"
@@ -19,10 +22,11 @@ namespace {
 
 using nlohmann::json;
 
-void read_camera(const Node& n, CameraSpec& cam) {
+void read_camera(const Node& n, CameraSpec& cam, const glm::dvec3& origin) {
   n.object({"position", "look_at", "up", "fov", "width", "height"});
-  cam.position = n["position"].vec3();
-  cam.look_at = n["look_at"].vec3();
+  glm::dvec3 position = n["position"].point(), look_at = n["look_at"].point();
+  cam.position = to_frame(origin, position);
+  cam.look_at = to_frame(origin, look_at);
   if (n.has("up")) cam.up = n["up"].direction();
   if (n.has("fov")) {
     cam.fov_deg = n["fov"].number();
@@ -30,9 +34,9 @@ void read_camera(const Node& n, CameraSpec& cam) {
   }
   if (n.has("width")) cam.width = n["width"].positive_int();
   if (n.has("height")) cam.height = n["height"].positive_int();
-  glm::vec3 w = cam.look_at - cam.position;
-  if (!(glm::length(w) > 0.0f)) n["look_at"].fail("must differ from position");
-  if (!(glm::length(glm::cross(glm::normalize(w), cam.up)) > 1e-6f))
+  glm::dvec3 w = look_at - position;
+  if (!(glm::length(w) > 0.0)) n["look_at"].fail("must differ from position");
+  if (!(glm::length(glm::cross(glm::normalize(w), glm::dvec3(cam.up))) > 1e-6))
     n["up"].fail("must not be parallel to the view direction");
 }
 
@@ -111,14 +115,14 @@ void read_attenuation(const Node& n, Light& l) {
   if (l.kc + l.kl + l.kq <= 0.0f) a.fail("kc, kl and kq must not all be 0");
 }
 
-Light read_light(const Node& n) {
+Light read_light(const Node& n, const glm::dvec3& origin) {
   if (!n.raw().is_object()) n.fail("expected an object");
   std::string type = n["type"].str();
   Light l{};
   if (type == "point") {
     n.object({"type", "position", "intensity", "attenuation"});
     l.type = LIGHT_POINT;
-    l.position = to_float4(n["position"].vec3());
+    l.position = to_float4(to_frame(origin, n["position"].point()));
     read_attenuation(n, l);
   } else if (type == "directional") {
     n.object({"type", "direction", "intensity"});
@@ -128,7 +132,7 @@ Light read_light(const Node& n) {
   } else if (type == "spot") {
     n.object({"type", "position", "direction", "intensity", "attenuation", "inner_angle", "outer_angle", "falloff"});
     l.type = LIGHT_SPOT;
-    l.position = to_float4(n["position"].vec3());
+    l.position = to_float4(to_frame(origin, n["position"].point()));
     l.direction = to_float4(n["direction"].direction());
     read_attenuation(n, l);
     float outer = n["outer_angle"].positive();
@@ -140,21 +144,22 @@ Light read_light(const Node& n) {
     l.falloff = n.has("falloff") ? n["falloff"].non_negative() : 1.0f;
   } else if (type == "quad" || type == "triangle") {
     n.object({"type", "corner", "edge1", "edge2", "vertices", "intensity", "samples"});
-    glm::vec3 o, e1, e2;
+    glm::dvec3 o;
+    glm::vec3 e1, e2;  // edges: differences, taken in double
     if (type == "quad") {
-      o = n["corner"].vec3();
+      o = n["corner"].point();
       e1 = n["edge1"].vec3();
       e2 = n["edge2"].vec3();
     } else {
       Node v = n["vertices"];
       if (v.array_size() != 3) v.fail("expected 3 vertices");
-      o = v.at(0).vec3();
-      e1 = v.at(1).vec3() - o;
-      e2 = v.at(2).vec3() - o;
+      o = v.at(0).point();
+      e1 = glm::vec3(v.at(1).point() - o);
+      e2 = glm::vec3(v.at(2).point() - o);
     }
     if (!(glm::length(glm::cross(e1, e2)) > 0.0f)) n.fail("the light has no area (parallel or zero-length edges)");
     l.type = type == "quad" ? LIGHT_QUAD : LIGHT_TRIANGLE;
-    l.position = to_float4(o);
+    l.position = to_float4(to_frame(origin, o));
     l.edge1 = to_float4(e1);
     l.edge2 = to_float4(e2);
     l.direction = to_float4(glm::normalize(glm::cross(e1, e2)));
@@ -165,17 +170,18 @@ Light read_light(const Node& n) {
     glm::vec3 helper = std::fabs(normal.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     glm::vec3 t1 = glm::normalize(glm::cross(normal, helper)), t2 = glm::cross(normal, t1);
     l.type = LIGHT_DISC;
-    l.position = to_float4(n["center"].vec3());
+    l.position = to_float4(to_frame(origin, n["center"].point()));
     l.direction = to_float4(normal);
     l.edge1 = to_float4(radius * t1);
     l.edge2 = to_float4(radius * t2);
   } else if (type == "line") {
     n.object({"type", "from", "to", "intensity", "attenuation", "samples"});
-    glm::vec3 a = n["from"].vec3(), b = n["to"].vec3();
-    if (!(glm::length(b - a) > 0.0f)) n["to"].fail("must differ from \"from\"");
+    glm::dvec3 a = n["from"].point(), b = n["to"].point();
+    glm::vec3 edge(b - a);
+    if (!(glm::length(edge) > 0.0f)) n["to"].fail("must differ from \"from\"");
     l.type = LIGHT_LINE;
-    l.position = to_float4(a);
-    l.edge1 = to_float4(b - a);
+    l.position = to_float4(to_frame(origin, a));
+    l.edge1 = to_float4(edge);
     read_attenuation(n, l);
   } else {
     n["type"].fail("unknown light type \"" + type +
@@ -265,7 +271,7 @@ class JsonSceneReader {
     Node version = root["version"];
     if (!version.raw().is_number_integer() || version.raw().get<long long>() != 1)
       version.fail("unsupported scene version (this raytree reads version 1)");
-    read_camera(root["camera"], scene_.camera);
+    read_camera(root["camera"], scene_.camera, scene_.origin);
     if (root.has("background")) scene_.background = root["background"].colour();
     if (root.has("ambient")) scene_.ambient = root["ambient"].colour();
     if (root.has("ray_tree")) read_ray_tree(root["ray_tree"], scene_.ray_tree);
@@ -273,7 +279,7 @@ class JsonSceneReader {
     if (root.has("materials")) read_materials(root["materials"]);
     if (root.has("lights")) {
       Node lights = root["lights"];
-      for (size_t i = 0; i < lights.array_size(); ++i) scene_.lights.push_back(read_light(lights.at(i)));
+      for (size_t i = 0; i < lights.array_size(); ++i) scene_.lights.push_back(read_light(lights.at(i), scene_.origin));
     }
     Node objects = root["objects"];
     for (size_t i = 0; i < objects.array_size(); ++i) read_object(objects.at(i));
@@ -310,7 +316,7 @@ class JsonSceneReader {
     if (type == "sphere") {
       n.object({"type", "name", "center", "radius", "material"});
       Sphere s{};
-      s.center_radius = to_float4(n["center"].vec3(), n["radius"].positive());
+      s.center_radius = to_float4(to_frame(scene_.origin, n["center"].point()), n["radius"].positive());
       s.material = object_material(n);
       s.object = new_object(n, n.path());
       scene_.spheres.push_back(s);
@@ -318,7 +324,7 @@ class JsonSceneReader {
       n.object({"type", "name", "point", "normal", "material"});
       glm::vec3 normal = n["normal"].direction();
       Plane p{};
-      p.normal_d = to_float4(normal, glm::dot(normal, n["point"].vec3()));
+      p.normal_d = to_float4(normal, float(glm::dot(glm::dvec3(normal), n["point"].point() - scene_.origin)));
       p.material = object_material(n);
       p.object = new_object(n, n.path());
       scene_.planes.push_back(p);
@@ -341,7 +347,8 @@ class JsonSceneReader {
       for (auto it = map.raw().begin(); it != map.raw().end(); ++it)
         mm.by_mtl_name[it.key()] = int(material(Node(it.value(), map.path() + "/" + it.key(), file_)));
     }
-    glm::mat4 xf = n.has("transform") ? read_transform(n["transform"]) : glm::mat4(1.0f);
+    glm::dmat4 xf =
+        world_to_frame(scene_.origin) * (n.has("transform") ? read_transform(n["transform"]) : glm::dmat4(1.0));
     MeshShading shading;
     if (n.has("shading")) {
       std::string s = n["shading"].str();
@@ -377,25 +384,25 @@ class JsonSceneReader {
 
 }  // namespace
 
-glm::mat4 read_transform(const Node& n) {
+glm::dmat4 read_transform(const Node& n) {
   n.object({"translate", "rotate", "scale"});
-  glm::mat4 m(1.0f);
-  if (n.has("translate")) m = glm::translate(m, n["translate"].vec3());
+  glm::dmat4 m(1.0);
+  if (n.has("translate")) m = glm::translate(m, n["translate"].point());
   if (n.has("rotate")) {
     Node r = n["rotate"];
     r.object({"axis", "degrees"});
-    m = glm::rotate(m, glm::radians(r["degrees"].number()), r["axis"].direction());
+    m = glm::rotate(m, glm::radians(r["degrees"].real()), glm::dvec3(r["axis"].direction()));
   }
   if (n.has("scale")) {
     Node s = n["scale"];
-    glm::vec3 v = s.raw().is_array() ? s.vec3() : glm::vec3(s.number());
-    if (!(v.x != 0.0f && v.y != 0.0f && v.z != 0.0f)) s.fail("scale factors must be non-zero");
+    glm::dvec3 v = s.raw().is_array() ? s.point() : glm::dvec3(s.real());
+    if (!(float(v.x) != 0.0f && float(v.y) != 0.0f && float(v.z) != 0.0f)) s.fail("scale factors must be non-zero");
     m = glm::scale(m, v);
   }
   return m;
 }
 
-Scene load_json_scene(const std::string& path) {
+Scene load_json_scene(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
@@ -407,6 +414,7 @@ Scene load_json_scene(const std::string& path) {
   }
   Scene scene;
   scene.path = path;
+  scene.origin = origin;
   JsonSceneReader(scene, path).read(doc);
   return scene;
 }

@@ -24,8 +24,8 @@ const PrimitiveKind kOperations[] = {{"union", SDF_UNION},
                                      {"smooth_union", SDF_SMOOTH_UNION}};
 
 // A transform with one scale factor: distances scale back exactly only under uniform scale.
-glm::mat4 read_uniform_transform(const Node& n) {
-  glm::mat4 m = read_transform(n);
+glm::dmat4 read_uniform_transform(const Node& n) {
+  glm::dmat4 m = read_transform(n);
   if (!n.has("scale")) return m;
   Node s = n["scale"];
   glm::vec3 v = s.raw().is_array() ? s.vec3() : glm::vec3(s.number());

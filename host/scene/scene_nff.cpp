@@ -23,7 +23,9 @@
 //     (normalised) as vertex normals and SHADING_PHONG.
 // Each primitive is an object of its own, named FILE:LINE. "#" starts a comment that runs to the end of the line.
 // Tokens are read across lines, so a count that does not match the data shows up as a misplaced token; every
-// error names the file and line and what is wrong.
+// error names the file and line and what is wrong. Positions are parsed in double and moved to the working frame
+// (floating_origin.h) before they become float; the checks on them (coincident points, polygons without area) are
+// made in double, so they do not depend on the frame.
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -31,9 +33,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
+#include "scene/floating_origin.h"
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/run_limits.h"
@@ -69,7 +73,8 @@ std::vector<Token> tokenize(const std::string& text) {
   return tokens;
 }
 
-bool parse_float(std::string_view s, float& v) {
+template <class T>
+bool parse_number(std::string_view s, T& v) {
   if (!s.empty() && s[0] == '+') s.remove_prefix(1);
   auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   return ec == std::errc() && end == s.data() + s.size() && !s.empty();
@@ -82,14 +87,18 @@ struct Point2 {
 
 double cross2(Point2 o, Point2 a, Point2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
-// The polygon projected onto the coordinate plane its (Newell) normal is closest to, and its orientation there.
-std::vector<Point2> project_polygon(const std::vector<glm::vec3>& pts, double& orientation) {
+// The polygon projected onto the coordinate plane its (Newell) normal is closest to, and its orientation there;
+// both relative to its first vertex, so a polygon far from the origin keeps its shape.
+std::vector<Point2> project_polygon(const std::vector<glm::dvec3>& pts, double& orientation) {
   glm::dvec3 n(0.0);
-  for (size_t i = 0; i < pts.size(); ++i) n += glm::cross(glm::dvec3(pts[i]), glm::dvec3(pts[(i + 1) % pts.size()]));
+  for (size_t i = 0; i < pts.size(); ++i) n += glm::cross(pts[i] - pts[0], pts[(i + 1) % pts.size()] - pts[0]);
   glm::dvec3 a = glm::abs(n);
   int k = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
   std::vector<Point2> p;
-  for (const glm::vec3& q : pts) p.push_back(Point2{q[(k + 1) % 3], q[(k + 2) % 3]});
+  for (const glm::dvec3& v : pts) {
+    glm::dvec3 q = v - pts[0];
+    p.push_back(Point2{q[(k + 1) % 3], q[(k + 2) % 3]});
+  }
   orientation = n[k] > 0.0 ? 1.0 : (n[k] < 0.0 ? -1.0 : 0.0);
   return p;
 }
@@ -117,7 +126,7 @@ constexpr size_t kEarClippingWork = size_t(1) << 25;
 // Ear clipping of a planar polygon: index triples in the polygon's own winding. Collinear vertices are dropped
 // (they bound no area); where no ear is found (a polygon that is not simple) the most convex vertex is clipped,
 // so the loop always ends; past kEarClippingWork the rest of the ring is a fan from its first vertex.
-std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::vec3>& pts) {
+std::vector<std::array<uint32_t, 3>> triangulate_polygon(const std::vector<glm::dvec3>& pts) {
   double orientation = 0.0;
   std::vector<Point2> p = project_polygon(pts, orientation);
   std::vector<std::array<uint32_t, 3>> tris;
@@ -207,8 +216,18 @@ class NffReader {
   float number(const std::string& what) {
     const Token& t = next(what);
     float v = 0.0f;
-    if (!parse_float(t.text, v)) fail(t.line, "expected " + what + ", found '" + std::string(t.text) + "'");
+    if (!parse_number(t.text, v)) fail(t.line, "expected " + what + ", found '" + std::string(t.text) + "'");
     if (!std::isfinite(v)) fail(t.line, what + " must be a finite number");
+    return v;
+  }
+
+  // A coordinate of a position, in double (within float's range, as number()).
+  double coordinate(const std::string& what) {
+    const Token& t = next(what);
+    double v = 0.0;
+    if (!parse_number(t.text, v)) fail(t.line, "expected " + what + ", found '" + std::string(t.text) + "'");
+    if (!std::isfinite(v) || std::fabs(v) > double(std::numeric_limits<float>::max()))
+      fail(t.line, what + " must be a finite number");
     return v;
   }
 
@@ -226,6 +245,14 @@ class NffReader {
     float x = number(what + " (x)"), y = number(what + " (y)"), z = number(what + " (z)");
     return glm::vec3(x, y, z);
   }
+
+  // A position in world coordinates, in double.
+  glm::dvec3 point(const std::string& what) {
+    double x = coordinate(what + " (x)"), y = coordinate(what + " (y)"), z = coordinate(what + " (z)");
+    return glm::dvec3(x, y, z);
+  }
+
+  glm::vec3 local(const glm::dvec3& world) const { return to_frame(scene_.origin, world); }
 
   glm::vec3 colour(const std::string& what) {
     int line = pos_ < tokens_.size() ? tokens_[pos_].line : last_line_;
@@ -252,9 +279,11 @@ class NffReader {
     has_view_ = true;
     CameraSpec& cam = scene_.camera;
     keyword("from");
-    cam.position = vec3("the eye position");
+    glm::dvec3 from = point("the eye position");
     keyword("at");
-    cam.look_at = vec3("the point looked at");
+    glm::dvec3 at = point("the point looked at");
+    cam.position = local(from);
+    cam.look_at = local(at);
     keyword("up");
     cam.up = vec3("the up vector");
     keyword("angle");
@@ -265,9 +294,9 @@ class NffReader {
     cam.width = integer("the x resolution", 1, 65536);
     cam.height = integer("the y resolution", 1, 65536);
     if (!(angle > 0.0f && angle < 180.0f)) fail(line, "the view angle must be between 0 and 180 degrees");
-    glm::vec3 w = cam.look_at - cam.position;
-    if (!(glm::length(w) > 0.0f)) fail(line, "the viewpoint's 'at' must differ from 'from'");
-    if (!(glm::length(glm::cross(glm::normalize(w), cam.up)) > 1e-6f * glm::length(cam.up)))
+    glm::dvec3 w = at - from;
+    if (!(glm::length(w) > 0.0)) fail(line, "the viewpoint's 'at' must differ from 'from'");
+    if (!(glm::length(glm::cross(glm::normalize(w), glm::dvec3(cam.up))) > 1e-6 * glm::length(glm::dvec3(cam.up))))
       fail(line, "the viewpoint's 'up' must be non-zero and not parallel to the view direction");
     cam.up = glm::normalize(cam.up);
     float half = glm::radians(angle) * 0.5f;
@@ -278,7 +307,7 @@ class NffReader {
   void read_light() {
     Light l{};
     l.type = LIGHT_POINT;
-    l.position = to_float4(vec3("the light's position"));
+    l.position = to_float4(local(point("the light's position")));
     l.kc = 1.0f;
     glm::vec3 rgb(1.0f);
     if (pos_ < tokens_.size() && tokens_[pos_].line == tokens_[pos_ - 1].line) rgb = colour("the light's colour");
@@ -309,7 +338,7 @@ class NffReader {
 
   void read_sphere(int line) {
     Sphere s{};
-    glm::vec3 c = vec3("the sphere's centre");
+    glm::vec3 c = local(point("the sphere's centre"));
     float r = number("the sphere's radius");
     if (r == 0.0f) fail(line, "the sphere's radius must not be 0");
     s.center_radius = to_float4(c, std::fabs(r));
@@ -319,14 +348,13 @@ class NffReader {
   }
 
   void read_cone(int line) {
-    glm::vec3 base = vec3("the cone's base centre");
+    glm::dvec3 base = point("the cone's base centre");
     float r0 = std::fabs(number("the cone's base radius"));
-    glm::vec3 apex = vec3("the cone's apex centre");
+    glm::dvec3 apex = point("the cone's apex centre");
     float r1 = std::fabs(number("the cone's apex radius"));
-    float len = glm::length(apex - base);
-    if (!(len > 0.0f)) fail(line, "the cone's base and apex coincide");
+    if (!(glm::length(apex - base) > 0.0)) fail(line, "the cone's base and apex coincide");
     if (r0 == 0.0f && r1 == 0.0f) fail(line, "the cone's radii are both 0");
-    tessellate_cone(base, r0, apex, r1, material(), new_object(line));
+    tessellate_cone(local(base), r0, local(apex), r1, material(), new_object(line));
   }
 
   // The open lateral surface, outward-facing, with the exact surface normals of the cone at the vertices (at a
@@ -361,11 +389,12 @@ class NffReader {
   void read_polygon(int line, bool patch) {
     const char* kind = patch ? "patch" : "polygon";
     int n = integer(std::string("the ") + kind + "'s vertex count", 3, 1 << 20);
-    std::vector<glm::vec3> pts, normals;
+    std::vector<glm::dvec3> pts;
+    std::vector<glm::vec3> normals;
     for (int i = 0; i < n; ++i) {
       std::string vertex =
           std::string("vertex ") + std::to_string(i + 1) + " of the " + kind + " on line " + std::to_string(line);
-      pts.push_back(vec3(vertex));
+      pts.push_back(point(vertex));
       if (!patch) continue;
       glm::vec3 nv = vec3("the normal of " + vertex);
       if (!(glm::length(nv) > 0.0f)) fail(tokens_[pos_ - 1].line, "the normal of " + vertex + " is zero");
@@ -375,7 +404,7 @@ class NffReader {
     if (tris.empty()) fail(line, std::string("the ") + kind + " has no area (its vertices are collinear or coincide)");
     uint mat = material(), object = new_object(line);
     for (const auto& t : tris) {
-      std::array<float4, 3> p = {to_float4(pts[t[0]]), to_float4(pts[t[1]]), to_float4(pts[t[2]])};
+      std::array<float4, 3> p = {to_float4(local(pts[t[0]])), to_float4(local(pts[t[1]])), to_float4(local(pts[t[2]]))};
       if (patch)
         add_triangle(p, {to_float4(normals[t[0]]), to_float4(normals[t[1]]), to_float4(normals[t[2]])}, mat, object);
       else
@@ -402,7 +431,7 @@ class NffReader {
 
 }  // namespace
 
-Scene load_nff_scene(const std::string& path) {
+Scene load_nff_scene(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file");
@@ -411,6 +440,7 @@ Scene load_nff_scene(const std::string& path) {
   if (in.bad()) throw InputError(path + ": cannot read the scene file");
   Scene scene;
   scene.path = path;
+  scene.origin = origin;
   std::string contents = text.str();
   NffReader(scene, path, contents).read();
   return scene;

@@ -18,7 +18,7 @@ struct SdfExpr {
   uint op = SDF_SPHERE;
   float4 params{};
   float k = 0.0f;             // SDF_SMOOTH_UNION: the blend radius, in this node's frame
-  glm::mat4 transform{1.0f};  // this node's frame in its parent's: rotation, uniform scale, translation
+  glm::dmat4 transform{1.0};  // this node's frame in its parent's: rotation, uniform scale, translation (double)
   std::vector<SdfExpr> children;
   std::string path;  // where it was read (the JSON path), for errors
 };
@@ -41,9 +41,11 @@ struct SdfBounds {
   glm::vec3 lo{INFINITY}, hi{-INFINITY};
   bool unbounded = false;
 };
-SdfBounds sdf_bounds(const SdfExpr& e, const glm::mat4& world_from_parent = glm::mat4(1.0f));
+SdfBounds sdf_bounds(const SdfExpr& e, const glm::dmat4& world_from_parent = glm::dmat4(1.0));
 
-// Appends the object to scene.sdf_objects and its nodes to scene.sdf_nodes. Throws SdfError for a tree that is
+// Appends the object to scene.sdf_objects and its nodes to scene.sdf_nodes, in the scene's working frame (the tree's
+// transforms are world transforms: they are composed with world_to_frame(scene.origin) in double, and each
+// primitive's inverse is taken in double, before the rows become float). Throws SdfError for a tree that is
 // unbounded, empty (an intersection of disjoint bounds), too deep for SDF_STACK_SIZE or larger than SDF_MAX_NODES.
 void append_sdf_object(Scene& scene, const SdfExpr& root, uint material, uint object, const SdfSettings& settings);
 
