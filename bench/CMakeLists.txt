@@ -21,3 +21,13 @@ add_executable(raytree_adaptive_report adaptive_report.cpp)
 raytree_use_view(raytree_adaptive_report app)
 target_link_libraries(raytree_adaptive_report PRIVATE raytree_app)
 target_compile_definitions(raytree_adaptive_report PRIVATE RAYTREE_SCENES="${CMAKE_SOURCE_DIR}/scenes")
+
+# The floating origin's offset table for any raytree binary, and pixel-wise image comparison (README.md, "Numerical
+# robustness").
+add_executable(raytree_offset_table offset_table.cpp ${CMAKE_SOURCE_DIR}/tests/offset_scenes.cpp)
+raytree_use_view(raytree_offset_table render)
+target_include_directories(raytree_offset_table PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(raytree_offset_table PRIVATE raytree_render)
+add_executable(raytree_image_diff image_diff.cpp)
+raytree_use_view(raytree_image_diff render)
+target_link_libraries(raytree_image_diff PRIVATE raytree_render)
