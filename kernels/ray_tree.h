@@ -35,25 +35,29 @@ INLINE MediumStack air_medium(void) {
   return m;
 }
 
-/* The index in p.media of the current medium, or -1 for air. */
-INLINE int current_medium(GLOBAL const Material* materials, MediumStack p) {
-  int best = -1;
-  for (uint i = 0; i < p.count; ++i)
-    if (best < 0 || materials[p.media[i]].priority >= materials[p.media[best]].priority) best = (int)i;
+/* The material of the current medium (the highest priority in p, the latest entered among equals), or NO_INDEX
+ * for air. It returns the material, not its slot in p.media, so no caller indexes the stack with a run-time value
+ * after the loop (Mesa's rusticl 22.3 on llvmpipe crashed on that: README.md, "Devices"). */
+INLINE uint current_medium(GLOBAL const Material* materials, MediumStack p) {
+  uint best = NO_INDEX, best_priority = 0;
+  for (uint i = 0; i < p.count; ++i) {
+    uint material = p.media[i], priority = materials[material].priority;
+    if (best == NO_INDEX || priority >= best_priority) best = material, best_priority = priority;
+  }
   return best;
 }
 
 INLINE float medium_ior(GLOBAL const Material* materials, MediumStack p) {
-  int c = current_medium(materials, p);
-  return c < 0 ? 1.0f : materials[p.media[c]].ior;
+  uint c = current_medium(materials, p);
+  return c == NO_INDEX ? 1.0f : materials[c].ior;
 }
 
 /* The share of a ray's weight that survives `dist` through its current medium. */
 INLINE float3 medium_transmittance(GLOBAL const Material* materials, MediumStack p, float dist) {
   if (!FEATURE(FEATURE_REFRACTION)) return make_float3(1.0f, 1.0f, 1.0f);
-  int c = current_medium(materials, p);
-  if (c < 0 || !(dist > 0.0f)) return make_float3(1.0f, 1.0f, 1.0f);
-  float3 a = to_float3(materials[p.media[c]].absorption);
+  uint c = current_medium(materials, p);
+  if (c == NO_INDEX || !(dist > 0.0f)) return make_float3(1.0f, 1.0f, 1.0f);
+  float3 a = to_float3(materials[c].absorption);
   if (a.x + a.y + a.z <= 0.0f) return make_float3(1.0f, 1.0f, 1.0f);
   return exp(-a * fmin(dist, 1e30f));
 }
@@ -83,16 +87,16 @@ typedef struct Interface {
 
 INLINE Interface dielectric_interface(GLOBAL const Material* materials, MediumStack p, uint material, int entering) {
   Interface f;
-  int c = current_medium(materials, p);
+  uint c = current_medium(materials, p);
   uint prio = materials[material].priority;
   if (entering) {
     f.beyond = push_medium(p, material);
-    f.pass = c >= 0 && prio < materials[p.media[c]].priority;
+    f.pass = c != NO_INDEX && prio < materials[c].priority;
     f.n1 = medium_ior(materials, p);
     f.n2 = materials[material].ior;
   } else {
     f.beyond = pop_medium(p, material);
-    f.pass = c >= 0 && p.media[c] != material && prio < materials[p.media[c]].priority;
+    f.pass = c != NO_INDEX && c != material && prio < materials[c].priority;
     f.n1 = materials[material].ior;
     f.n2 = medium_ior(materials, f.beyond);
   }

@@ -2,6 +2,8 @@
 #include "opencl/kernels.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include "opencl/program_loader.h"
 #include "render/render.h"
@@ -24,6 +26,15 @@ constexpr const char* kStageNames[] = {RT_STAGES(RT_STAGE_NAME_)};
 #undef RT_STAGE_NAME_
 
 size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
+
+// $RAYTREE_SYNC_LAUNCHES=1: wait for each launch and name it on stderr, to tell which kernel a driver fails in.
+bool sync_launches() {
+  static const bool on = [] {
+    const char* e = std::getenv("RAYTREE_SYNC_LAUNCHES");
+    return e && *e && std::string(e) != "0";
+  }();
+  return on;
+}
 
 }  // namespace
 
@@ -116,6 +127,11 @@ cl::Event Kernels::enqueue(Kernel k, size_t n) {
   cl_.queue.enqueueNDRangeKernel(kernels_[size_t(k)], cl::NullRange, cl::NDRange(global), cl::NDRange(local), nullptr,
                                  &ev);
   events_.emplace_back(kernel_stage(k), ev);
+  if (sync_launches()) {
+    std::fprintf(stderr, "raytree: launched %s (%zu x %zu)\n", kernel_name(k), global, local);
+    cl_.queue.finish();
+    std::fprintf(stderr, "raytree: finished %s\n", kernel_name(k));
+  }
   return ev;
 }
 
