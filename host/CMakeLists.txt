@@ -67,13 +67,13 @@ add_custom_command(
   COMMENT "Embedding kernels/"
   VERBATIM)
 raytree_module(opencl
-  SOURCES opencl/device_scene.cpp opencl/kernels.cpp opencl/opencl.cpp opencl/program_loader.cpp
+  SOURCES opencl/device_profile.cpp opencl/device_scene.cpp opencl/kernels.cpp opencl/opencl.cpp opencl/program_loader.cpp
           opencl/ray_caster.cpp opencl/ray_queues.cpp opencl/render_opencl.cpp ${KERNEL_CPP}
   DEPS render
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
 raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
-raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp DEPS query LIBS CLI11::CLI11)
+raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp app/devices.cpp DEPS query LIBS CLI11::CLI11)
 
 # `raytree bench` finds ../shared/scenes beside the source tree too, and names the commit it measured (the
 # source tree's HEAD at run time; this configure-time one if git cannot tell then).

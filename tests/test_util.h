@@ -17,6 +17,7 @@
 
 #include "util/errors.h"
 
+#include "render/image_compare.h"
 #include "render/image_io.h"
 #include "render/render.h"
 #include "scene/scene.h"
@@ -110,19 +111,7 @@ inline PathState camera_path_state() {
 
 // The share of pixels that differ by more than `tol` (in 8-bit sRGB steps / 255) in any channel, as a PNG
 // would store them.
-inline double share_of_pixels_differing(const Image& a, const Image& b, float tol = 2.0f / 255.0f) {
-  size_t n = size_t(a.width) * size_t(a.height), bad = 0;
-  for (size_t i = 0; i < n; ++i) {
-    bool differs = false;
-    for (int c = 0; c < 3; ++c) {
-      float ea = std::round(255.0f * srgb_encode(a.rgb[3 * i + c])) / 255.0f;
-      float eb = std::round(255.0f * srgb_encode(b.rgb[3 * i + c])) / 255.0f;
-      differs = differs || std::fabs(ea - eb) > tol + 1e-6f;
-    }
-    bad += differs;
-  }
-  return double(bad) / double(n);
-}
+using raytree::share_of_pixels_differing;  // render/image_compare.h
 
 // A temporary directory for the files a test writes, removed with everything in it at the end of the test.
 class TempDir {

@@ -183,11 +183,13 @@ struct Replayers {
   std::ostream& log;
 };
 
-// coherent: the rays come in packets (4x4 tiles), traced by cast_rays_packet.
+// coherent: the rays come in packets (4x4 tiles), traced as the device profile traces a render's coherent rays
+// (cast_rays_packet, or one ray per work-item).
 double opencl_ms(Replayers& r, const std::vector<Ray>& rays, bool any_hit, bool coherent, std::vector<Hit>& hits) {
+  bool packets = coherent && r.caster.profile().packets;
   return median_ms(r.runs, [&] {
     CastStats st;
-    hits = r.caster.cast(rays, any_hit, &st, coherent);
+    hits = r.caster.cast(rays, any_hit, &st, packets);
     return st.kernel_ms;
   });
 }

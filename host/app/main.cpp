@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "app/bench.h"
+#include "app/devices.h"
 #include "embree/render_embree.h"
 #include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
@@ -24,27 +25,6 @@
 using namespace raytree;
 
 namespace {
-
-int cmd_devices() {
-  std::vector<DeviceInfo> devices = list_devices();
-  if (devices.empty()) {
-    std::cerr << "raytree: no OpenCL platform or device found (install an OpenCL driver, e.g. pocl-opencl-icd)\n";
-    return 1;
-  }
-  int last_platform = -1;
-  for (const DeviceInfo& d : devices) {
-    if (d.platform_index != last_platform) {
-      std::printf("platform %d: %s\n", d.platform_index, d.platform_name.c_str());
-      last_platform = d.platform_index;
-    }
-    std::printf("  device %d:%d: %s\n", d.platform_index, d.device_index, d.name.c_str());
-    std::printf("    type: %s, vendor: %s\n", d.is_gpu ? "GPU" : "CPU/other", d.vendor.c_str());
-    std::printf("    version: %s, driver: %s\n", d.version.c_str(), d.driver.c_str());
-    std::printf("    compute units: %u, global memory: %.1f MiB, max allocation: %.1f MiB, fp64: %s\n", d.compute_units,
-                double(d.global_mem) / 1048576.0, double(d.max_alloc) / 1048576.0, d.fp64 ? "yes" : "no");
-  }
-  return 0;
-}
 
 std::string join(const std::vector<std::string>& v) {
   std::string out;
@@ -110,6 +90,7 @@ void print_sampling_stats(const RenderStats& s, const std::vector<Light>& lights
 
 void print_stats(const RenderStats& s, int w, int h) {
   std::printf("backend: %s\ndevice: %s\n", s.backend.c_str(), s.device.c_str());
+  if (!s.profile.empty()) std::printf("device profile: %s\n", s.profile.c_str());
   std::printf("image: %dx%d, %d batch(es)\n", w, h, s.batches);
   if (s.backend == "opencl")
     std::printf("kernels: %s (%s), built or loaded in %.1f ms\n", feature_build_option(s.features).c_str(),
@@ -137,7 +118,8 @@ struct RenderArgs {
   float min_weight = -1.0f;
   std::string kernel = "specialized", aa, aov, aa_contrast = "linear", filter, precision = "float",
               intersect = "robust";
-  std::string traversal = "packets", texture_filter = "cone";
+  std::string traversal = "profile", texture_filter = "cone";
+  size_t work_group = 0;
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
@@ -175,7 +157,10 @@ int cmd_render(const RenderArgs& a) {
   o.device = a.device;
   o.kernel_cache = !a.no_kernel_cache;
   o.generic_kernels = a.kernel == "generic";
-  o.packets = a.traversal == "packets";
+  o.choices.traversal = a.traversal == "packets"  ? Traversal::packets
+                        : a.traversal == "single" ? Traversal::single
+                                                  : Traversal::profile;
+  o.choices.work_group = a.work_group;
   o.progress = !a.quiet;
   o.spp = a.spp;
   if (!a.aa.empty() && a.aa != "adaptive")
@@ -328,7 +313,23 @@ int main(int argc, char** argv) {
   app.add_option("--max-input-mib", max_input_mib,
                  "the largest input file, and gunzipped contents, in MiB (default 4096)")
       ->check(CLI::Range(1e-6, 1e9));
-  CLI::App* devices = app.add_subcommand("devices", "list every OpenCL platform and device");
+  CLI::App* devices = app.add_subcommand("devices", "list every OpenCL device and its profile; --check, --profile");
+  DevicesOptions dvo;
+  devices->add_option("scenes", dvo.scenes,
+                      "--check: scenes to render (default: a built-in one); --profile: one scene");
+  devices->add_flag("--check", dvo.check,
+                    "per device: build the kernels, render, compare with Embree; exit 1 if a device fails");
+  devices->add_flag("--profile", dvo.profile,
+                    "per device: Mrays/s of every traversal and work-group size on the scene's camera rays");
+  devices->add_option("--device", dvo.device, "only this device: P:D or a name substring");
+  devices->add_option("--max-size", dvo.max_size, "--check: WxH each render is scaled down to fit (default 32x24)");
+  devices->add_option("--precision", dvo.precision, "--check: float, double or both (default; double needs fp64)")
+      ->check(CLI::IsMember({"float", "double", "both"}));
+  devices->add_option("--width", dvo.width, "--profile: camera rays across (default 512)")->check(CLI::Range(4, 16384));
+  devices->add_option("--height", dvo.height, "--profile: camera rays down (default 512)")->check(CLI::Range(4, 16384));
+  devices->add_option("--runs", dvo.runs, "--profile: timed runs per choice, the median reported (default 5)")
+      ->check(CLI::Range(1, 1000));
+  devices->add_option("--json", dvo.json_path, "--profile: also write the figures to this JSON file");
   CLI::App* render = app.add_subcommand("render", "render a scene to an image");
   RenderArgs ra;
   render->add_option("scene", ra.scene, "scene file (.json, .nff, .gltf, .glb, .obj, .obj.gz, .ply or .ply.gz)")
@@ -415,8 +416,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   render
       ->add_option("--traversal", ra.traversal,
-                   "OpenCL: packets (default: camera rays and their shadow rays in packets of 16) or single")
-      ->check(CLI::IsMember({"packets", "single"}));
+                   "OpenCL: profile (default: the device profile's choice), packets (camera rays and their shadow rays "
+                   "in packets of 16) or single")
+      ->check(CLI::IsMember({"profile", "packets", "single"}));
+  render
+      ->add_option("--work-group", ra.work_group,
+                   "OpenCL: work-items per work-group of the one-ray-per-item kernels (default: the device profile's)")
+      ->check(CLI::Range(size_t(1), size_t(1024)));
   render->add_option("--aov", ra.aov,
                      "primary-hit AOVs, comma-separated: depth, position, normal, albedo, object, material "
                      "(EXR channels of OUT, else OUT-stem.NAME.exr files)");
@@ -481,7 +487,7 @@ int main(int argc, char** argv) {
   limits().max_pixels = max_pixels;
   limits().max_input_bytes = uint64_t(max_input_mib * 1048576.0);
   try {
-    if (*devices) return cmd_devices();
+    if (*devices) return cmd_devices(dvo, argc, argv);
     if (*render) return cmd_render(ra);
     if (*cast) return cmd_cast(ca);
     if (*pick) return cmd_pick(pa);

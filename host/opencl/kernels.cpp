@@ -1,6 +1,7 @@
 // kernels.cpp: see kernels.h.
 #include "opencl/kernels.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -84,6 +85,8 @@ Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache
         if (name == kKernelInfo[j].name && kKernelInfo[j].stage == s) {
           kernels_[j] = k;
           num_args_[j] = k.getInfo<CL_KERNEL_NUM_ARGS>();
+          max_group_[j] = k.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(cl.device.device);
+          preferred_multiple_[j] = k.getWorkGroupInfo<CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE>(cl.device.device);
         }
     }
   }
@@ -106,14 +109,29 @@ void Kernels::check_bound(Kernel k, cl_uint bound) {
                      std::to_string(bound));
 }
 
+void Kernels::set_work_groups(size_t items, size_t packets, bool simt) {
+  item_group_ = std::max<size_t>(1, items);
+  packet_group_ = std::max<size_t>(1, packets);
+  simt_ = simt;
+}
+
+size_t Kernels::local_size(Kernel k) const {
+  int shape = kernel_shape(k);
+  if (shape != LAUNCH_ITEMS && shape != LAUNCH_PACKETS) return SCAN_GROUP;
+  size_t local = shape == LAUNCH_ITEMS ? item_group_ : packet_group_;
+  size_t j = size_t(k), multiple = preferred_multiple_[j];
+  if (simt_ && multiple > 1) local = round_up(local, multiple);
+  size_t most = max_group_[j] ? max_group_[j] : local;
+  if (local > most) local = simt_ && multiple > 1 && most >= multiple ? most / multiple * multiple : most;
+  return std::max<size_t>(1, local);
+}
+
 cl::Event Kernels::enqueue(Kernel k, size_t n) {
   size_t global = 0, local = 0;
   switch (kernel_shape(k)) {
     case LAUNCH_ITEMS:
-      local = STAGE_GROUP_SIZE, global = round_up(n, local);
-      break;
     case LAUNCH_PACKETS:
-      local = PACKET_GROUP_SIZE, global = round_up(n, local);
+      local = local_size(k), global = round_up(n, local);
       break;
     case LAUNCH_TILES:
       local = SCAN_GROUP, global = n * SCAN_GROUP;

@@ -80,6 +80,13 @@ class Kernels {
   const KernelVariant& variant() const { return variant_; }
   double build_ms() const { return build_ms_; }
 
+  // Work-items per work-group of LAUNCH_ITEMS and LAUNCH_PACKETS launches (the device profile's; by default
+  // STAGE_GROUP_SIZE and PACKET_GROUP_SIZE). simt: rounded up to each kernel's preferred work-group multiple.
+  // Each is capped at the kernel's largest work-group on the device; LAUNCH_TILES and LAUNCH_GROUP kernels keep
+  // SCAN_GROUP, which their local arrays are sized by.
+  void set_work_groups(size_t items, size_t packets, bool simt = false);
+  size_t local_size(Kernel k) const;
+
   // Binds `a` to its kernel and launches it over `n` units of its shape (LAUNCH_ITEMS: items; LAUNCH_PACKETS:
   // packets; LAUNCH_TILES: tiles; LAUNCH_GROUP: ignored); nothing when n is 0. Returns the launch's event.
   template <Kernel K>
@@ -106,6 +113,9 @@ class Kernels {
   double build_ms_ = 0.0;
   std::array<cl::Kernel, kNumKernels> kernels_;  // null where the program has no such kernel (packets)
   std::array<cl_uint, kNumKernels> num_args_{};
+  std::array<size_t, kNumKernels> max_group_{}, preferred_multiple_{};
+  size_t item_group_ = STAGE_GROUP_SIZE, packet_group_ = PACKET_GROUP_SIZE;
+  bool simt_ = false;
   std::vector<std::pair<Stage, cl::Event>> events_;
 };
 

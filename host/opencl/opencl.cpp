@@ -126,11 +126,16 @@ std::vector<DeviceInfo> list_devices() {
       info.vendor = devices[d].getInfo<CL_DEVICE_VENDOR>();
       info.version = devices[d].getInfo<CL_DEVICE_VERSION>();
       info.driver = devices[d].getInfo<CL_DRIVER_VERSION>();
-      info.is_gpu = (devices[d].getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU) != 0;
+      info.type = devices[d].getInfo<CL_DEVICE_TYPE>();
+      info.is_gpu = (info.type & CL_DEVICE_TYPE_GPU) != 0;
       info.fp64 = devices[d].getInfo<CL_DEVICE_EXTENSIONS>().find("cl_khr_fp64") != std::string::npos;
       info.compute_units = devices[d].getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>();
       info.global_mem = devices[d].getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
       info.max_alloc = devices[d].getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
+      info.local_mem = devices[d].getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
+      info.max_work_group = devices[d].getInfo<CL_DEVICE_MAX_WORK_GROUP_SIZE>();
+      info.preferred_float_width = devices[d].getInfo<CL_DEVICE_PREFERRED_VECTOR_WIDTH_FLOAT>();
+      info.native_float_width = devices[d].getInfo<CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT>();
       if (cap) info.global_mem = std::min(info.global_mem, cap), info.max_alloc = std::min(info.max_alloc, cap);
       // Strings from some drivers carry a trailing NUL; strip it so they print and compare cleanly.
       for (std::string* s : {&info.platform_name, &info.name, &info.vendor, &info.version, &info.driver})
@@ -139,6 +144,13 @@ std::vector<DeviceInfo> list_devices() {
     }
   }
   return out;
+}
+
+std::string DeviceInfo::type_name() const {
+  if (type & CL_DEVICE_TYPE_GPU) return "GPU";
+  if (type & CL_DEVICE_TYPE_CPU) return "CPU";
+  if (type & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+  return "other";
 }
 
 static std::string lower(std::string s) {

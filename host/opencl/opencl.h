@@ -24,8 +24,12 @@ struct DeviceInfo {
   cl::Device device;
   std::string platform_name, name, vendor, version, driver;
   bool is_gpu = false, fp64 = false;
+  cl_device_type type = 0;
   cl_uint compute_units = 0;
-  cl_ulong global_mem = 0, max_alloc = 0;
+  cl_ulong global_mem = 0, max_alloc = 0, local_mem = 0;
+  size_t max_work_group = 0;
+  cl_uint preferred_float_width = 0, native_float_width = 0;  // CL_DEVICE_{PREFERRED,NATIVE}_VECTOR_WIDTH_FLOAT
+  std::string type_name() const;                              // "GPU", "CPU", "accelerator" or "other"
 };
 
 // Every device of every platform. $RAYTREE_DEVICE_MEMORY_MIB, if set, caps the global memory and the largest

@@ -10,7 +10,9 @@ RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
     KernelVariant v;  // generic: ray queries do not depend on a scene's features
     v.double_precision = o.double_precision;
     v.naive_intersection = o.naive_intersection;
+    profile_ = device_profile(cl_, o.choices);
     kernels_.emplace(cl_, v, o.kernel_cache, std::initializer_list<Stage>{Stage::cast_rays});
+    kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     geometry_ = upload_geometry(cl_, scene, o.bvh_quality);
   } catch (const cl::Error& e) {
     cl_.fail(e);

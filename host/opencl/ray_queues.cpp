@@ -55,7 +55,7 @@ size_t RayQueues::chunk_size() const {
   size_t by_memory = size_t(cl_.device.global_mem / 4) / bytes_per_chunk_ray(levels);
   size_t biggest = std::max({2 * sizeof(PathState), std::max<size_t>(1, plan_.shadow_slots) * sizeof(ShadowRay)});
   size_t by_alloc = size_t(cl_.device.max_alloc) / biggest;
-  size_t chunk = std::min({rays, by_memory, by_alloc, size_t(1) << 20});
+  size_t chunk = std::min({rays, by_memory, by_alloc, std::max<size_t>(STAGE_GROUP_SIZE, plan_.batch_rays)});
   chunk = std::max<size_t>(STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE);
   return std::max<size_t>(spp, chunk / spp * spp);
 }

@@ -18,13 +18,14 @@ struct RayQueue {
 
 // What the sizes depend on.
 struct QueuePlan {
-  size_t pixels = 0;            // of the whole render (or adaptive sample points)
-  uint spp = 1;                 // camera samples per pixel: a chunk holds whole pixels
-  uint shadow_slots = 0;        // shadow rays per item
-  uint max_depth = 0;           // the deepest ray of the tree
-  bool secondary = false;       // the variant spawns children (child slots, next-wave queues, compaction)
-  bool media = false;           // the variant keeps medium stacks
-  size_t max_batch_pixels = 0;  // a cap on the pixels per chunk (tests); 0: sized from the device's memory
+  size_t pixels = 0;                    // of the whole render (or adaptive sample points)
+  uint spp = 1;                         // camera samples per pixel: a chunk holds whole pixels
+  uint shadow_slots = 0;                // shadow rays per item
+  uint max_depth = 0;                   // the deepest ray of the tree
+  bool secondary = false;               // the variant spawns children (child slots, next-wave queues, compaction)
+  bool media = false;                   // the variant keeps medium stacks
+  size_t max_batch_pixels = 0;          // a cap on the pixels per chunk (tests); 0: sized from the device's memory
+  size_t batch_rays = size_t(1) << 20;  // the most rays per chunk (the device profile's batch)
 };
 
 class RayQueues {

@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <optional>
 
 #include "kernels/camera.h"
+#include "opencl/device_profile.h"
 #include "opencl/device_scene.h"
 #include "opencl/kernels.h"
 #include "opencl/ray_queues.h"
@@ -49,6 +51,7 @@ class Wavefront {
                     (options_.naive_intersection ? ", naive intersection" : "");
     check_gbuffer_options(options_);
     features_ = scene_features(scene_, sc_);
+    refuse_known_faults();
     secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
     if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
     build_kernels();
@@ -90,6 +93,12 @@ class Wavefront {
   }
 
   uint shadow_slots() const { return sc_.shadow_slots; }
+
+  void refuse_known_faults() const {
+    std::string fault = known_driver_fault(cl_.device, features_, !scene_.textures.empty());
+    const char* allow = std::getenv("RAYTREE_ALLOW_KNOWN_FAULTS");
+    if (!fault.empty() && !(allow && std::string(allow) == "1")) throw RuntimeError(fault);
+  }
 
   // The radiance of the camera rays through image points (adaptive supersampling), in chunks.
   std::vector<float3> trace_points(const std::vector<float4>& points) {
@@ -142,11 +151,14 @@ class Wavefront {
     v.naive_intersection = options_.naive_intersection;
     v.extra = options_.extra_build_options;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
-    packets_ = options_.packets && v.has_packets();
+    profile_ = device_profile(cl_, options_.choices);
+    stats_.profile = profile_.describe();
+    packets_ = profile_.packets && v.has_packets();
     kernels_.emplace(cl_, v, options_.kernel_cache,
                      std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
                                                   Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
                                                   Stage::compact_rays, Stage::reconstruct});
+    kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     stats_.kernel_build_ms = kernels_->build_ms();
   }
 
@@ -170,6 +182,7 @@ class Wavefront {
     QueuePlan plan;
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
+    plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);
     cl_.doing = "allocating the frame buffer";
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
@@ -315,6 +328,7 @@ class Wavefront {
   RenderStats& stats_;
   SceneConstants sc_;
   OpenClSession cl_;
+  DeviceProfile profile_;
   std::optional<Kernels> kernels_;
   DeviceGeometry geometry_;
   std::vector<Light> lights_;  // render_lights

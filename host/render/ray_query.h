@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "render/device_choices.h"
 #include "scene/scene.h"
 
 namespace raytree {
@@ -20,7 +21,8 @@ struct CastOptions {
   bool embree_watertight = false;   // Embree path: raytree's watertight triangle test instead of Embree's
   bool naive_intersection = false;  // OpenCL: Moeller-Trumbore and a plain slab test (not robust; reports only)
   BuildQuality bvh_quality = BuildQuality::medium;
-  bool packets = false;  // OpenCL float32, watertight: trace consecutive rays as coherent packets (cast_rays_packet)
+  bool packets = false;   // OpenCL float32, watertight: trace consecutive rays as coherent packets (cast_rays_packet)
+  DeviceChoices choices;  // OpenCL: overrides of the device profile (its work-group size; `packets` decides traversal)
 };
 
 struct CastStats {

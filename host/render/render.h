@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "render/device_choices.h"
 #include "scene/scene.h"
 
 namespace raytree {
@@ -32,7 +33,7 @@ struct RenderOptions {
   std::string device;             // OpenCL device selector (see select_device)
   bool kernel_cache = true;       // the persistent program-binary cache
   bool generic_kernels = false;   // compile every feature in, not only the scene's (scene_features.h)
-  bool packets = true;            // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
+  DeviceChoices choices;          // OpenCL: overrides of the device profile's traversal and work-group size
   bool double_precision = false;  // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
   bool naive_intersection =
       false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
@@ -76,6 +77,7 @@ struct Image {
 
 struct RenderStats {
   std::string backend, device;
+  std::string profile;  // OpenCL: the device profile in use (opencl/device_profile.h: DeviceProfile::describe)
   unsigned long long primary_rays = 0, shadow_rays = 0, reflection_rays = 0, refraction_rays = 0;
   unsigned long long cut_by_weight = 0, cut_by_depth = 0, total_internal = 0;
   std::vector<unsigned long long> shadow_rays_per_light;  // live shadow rays toward light j (the last counts the rest)
