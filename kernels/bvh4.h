@@ -130,23 +130,36 @@ INLINE real4 bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, 
   return e;
 }
 
-/* Pushes the children the ray enters, farthest first, so the nearest is popped next. */
-INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top) {
-  real t[4] = {e.x, e.y, e.z, e.w};
-  int order[4] = {0, 1, 2, 3};
-  for (int i = 1; i < 4; ++i) /* insertion sort, descending */
-    for (int j = i; j > 0 && t[order[j]] > t[order[j - 1]]; --j) {
-      int tmp = order[j];
-      order[j] = order[j - 1];
-      order[j - 1] = tmp;
-    }
-  for (int i = 0; i < 4; ++i) {
-    int c = order[i];
-    if (t[c] == (real)RT_INFINITY) continue;
-    stack[top] = bvh4_child(n, c);
-    dist[top] = t[c];
-    ++top;
+/* Puts (ta, ca) before (tb, cb) unless b goes first: farther entry first, and on equal entries the lower child
+ * first (a total order, so any sorting network gives the order of a stable sort). */
+#define BVH4_ORDER_(ta, ca, tb, cb)               \
+  {                                               \
+    int swap_ = tb > ta || (tb == ta && cb < ca); \
+    real t_ = swap_ ? tb : ta;                    \
+    int c_ = swap_ ? cb : ca;                     \
+    tb = swap_ ? ta : tb;                         \
+    cb = swap_ ? ca : cb;                         \
+    ta = t_;                                      \
+    ca = c_;                                      \
   }
+
+/* Pushes the children the ray enters, farthest first, so the nearest is popped next. The four entries are sorted
+ * by a five-comparator network in registers (no per-work-item arrays besides the stack: on a GPU a dynamically
+ * indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former insertion sort
+ * over arrays wrongly, README.md "Devices"); the order is the stable descending one. */
+INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top) {
+  real t0 = e.x, t1 = e.y, t2 = e.z, t3 = e.w;
+  int c0 = 0, c1 = 1, c2 = 2, c3 = 3;
+  BVH4_ORDER_(t0, c0, t1, c1)
+  BVH4_ORDER_(t2, c2, t3, c3)
+  BVH4_ORDER_(t0, c0, t2, c2)
+  BVH4_ORDER_(t1, c1, t3, c3)
+  BVH4_ORDER_(t1, c1, t2, c2)
+  real inf = (real)RT_INFINITY;
+  if (t0 != inf) stack[top] = bvh4_child(n, c0), dist[top++] = t0;
+  if (t1 != inf) stack[top] = bvh4_child(n, c1), dist[top++] = t1;
+  if (t2 != inf) stack[top] = bvh4_child(n, c2), dist[top++] = t2;
+  if (t3 != inf) stack[top] = bvh4_child(n, c3), dist[top++] = t3;
   return top;
 }
 

@@ -17,8 +17,9 @@
 
 #include "bvh4.h"
 
-/* Packets exist in float32 kernels with the robust (watertight) triangle test only: RT_PACKETS says so. */
-#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE) && !defined(RT_NAIVE_INTERSECT)
+/* Packets exist in float32 kernels with the robust (watertight) triangle test only, and not in builds for a device
+ * that traces single rays (-DRT_NO_PACKETS, the device profile's choice: smaller programs): RT_PACKETS says so. */
+#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE) && !defined(RT_NAIVE_INTERSECT) && !defined(RT_NO_PACKETS)
 #define RT_PACKETS 1
 
 /* The packet's rays in lanes, and the lanes' answers so far. */

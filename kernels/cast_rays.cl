@@ -5,7 +5,7 @@
 #include "bvh4_packet.h"
 #include "stages.h"
 
-__kernel void cast_rays(KERNEL_PARAMS(cast_rays)) {
+TRAVERSAL_KERNEL void cast_rays(KERNEL_PARAMS(cast_rays)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[i], (int)any_hit);

@@ -5,7 +5,7 @@
 #include "bvh4_packet.h"
 #include "stages.h"
 
-__kernel void intersect_closest(KERNEL_PARAMS(intersect_closest)) {
+TRAVERSAL_KERNEL void intersect_closest(KERNEL_PARAMS(intersect_closest)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   hits[i] = intersect_bvh4(scene_geometry(SCENE_GEOMETRY_ARGS), rays[first + i], 0);

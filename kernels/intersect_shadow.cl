@@ -7,7 +7,7 @@
 #include "shade.h"
 #include "stages.h"
 
-__kernel void intersect_shadow(KERNEL_PARAMS(intersect_shadow)) {
+TRAVERSAL_KERNEL void intersect_shadow(KERNEL_PARAMS(intersect_shadow)) {
   uint i = get_global_id(0);
   if (i >= count) return;
   Ray r = shadow_rays[i].ray;

@@ -23,6 +23,15 @@
 #define SCAN_PER_ITEM 8
 #define SCAN_TILE (SCAN_GROUP * SCAN_PER_ITEM)
 
+/* The one-ray-per-work-item traversal kernels are declared TRAVERSAL_KERNEL. With -DRT_NO_AUTO_VECTORIZE (the device
+ * profile sets it for Intel's CPU runtime) vec_type_hint tells that compiler not to vectorize them across
+ * work-items: its 2026.2 vectorizer gives neighbouring rays each other's hits there (README.md, "Devices"). */
+#ifdef RT_NO_AUTO_VECTORIZE
+#define TRAVERSAL_KERNEL __kernel __attribute__((vec_type_hint(float4)))
+#else
+#define TRAVERSAL_KERNEL __kernel
+#endif
+
 /* The stages, in the order a wave runs them (cast_rays: the ray queries of `raytree cast` and `bench`). */
 #define RT_STAGES(STAGE)      \
   STAGE(generate_camera_rays) \

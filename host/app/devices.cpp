@@ -233,10 +233,11 @@ int check_device(const DevicesOptions& o) {
         Image img = render_opencl(s, co, &st);
         double share = share_of_pixels_differing(img, reference);
         bool ok = share <= kMaxDifferingShare;
-        std::printf("  %s %dx%d %s: %s, %.2f%% of pixels differ from Embree by more than 2/255 (kernels %.0f ms, "
-                    "render %.0f ms, all %.0f ms)\n",
-                    name.c_str(), co.width, co.height, prec, ok ? "ok" : "MISMATCH", 100.0 * share,
-                    st.kernel_build_ms, st.render_ms, ms_since(t0));
+        std::printf(
+            "  %s %dx%d %s: %s, %.2f%% of pixels differ from Embree by more than 2/255 (kernels %.0f ms, "
+            "render %.0f ms, all %.0f ms)\n",
+            name.c_str(), co.width, co.height, prec, ok ? "ok" : "MISMATCH", 100.0 * share, st.kernel_build_ms,
+            st.render_ms, ms_since(t0));
         if (!ok) failures.push_back(name + " " + prec + ": " + std::to_string(100.0 * share) + "% of pixels differ");
       } catch (const InputError&) {
         throw;
@@ -321,16 +322,19 @@ int profile(const DevicesOptions& o) {
   int status = 0;
   for (const DeviceInfo& d : chosen(o)) {
     std::printf("device %s: %s (%s, %s)\n", id(d).c_str(), d.name.c_str(), d.platform_name.c_str(), d.driver.c_str());
-    std::printf("  %s, %dx%d camera rays in 4x4 tiles (%zu), closest hit, median of %d after a warm-up\n",
-                name.c_str(), o.width, o.height, rays.size(), o.runs);
+    std::printf("  %s, %dx%d camera rays in 4x4 tiles (%zu), closest hit, median of %d after a warm-up\n", name.c_str(),
+                o.width, o.height, rays.size(), o.runs);
     std::fflush(stdout);
     try {
       OpenClSession cl(id(d));
       DeviceProfile p = device_profile(cl);
       std::vector<ProfileRun> runs = measure_profile_choices(cl, s, rays, o.runs);
       std::printf("  | traversal | work-group | Mrays/s | ms | profile |\n  |---|---|---|---|---|\n");
-      nlohmann::json jd = {{"device", d.name + " (" + d.platform_name + ")"}, {"driver", d.driver},
-                           {"type", d.type_name()}, {"profile", p.describe()}, {"choices", nlohmann::json::array()}};
+      nlohmann::json jd = {{"device", d.name + " (" + d.platform_name + ")"},
+                           {"driver", d.driver},
+                           {"type", d.type_name()},
+                           {"profile", p.describe()},
+                           {"choices", nlohmann::json::array()}};
       for (const ProfileRun& r : runs) {
         bool chosen_run = r.packets == p.packets && r.group == (r.packets ? p.packet_group : p.item_group);
         std::printf("  | %s | %zu %s | %.2f | %.2f | %s |\n", r.packets ? "packets" : "single", r.group,

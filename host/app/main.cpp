@@ -95,6 +95,11 @@ void print_stats(const RenderStats& s, int w, int h) {
   if (s.backend == "opencl")
     std::printf("kernels: %s (%s), built or loaded in %.1f ms\n", feature_build_option(s.features).c_str(),
                 join(feature_bit_names(s.features)).c_str(), s.kernel_build_ms);
+  if (!s.program_build_ms.empty()) {
+    std::printf("kernel programs (built concurrently):");
+    for (const auto& [program, ms] : s.program_build_ms) std::printf(" %s %.1f ms", program.c_str(), ms);
+    std::printf("\n");
+  }
   std::printf("bvh: %zu nodes, depth %d, build %.2f ms, flatten %.2f ms; upload %.2f ms\n", s.bvh_nodes, s.bvh_depth,
               s.bvh_build_ms, s.bvh_flatten_ms, s.upload_ms);
   std::printf("camera rays: %llu\nreflection rays: %llu\nrefraction rays: %llu\nshadow rays: %llu\ntotal rays: %llu\n",

@@ -38,7 +38,7 @@ namespace fs = std::filesystem;
 namespace raytree {
 namespace {
 
-constexpr int kCalibrationSize = 128;       // calibration rays: a 128 x 128 view
+constexpr int kCalibrationSize = 128;  // calibration rays: a 128 x 128 view
 constexpr size_t kBatchRays = size_t(1) << 20;
 constexpr const char* kProfileVersion = "raytree device profile 1";
 
@@ -96,8 +96,9 @@ double mrays(size_t n, double ms) { return ms > 0.0 ? double(n) / (ms * 1e3) : 0
 // Measures single rays against packets on the calibration mesh. A probe of 1/16 of the rays decides alone when
 // one traversal is more than twice as fast (packets on rusticl are some hundred times slower: the probe keeps that
 // to a fraction of a second); else the full set decides.
-Measured measure_traversal(OpenClSession& cl) {
+Measured measure_traversal(OpenClSession& cl, bool no_auto_vectorize) {
   KernelVariant v;  // the generic float32 build of kernels/cast_rays.cl, as `raytree cast`
+  v.no_auto_vectorize = no_auto_vectorize;
   Kernels k(cl, v, true, {Stage::cast_rays});
   Scene scene = calibration_scene();
   DeviceGeometry g = upload_geometry(cl, scene, BuildQuality::medium);
@@ -124,8 +125,10 @@ Measured measure_traversal(OpenClSession& cl) {
   return m;
 }
 
-std::string profile_key(OpenClSession& cl) {
-  ProgramLoader loader(cl.context, cl.device, false, kernel_build_options(KernelVariant()));
+std::string profile_key(OpenClSession& cl, bool no_auto_vectorize) {
+  KernelVariant v;
+  v.no_auto_vectorize = no_auto_vectorize;
+  ProgramLoader loader(cl.context, cl.device, false, kernel_build_options(v));
   std::ostringstream key;
   key << kProfileVersion << '\n'
       << cl.device.platform_name << '\n'
@@ -165,18 +168,18 @@ void write_cached(const fs::path& path, const Measured& m) {
 }
 
 // The traversal measurement of a CPU device: this process's, else the cache's, else a new one.
-Measured traversal_of(OpenClSession& cl) {
+Measured traversal_of(OpenClSession& cl, bool no_auto_vectorize) {
   static std::mutex mutex;
   static std::map<std::string, Measured> known;
   std::lock_guard<std::mutex> lock(mutex);
-  std::string key = profile_key(cl);
+  std::string key = profile_key(cl, no_auto_vectorize);
   auto it = known.find(key);
   if (it != known.end()) return it->second;
   fs::path path = cache_dir() / ("profile-" + key + ".txt");
   Measured m;
   if (!read_cached(path, m)) {
     std::string doing = cl.doing;
-    m = measure_traversal(cl);
+    m = measure_traversal(cl, no_auto_vectorize);
     cl.doing = doing;
     write_cached(path, m);
   }
@@ -197,8 +200,8 @@ Scene calibration_scene() {
   auto point = [&](int i, int j) {
     double u = 2.0 * M_PI * i / nu, v = M_PI * j / nv;
     double r = 1.0 + 0.05 * std::sin(7.0 * u) * std::sin(5.0 * v);
-    return make_float4(float(r * std::sin(v) * std::cos(u)), float(r * std::cos(v)), float(r * std::sin(v) * std::sin(u)),
-                       0.0f);
+    return make_float4(float(r * std::sin(v) * std::cos(u)), float(r * std::cos(v)),
+                       float(r * std::sin(v) * std::sin(u)), 0.0f);
   };
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
@@ -231,6 +234,9 @@ DeviceProfile device_profile(OpenClSession& cl, const DeviceChoices& choices) {
   bool simt = (d.type & (CL_DEVICE_TYPE_GPU | CL_DEVICE_TYPE_ACCELERATOR)) != 0;
   p.batch_rays = kBatchRays;
   p.gpu_shape = simt;
+  // Intel's CPU runtime (2026.2) vectorizes the single-ray traversal across work-items wrongly: neighbouring rays
+  // get each other's hits (README.md, "Devices"); its kernels are built not to be vectorized so.
+  p.no_auto_vectorize = d.platform_name.find("Intel(R) OpenCL") != std::string::npos && !simt;
   if (choices.traversal != Traversal::profile) {
     p.packets = choices.traversal == Traversal::packets;
     p.traversal_from = "option";
@@ -238,7 +244,7 @@ DeviceProfile device_profile(OpenClSession& cl, const DeviceChoices& choices) {
     p.packets = false;
     p.traversal_from = "rule: " + d.type_name() + ", one ray per SIMT lane";
   } else {
-    Measured m = traversal_of(cl);
+    Measured m = traversal_of(cl, p.no_auto_vectorize);
     p.packets = m.packets;
     p.single_mrays = m.single_mrays;
     p.packet_mrays = m.packet_mrays;
@@ -265,7 +271,9 @@ std::string known_driver_fault(const DeviceInfo& d, uint features, bool image_te
   if (std::sscanf(d.driver.c_str(), "%d", &major) != 1 || major >= 23) return "";
   bool refraction = (features & FEATURE_REFRACTION) != 0;
   if (!refraction && !image_textures) return "";
-  std::string what = refraction && image_textures ? "refraction and image textures" : refraction ? "refraction" : "image textures";
+  std::string what = refraction && image_textures ? "refraction and image textures"
+                     : refraction                 ? "refraction"
+                                                  : "image textures";
   return "'" + d.name + "' (rusticl " + d.driver + ") renders " + what +
          " wrongly (a known fault of Mesa's rusticl before 23: README.md, \"Devices\"); choose another device "
          "(raytree devices), or set RAYTREE_ALLOW_KNOWN_FAULTS=1 to render anyway";
@@ -278,8 +286,9 @@ std::vector<std::string> DeviceProfile::lines() const {
   std::string group = "work-group: " + std::to_string(item_group) + " items (" + group_from +
                       (gpu_shape ? "; rounded up to each kernel's preferred multiple" : "") + "), " +
                       std::to_string(packet_group) + " packets";
-  return {std::string("traversal: ") + (packets ? "packets of 16" : "single rays") + " (" + traversal_from + ")", group,
-          "batch: at most " + std::to_string(batch_rays) + " rays per chunk", std::string("stack: ") + stack};
+  return {std::string("traversal: ") + (packets ? "packets of 16" : "single rays") + " (" + traversal_from + ")" +
+              (no_auto_vectorize ? "; not vectorized across work-items (a fault of this compiler)" : ""),
+          group, "batch: at most " + std::to_string(batch_rays) + " rays per chunk", std::string("stack: ") + stack};
 }
 
 std::string DeviceProfile::describe() const {
@@ -292,6 +301,7 @@ std::vector<ProfileRun> measure_profile_choices(OpenClSession& cl, const Scene& 
                                                 int runs) {
   std::vector<ProfileRun> out;
   KernelVariant v;
+  v.no_auto_vectorize = device_profile(cl).no_auto_vectorize;
   Kernels k(cl, v, true, {Stage::cast_rays});
   DeviceGeometry g = upload_geometry(cl, scene, BuildQuality::high);
   cl::Buffer ray_buf = upload_buffer(cl, rays, "rays");
@@ -299,7 +309,8 @@ std::vector<ProfileRun> measure_profile_choices(OpenClSession& cl, const Scene& 
   cl::Buffer hit_buf(cl.context, CL_MEM_WRITE_ONLY, std::max<size_t>(1, rays.size()) * sizeof(Hit));
   size_t max_group = std::max<size_t>(1, cl.device.max_work_group);
   for (bool packets : {false, true}) {
-    std::vector<size_t> groups = packets ? std::vector<size_t>{2, 4, 8, 16, 32} : std::vector<size_t>{16, 32, 64, 128, 256};
+    std::vector<size_t> groups =
+        packets ? std::vector<size_t>{2, 4, 8, 16, 32} : std::vector<size_t>{16, 32, 64, 128, 256};
     for (size_t group : groups) {
       if (group > max_group) continue;
       if (packets)

@@ -17,12 +17,13 @@
 namespace raytree {
 
 struct DeviceProfile {
-  bool packets = true;       // coherent rays in packets (LAUNCH_PACKETS kernels); else one ray per work-item
-  size_t item_group = 64;    // work-items per work-group of LAUNCH_ITEMS kernels
-  size_t packet_group = 8;   // work-items (packets) per work-group of LAUNCH_PACKETS kernels
-  size_t batch_rays = 0;     // the most rays of one wavefront chunk (RayQueues also fits it to the memory)
-  bool gpu_shape = false;    // group sizes rounded to each kernel's preferred work-group multiple (SIMT devices)
-  std::string traversal_from, group_from;  // why: "rule: ...", "measured: ...", "cached: ...", "option"
+  bool packets = true;             // coherent rays in packets (LAUNCH_PACKETS kernels); else one ray per work-item
+  size_t item_group = 64;          // work-items per work-group of LAUNCH_ITEMS kernels
+  size_t packet_group = 8;         // work-items (packets) per work-group of LAUNCH_PACKETS kernels
+  size_t batch_rays = 0;           // the most rays of one wavefront chunk (RayQueues also fits it to the memory)
+  bool gpu_shape = false;          // group sizes rounded to each kernel's preferred work-group multiple (SIMT devices)
+  bool no_auto_vectorize = false;  // traversal kernels not vectorized across work-items (Intel's CPU runtime: a fault)
+  std::string traversal_from, group_from;         // why: "rule: ...", "measured: ...", "cached: ...", "option"
   double single_mrays = 0.0, packet_mrays = 0.0;  // the measurement, where there was one (calibration mesh)
   std::string describe() const;                   // one line, for --stats
   std::vector<std::string> lines() const;         // one choice per line, for `raytree devices`

@@ -2,9 +2,12 @@
 #include "opencl/kernels.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <thread>
 
 #include "opencl/program_loader.h"
 #include "render/render.h"
@@ -37,6 +40,12 @@ bool sync_launches() {
   return on;
 }
 
+size_t build_threads() {
+  const char* e = std::getenv("RAYTREE_BUILD_THREADS");
+  long n = e && *e ? std::strtol(e, nullptr, 10) : long(std::thread::hardware_concurrency());
+  return size_t(std::max(1L, n));
+}
+
 }  // namespace
 
 const char* stage_name(Stage s) { return kStageNames[size_t(s)]; }
@@ -64,20 +73,52 @@ std::string kernel_build_options(const KernelVariant& v) {
   std::string o = v.generic ? "" : feature_build_option(v.features);
   if (v.double_precision) o += " -DRT_DOUBLE";
   if (v.naive_intersection) o += " -DRT_NAIVE_INTERSECT";
+  if (!v.packets && !v.double_precision && !v.naive_intersection) o += " -DRT_NO_PACKETS";
+  if (v.no_auto_vectorize) o += " -DRT_NO_AUTO_VECTORIZE";
   if (!v.extra.empty()) o += " " + v.extra;
   return o;
 }
 
-Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, std::initializer_list<Stage> stages)
+Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, const std::vector<Stage>& stages)
     : cl_(cl), variant_(variant) {
   auto t0 = std::chrono::steady_clock::now();
   if (variant.double_precision) require_fp64(cl.device, "--precision double");
-  ProgramLoader loader(cl.context, cl.device, use_cache, kernel_build_options(variant));
-  for (Stage s : stages) {
-    cl.doing = std::string("building kernels/") + stage_name(s) + ".cl";
-    cl::Program program = loader.load(std::string(stage_name(s)) + ".cl");
+  // The programs are built concurrently, on as many threads as there are cores (clBuildProgram is thread-safe, and
+  // each build is single-threaded in the drivers measured); $RAYTREE_BUILD_THREADS=N sets the count (1: one by one,
+  // to see what each program costs alone).
+  const std::vector<Stage>& list = stages;
+  std::vector<cl::Program> programs(list.size());
+  std::vector<double> ms(list.size(), 0.0);
+  std::vector<std::exception_ptr> errors(list.size());
+  std::string options = kernel_build_options(variant);
+  auto build = [&](size_t i) {
+    try {
+      auto t = std::chrono::steady_clock::now();
+      ProgramLoader loader(cl.context, cl.device, use_cache, options);
+      programs[i] = loader.load(std::string(stage_name(list[i])) + ".cl");
+      ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  cl.doing = "building the kernels";
+  {
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i; (i = next++) < list.size();) build(i);
+    };
+    std::vector<std::thread> threads;
+    for (size_t t = 1; t < std::min(build_threads(), list.size()); ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : threads) t.join();
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    cl.doing = std::string("building kernels/") + stage_name(list[i]) + ".cl";
+    if (errors[i]) std::rethrow_exception(errors[i]);
+    program_ms_.emplace_back(list[i], ms[i]);
+    Stage s = list[i];
     std::vector<cl::Kernel> ks;
-    program.createKernels(&ks);
+    programs[i].createKernels(&ks);
     for (cl::Kernel& k : ks) {
       std::string name = k.getInfo<CL_KERNEL_FUNCTION_NAME>();
       name = name.c_str();  // some implementations count the terminating NUL in the name's length

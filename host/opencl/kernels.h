@@ -63,9 +63,11 @@ struct KernelVariant {
   uint features = FEATURE_ALL;
   bool double_precision = false;    // -DRT_DOUBLE: intersection and traversal in double (needs cl_khr_fp64)
   bool naive_intersection = false;  // -DRT_NAIVE_INTERSECT: Moeller-Trumbore and plain slabs (comparisons only)
+  bool packets = true;              // build the packet kernels; false: -DRT_NO_PACKETS (single-ray devices)
+  bool no_auto_vectorize = false;   // -DRT_NO_AUTO_VECTORIZE (kernels/stages.h: TRAVERSAL_KERNEL; Intel's CPU runtime)
   std::string extra;                // appended (benchmarks: a nonce that misses every cache)
   // Packet kernels exist only in float32 programs with the robust intersection (kernels/bvh4_packet.h).
-  bool has_packets() const { return !double_precision && !naive_intersection; }
+  bool has_packets() const { return packets && !double_precision && !naive_intersection; }
 };
 
 // The build options of a variant, after ProgramLoader's own (-cl-std=CL1.2).
@@ -75,10 +77,12 @@ std::string kernel_build_options(const KernelVariant& v);
 // event is kept under its stage until collect_times.
 class Kernels {
  public:
-  Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, std::initializer_list<Stage> stages);
+  Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, const std::vector<Stage>& stages);
 
   const KernelVariant& variant() const { return variant_; }
-  double build_ms() const { return build_ms_; }
+  double build_ms() const { return build_ms_; }  // wall time of building (or loading) every program
+  // Each program's own build or load time in ms, in the order given (they are built concurrently).
+  const std::vector<std::pair<Stage, double>>& program_build_ms() const { return program_ms_; }
 
   // Work-items per work-group of LAUNCH_ITEMS and LAUNCH_PACKETS launches (the device profile's; by default
   // STAGE_GROUP_SIZE and PACKET_GROUP_SIZE). simt: rounded up to each kernel's preferred work-group multiple.
@@ -111,6 +115,7 @@ class Kernels {
   OpenClSession& cl_;
   KernelVariant variant_;
   double build_ms_ = 0.0;
+  std::vector<std::pair<Stage, double>> program_ms_;
   std::array<cl::Kernel, kNumKernels> kernels_;  // null where the program has no such kernel (packets)
   std::array<cl_uint, kNumKernels> num_args_{};
   std::array<size_t, kNumKernels> max_group_{}, preferred_multiple_{};

@@ -11,7 +11,9 @@ RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
     v.double_precision = o.double_precision;
     v.naive_intersection = o.naive_intersection;
     profile_ = device_profile(cl_, o.choices);
-    kernels_.emplace(cl_, v, o.kernel_cache, std::initializer_list<Stage>{Stage::cast_rays});
+    v.packets = o.packets || profile_.packets;
+    v.no_auto_vectorize = profile_.no_auto_vectorize;  // coherent replays follow the profile; --packets asks for them
+    kernels_.emplace(cl_, v, o.kernel_cache, std::vector<Stage>{Stage::cast_rays});
     kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     geometry_ = upload_geometry(cl_, scene, o.bvh_quality);
   } catch (const cl::Error& e) {

@@ -54,13 +54,13 @@ class Wavefront {
     refuse_known_faults();
     secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
     if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
-    build_kernels();
-    upload_scene();
     auto [w, h] = render_size(scene_, options_);
     camera_ = render_camera(scene_, options_, w, h);
     filter_ = render_filter(scene_, options_);
     spp_ = camera_.spp;
     sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
+    build_kernels();
+    upload_scene();
     size_t pixels = size_t(w) * size_t(h);
     allocate(pixels);
 
@@ -153,13 +153,18 @@ class Wavefront {
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
     profile_ = device_profile(cl_, options_.choices);
     stats_.profile = profile_.describe();
-    packets_ = profile_.packets && v.has_packets();
-    kernels_.emplace(cl_, v, options_.kernel_cache,
-                     std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
-                                                  Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
-                                                  Stage::compact_rays, Stage::reconstruct});
+    v.packets = profile_.packets;  // a single-ray device builds no packet kernels
+    v.no_auto_vectorize = profile_.no_auto_vectorize;
+    packets_ = v.has_packets();
+    // Only the programs this render launches: compaction with secondary rays, reconstruction for gathering filters.
+    std::vector<Stage> stages{Stage::generate_camera_rays, Stage::intersect_closest, Stage::shade_surface,
+                              Stage::intersect_shadow, Stage::accumulate};
+    if (secondary_) stages.push_back(Stage::compact_rays);
+    if (sample_slots_ > 1 && !options_.adaptive.on) stages.push_back(Stage::reconstruct);
+    kernels_.emplace(cl_, v, options_.kernel_cache, stages);
     kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     stats_.kernel_build_ms = kernels_->build_ms();
+    for (auto& [stage, ms] : kernels_->program_build_ms()) stats_.program_build_ms.emplace_back(stage_name(stage), ms);
   }
 
   void upload_scene() {

@@ -89,8 +89,9 @@ struct RenderStats {
   std::vector<std::pair<std::string, double>> stage_ms;  // per wavefront stage, summed over batches
   double bvh_build_ms = 0.0, bvh_flatten_ms = 0.0, upload_ms = 0.0, render_ms = 0.0;
   int batches = 0, bvh_depth = 0;
-  uint features = 0;             // the kernel variant's FEATURE_* mask
-  double kernel_build_ms = 0.0;  // building or loading the programs
+  uint features = 0;                                             // the kernel variant's FEATURE_* mask
+  double kernel_build_ms = 0.0;                                  // building or loading the programs
+  std::vector<std::pair<std::string, double>> program_build_ms;  // OpenCL: each program's build (or load) ms
   size_t bvh_nodes = 0;
   size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
   size_t texture_bytes = 0;   // OpenCL: device memory of the texels, mip levels included (texture_buffers)

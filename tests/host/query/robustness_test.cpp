@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "embree/render_embree.h"
+#include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
 #include "robustness_cases.h"
 #include "test_util.h"
@@ -43,10 +44,18 @@ std::vector<Hit> cast(const robustness::Case& c, const Backend& b) {
 // 181, 387); there it must be exact everywhere else, and its vertex leaks stay below 1% of those rays
 // (measured: 0.48% near the origin, 0.06% far from it). "embree-watertight" (Embree's BVH with raytree's
 // triangle test) has none.
+// On a device without cl_khr_fp64 (tests/devices.sh selects each device through RAYTREE_DEVICE) the float64 backend
+// is left out and the test is marked skipped, after every other backend was checked.
 void expect_no_failures(robustness::Case c) {
   std::ostringstream warnings;
   drop_invalid_primitives(c.scene, warnings);
+  DeviceInfo device = select_device("");
+  bool skipped_fp64 = false;
   for (const Backend& b : kBackends) {
+    if (b.double_precision && !device.fp64) {
+      skipped_fp64 = true;
+      continue;
+    }
     std::vector<Hit> hits = cast(c, b);
     size_t wrong = c.failures(c.scene, c.rays, hits);
     std::cout << c.name << " on " << b.name << ": " << wrong << " wrong of " << c.rays.size() << " rays\n";
@@ -64,6 +73,7 @@ void expect_no_failures(robustness::Case c) {
     EXPECT_EQ(off_vertex, 0u) << c.name;
     EXPECT_LE(vertex_leaks, vertex_rays / 100) << c.name;
   }
+  if (skipped_fp64) GTEST_SKIP() << "skipped: cl_khr_fp64 missing on '" << device.name << "' (opencl-float64 not run)";
 }
 
 TEST(Robustness, WatertightSphereNearTheOrigin) {
@@ -195,7 +205,11 @@ TEST(Robustness, BackendsAgreeOnHitDecisions) {
     rays.push_back(Ray{to_float4(o, 0.0f), to_float4(t - o, INFINITY)});
   }
   std::vector<std::vector<Hit>> results;
+  std::vector<const Backend*> cast_on;
+  DeviceInfo device = select_device("");
   for (const Backend& b : kBackends) {
+    if (b.double_precision && !device.fp64) continue;  // skipped below, after the others are compared
+    cast_on.push_back(&b);
     CastOptions o;
     o.backend = b.backend;
     o.double_precision = b.double_precision;
@@ -208,11 +222,12 @@ TEST(Robustness, BackendsAgreeOnHitDecisions) {
       differ += (results[0][i].prim == PRIM_NONE) != (results[k][i].prim == PRIM_NONE);
       hits += results[0][i].prim != PRIM_NONE;
     }
-    std::cout << kBackends[0].name << " vs " << kBackends[k].name << ": " << differ << " of " << rays.size()
+    std::cout << cast_on[0]->name << " vs " << cast_on[k]->name << ": " << differ << " of " << rays.size()
               << " hit decisions differ (" << hits << " hits)\n";
     EXPECT_GT(hits, rays.size() / 10);
-    EXPECT_LE(differ, rays.size() / 10000) << kBackends[k].name;
+    EXPECT_LE(differ, rays.size() / 10000) << cast_on[k]->name;
   }
+  if (!device.fp64) GTEST_SKIP() << "skipped: cl_khr_fp64 missing on '" << device.name << "' (opencl-float64 not run)";
 }
 
 }  // namespace
