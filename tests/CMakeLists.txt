@@ -17,6 +17,7 @@ add_executable(raytree_tests
   kernels/surface_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
+  host/opencl/device_profile_test.cpp
   host/opencl/faults_test.cpp
   host/opencl/program_loader_test.cpp
   host/query/pick_test.cpp

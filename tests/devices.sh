@@ -30,6 +30,7 @@ trap 'rm -rf "$icd" "$logs"' EXIT
 vendors=/etc/OpenCL/vendors
 if [[ -f $vendors/pocl.icd ]]; then cp "$vendors/pocl.icd" "$icd/"; else echo "missing: PoCL (Debian pocl-opencl-icd)"; fi
 intel=${RAYTREE_INTEL_OPENCL:-/opt/raytree-intel}
+library_path=${LD_LIBRARY_PATH:-}
 if [[ -f $intel/lib/libintelocl.so ]]; then
   echo "$intel/lib/libintelocl.so" >"$icd/intel.icd"
   # Its libraries (TBB, SVML, its compiler) must come first: with Debian's TBB loaded first it finds no device.
@@ -45,6 +46,8 @@ else
 fi
 # Clover (Mesa's other ICD) lists a platform with no device: raytree must skip it, so it stays in the list.
 [[ -f $vendors/mesa.icd ]] && cp "$vendors/mesa.icd" "$icd/"
+# Other drivers' ICD files (bench/gpu_check.sh: NVIDIA's), from a folder.
+[[ -n ${RAYTREE_EXTRA_ICDS:-} ]] && cp "$RAYTREE_EXTRA_ICDS"/*.icd "$icd/"
 oclgrind=$(command -v oclgrind || true)
 [[ -n $oclgrind ]] || echo "missing: Oclgrind (Debian oclgrind)"
 export OCL_ICD_VENDORS=$icd
@@ -80,7 +83,7 @@ for line in "${devices[@]}"; do
   f=$filter
   if [[ $name == llvmpipe* ]]; then
     # rusticl before 23 renders refraction wrongly and raytree refuses it (README.md, "Devices"): these tests
-    # render refraction.
+    # render refraction. (The robustness cases skip its refused packets themselves, visibly.)
     skip=Robustness.CriticalAngleOnTheDevices:Robustness.NoTotalInternalReflectionOnTheFirstExitOfASphere
     echo "  refused on rusticl 22 (known fault), not run: ${skip//:/ }"
     f=$f:$skip
@@ -93,6 +96,7 @@ if [[ -n $oclgrind ]]; then
   device_label="Oclgrind"
   echo "== device Oclgrind (simulated GPU; any report fails)"
   unset OCL_ICD_VENDORS RUSTICL_ENABLE
+  export LD_LIBRARY_PATH=$library_path
   og=("$oclgrind" --check-api --log "$logs/oclgrind.log")
   rays=$logs/rays.txt
   awk 'BEGIN { for (i = 0; i < 200; ++i) printf "0 1 6 %.4f %.4f -1\n", (i % 20) / 20.0 - 0.5, int(i / 20) / 20.0 - 0.6 }' >"$rays"

@@ -204,8 +204,7 @@ int check_device(const DevicesOptions& o) {
     ro.device = id(d);
     fit(s, o.max_size, ro);
     std::string fault = known_driver_fault(d, scene_features(s, render_constants(s, ro)), !s.textures.empty());
-    const char* allow = std::getenv("RAYTREE_ALLOW_KNOWN_FAULTS");
-    if (!fault.empty() && !(allow && std::string(allow) == "1")) {
+    if (!fault.empty() && !known_fault_allowed()) {
       // The render must be refused with that message: this checks the refusal itself.
       try {
         render_opencl(s, ro);

@@ -194,7 +194,7 @@ Scene calibration_scene() {
   s.materials.push_back(default_material());
   s.material_names.push_back("default");
   s.object_names.push_back("bumpy sphere");
-  // A unit sphere with bumps, 128 x 64 segments (16,384 triangles): a closed, detailed surface that fills the view,
+  // A unit sphere with bumps, 128 x 64 segments (16,128 triangles): a closed, detailed surface that fills the view,
   // deep enough in BVH levels that traversal, not launch overhead, is measured.
   const int nu = 128, nv = 64;
   auto point = [&](int i, int j) {
@@ -265,18 +265,25 @@ DeviceProfile device_profile(OpenClSession& cl, const DeviceChoices& choices) {
   return p;
 }
 
-std::string known_driver_fault(const DeviceInfo& d, uint features, bool image_textures) {
+std::string known_driver_fault(const DeviceInfo& d, uint features, bool image_textures, bool packets) {
   if (d.platform_name != "rusticl") return "";
   int major = 0;
   if (std::sscanf(d.driver.c_str(), "%d", &major) != 1 || major >= 23) return "";
-  bool refraction = (features & FEATURE_REFRACTION) != 0;
-  if (!refraction && !image_textures) return "";
-  std::string what = refraction && image_textures ? "refraction and image textures"
-                     : refraction                 ? "refraction"
-                                                  : "image textures";
-  return "'" + d.name + "' (rusticl " + d.driver + ") renders " + what +
-         " wrongly (a known fault of Mesa's rusticl before 23: README.md, \"Devices\"); choose another device "
-         "(raytree devices), or set RAYTREE_ALLOW_KNOWN_FAULTS=1 to render anyway";
+  std::vector<std::string> what;
+  if (features & FEATURE_REFRACTION) what.push_back("refraction");
+  if (image_textures) what.push_back("image textures");
+  if (packets) what.push_back("packets (rays with NaN or infinite components)");
+  if (what.empty()) return "";
+  std::string list = what[0];
+  for (size_t i = 1; i < what.size(); ++i) list += (i + 1 == what.size() ? " and " : ", ") + what[i];
+  return "'" + d.name + "' (rusticl " + d.driver + ") gets " + list +
+         " wrong (a known fault of Mesa's rusticl before 23: README.md, \"Devices\"); choose another device "
+         "(raytree devices), or set RAYTREE_ALLOW_KNOWN_FAULTS=1 to run anyway";
+}
+
+bool known_fault_allowed() {
+  const char* allow = std::getenv("RAYTREE_ALLOW_KNOWN_FAULTS");
+  return allow && std::string(allow) == "1";
 }
 
 std::vector<std::string> DeviceProfile::lines() const {

@@ -33,11 +33,13 @@ struct DeviceProfile {
 // the cache or measures (building kernels/cast_rays.cl); later calls return the same answer.
 DeviceProfile device_profile(OpenClSession& cl, const DeviceChoices& choices = {});
 
-// Why the device's driver cannot render a scene with these feature bits (kernels/types.h) and image textures
-// right, or "" when no such fault is known. Known: Mesa's rusticl before 23 (22.3 on llvmpipe) renders refraction
-// and image textures wrongly (README.md, "Devices"). render_opencl refuses such a render with this message unless
-// $RAYTREE_ALLOW_KNOWN_FAULTS=1.
-std::string known_driver_fault(const DeviceInfo& device, uint features, bool image_textures);
+// Why the device's driver cannot render a scene with these feature bits (kernels/types.h) and image textures, or
+// trace packets, right; "" when no such fault is known. Known: Mesa's rusticl before 23 (22.3 on llvmpipe)
+// renders refraction and image textures wrongly, and its packets miss the answer for rays with NaN or infinite
+// components (README.md, "Devices"). render_opencl and RayCaster refuse such work with this message unless
+// $RAYTREE_ALLOW_KNOWN_FAULTS=1 (known_fault_allowed).
+std::string known_driver_fault(const DeviceInfo& device, uint features, bool image_textures, bool packets = false);
+bool known_fault_allowed();
 
 // One measured alternative (`raytree devices --profile`): traversal and work-group size, and its rate.
 struct ProfileRun {

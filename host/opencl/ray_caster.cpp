@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "util/errors.h"
+
 namespace raytree {
 
 RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
@@ -32,8 +34,11 @@ std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays, bool any_hit, Cas
   CastStats& st = stats ? *stats : local;
   st.device = describe();
   auto t0 = std::chrono::steady_clock::now();
+  packets = packets && kernels_->variant().has_packets();
+  std::string fault = packets ? known_driver_fault(cl_.device, 0, false, true) : "";
+  if (!fault.empty() && !known_fault_allowed()) throw RuntimeError(fault);
   try {
-    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets && kernels_->variant().has_packets());
+    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets);
     st.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return hits;
   } catch (const cl::Error& e) {

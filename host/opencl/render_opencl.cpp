@@ -95,9 +95,9 @@ class Wavefront {
   uint shadow_slots() const { return sc_.shadow_slots; }
 
   void refuse_known_faults() const {
-    std::string fault = known_driver_fault(cl_.device, features_, !scene_.textures.empty());
-    const char* allow = std::getenv("RAYTREE_ALLOW_KNOWN_FAULTS");
-    if (!fault.empty() && !(allow && std::string(allow) == "1")) throw RuntimeError(fault);
+    bool packets = options_.choices.traversal == Traversal::packets;
+    std::string fault = known_driver_fault(cl_.device, features_, !scene_.textures.empty(), packets);
+    if (!fault.empty() && !known_fault_allowed()) throw RuntimeError(fault);
   }
 
   // The radiance of the camera rays through image points (adaptive supersampling), in chunks.

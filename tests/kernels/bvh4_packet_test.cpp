@@ -50,6 +50,8 @@ void expect_same_hits(const std::vector<Hit>& one, const std::vector<Hit>& packe
 }
 
 TEST(Bvh4Packet, SameHitsAsOneRayAtATimeOnEveryShippedScene) {
+  std::string fault = known_fault_allowed() ? "" : known_driver_fault(select_device(""), 0, false, true);
+  if (!fault.empty()) GTEST_SKIP() << "skipped: packets refused on this device: " << fault;
   for (const std::string& path : test::scene_files()) {
     Scene scene = test::load_render_ready(path);
     std::vector<Ray> rays = packet_rays(scene, 32, 24, 16 * 20 + 5);  // the last packet is partial

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "embree/render_embree.h"
+#include "opencl/device_profile.h"
 #include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
 #include "robustness_cases.h"
@@ -51,11 +52,13 @@ void expect_no_failures(robustness::Case c) {
   drop_invalid_primitives(c.scene, warnings);
   DeviceInfo device = select_device("");
   bool skipped_fp64 = false;
+  std::string packet_fault = known_fault_allowed() ? "" : known_driver_fault(device, 0, false, true);
   for (const Backend& b : kBackends) {
     if (b.double_precision && !device.fp64) {
       skipped_fp64 = true;
       continue;
     }
+    if (b.packets && !packet_fault.empty()) continue;  // refused: skipped below
     std::vector<Hit> hits = cast(c, b);
     size_t wrong = c.failures(c.scene, c.rays, hits);
     std::cout << c.name << " on " << b.name << ": " << wrong << " wrong of " << c.rays.size() << " rays\n";
@@ -73,6 +76,7 @@ void expect_no_failures(robustness::Case c) {
     EXPECT_EQ(off_vertex, 0u) << c.name;
     EXPECT_LE(vertex_leaks, vertex_rays / 100) << c.name;
   }
+  if (!packet_fault.empty()) GTEST_SKIP() << "skipped: opencl-float32-packets refused: " << packet_fault;
   if (skipped_fp64) GTEST_SKIP() << "skipped: cl_khr_fp64 missing on '" << device.name << "' (opencl-float64 not run)";
 }
 
