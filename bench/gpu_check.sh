@@ -3,7 +3,8 @@
 # the build is made here and carried there with every library it links).
 #
 #   bash bench/gpu_check.sh --prepare   # here, after building: fills .gpu/ (git ignores it) with raytree, the test
-#                                       # binary, the libraries they load, clinfo and the dragon and Sponza
+#                                       # binary, the libraries they load (OpenImageIO as a stub), clinfo and the
+#                                       # dragon and Sponza; about 30 MiB
 #   bash bench/gpu_check.sh [OUT]       # there, from the repository root (the run tool: carry .gpu): prints
 #                                       # clinfo -l, raytree devices, devices --check, runs the device matrix on
 #                                       # the GPU, devices --profile and raytree bench on the dragon and Sponza;
@@ -24,13 +25,23 @@ if [[ ${1:-} == --prepare ]]; then
   rm -rf "$bundle" && mkdir -p "$bundle/lib" "$bundle/tests" "$bundle/scenes"
   cp "$build/raytree" "$bundle/" && cp "$build/tests/raytree_tests" "$bundle/tests/"
   cp "$(command -v clinfo)" "$bundle/"
-  # Every library the three load, except the C runtime's own (the loader must match the machine's kernel ABI):
-  # OpenImageIO and its codecs, Embree, TBB, the ICD loader libOpenCL.so.1, libstdc++ (newer than the machine's,
-  # perhaps). That is some 390 MiB, more than the run tool carries (64 MiB), so it goes as one zstd archive.
-  for f in "$bundle/raytree" "$bundle/tests/raytree_tests" "$bundle/clinfo"; do ldd "$f"; done |
-    awk '/=> \//{print $3}' | sort -u | grep -Ev '/(libc|libm|libdl|libpthread|librt|ld-linux[^/]*)\.so' >"$bundle/libs.txt"
-  tar -cf - -C / --dereference $(sed 's|^/||' "$bundle/libs.txt") |
-    zstd -q -19 -T0 --long=27 -o "$bundle/lib.tar.zst"
+  # OpenImageIO pulls in some 250 libraries (codecs, GDAL, OpenVDB: 390 MiB), more than the run tool carries
+  # (64 MiB); nothing run there reads or writes image files, so a stub of the few functions raytree calls stands
+  # in for it and says so if one is called.
+  mkdir -p "$bundle/stub"
+  syms=$(nm -D --undefined-only "$bundle/raytree" "$bundle/tests/raytree_tests" | awk '/OpenImageIO/{print $2}' | sort -u)
+  for s in $syms; do
+    echo "void $s(void) { fputs(\"raytree GPU bundle: image files need OpenImageIO, which is not carried\\n\", stderr); abort(); }"
+  done | { echo '#include <stdio.h>'; echo '#include <stdlib.h>'; cat; } >"$bundle/stub/oiio_stub.c"
+  cc -shared -fPIC -O1 -o "$bundle/stub/libOpenImageIO.so.2.4" -Wl,-soname,libOpenImageIO.so.2.4 "$bundle/stub/oiio_stub.c"
+  cc -shared -fPIC -O1 -o "$bundle/stub/libOpenImageIO_Util.so.2.4" -Wl,-soname,libOpenImageIO_Util.so.2.4 -x c /dev/null
+  # Every other library the three load, except the C runtime's own (the loader must match the machine's kernel
+  # ABI): Embree, TBB, the ICD loader libOpenCL.so.1, libstdc++ (perhaps newer than the machine's), as one archive.
+  for f in "$bundle/raytree" "$bundle/tests/raytree_tests" "$bundle/clinfo"; do LD_LIBRARY_PATH=$PWD/$bundle/stub ldd "$f"; done |
+    awk '/=> \//{print $3}' | sort -u | grep -v "/$bundle/stub/" |
+    grep -Ev '/(libc|libm|libdl|libpthread|librt|ld-linux[^/]*)\.so' >"$bundle/libs.txt"
+  tar -cf - -C / --dereference $(sed 's|^/||' "$bundle/libs.txt") | zstd -q -19 -T0 -o "$bundle/lib.tar.zst"
+  rm "$bundle/stub/oiio_stub.c"
   for s in "$dragon" "$sponza"; do [[ -f $s ]] && cp "$s" "$bundle/scenes/" || echo "not bundled (missing): $s"; done
   du -sh "$bundle" "$bundle"/* | sed 's/^/  /'
   size=$(du -sm "$bundle" | cut -f1)
@@ -43,12 +54,17 @@ out=${1:-${OUT:-gpu-check}}
 mkdir -p "$out"
 scale=${GPU_CHECK_SCALE:-1}
 [[ -x $bundle/raytree ]] || { echo "no $bundle/raytree: run bash bench/gpu_check.sh --prepare here first, then carry $bundle"; exit 2; }
-if [[ ! -d $bundle/lib/usr && -f $bundle/lib.tar.zst ]]; then
-  zstd -dc --long=27 "$bundle/lib.tar.zst" 2>/dev/null | tar -xf - -C "$bundle/lib" ||
-    python3 -c "import sys; sys.exit('zstd is missing here: unpack .gpu/lib.tar.zst elsewhere')" || exit 2
+if [[ -z $(ls -A "$bundle/lib" 2>/dev/null) ]]; then
+  if command -v zstd >/dev/null; then
+    zstd -dc "$bundle/lib.tar.zst" | tar -xf - -C "$bundle/lib"
+  else  # Python's zstandard module, else tar's own support
+    python3 -c "import sys, zstandard; zstandard.ZstdDecompressor().copy_stream(open(sys.argv[1], 'rb'), sys.stdout.buffer)" \
+      "$bundle/lib.tar.zst" 2>/dev/null | tar -xf - -C "$bundle/lib" || tar --zstd -xf "$bundle/lib.tar.zst" -C "$bundle/lib" ||
+      { echo "cannot unpack $bundle/lib.tar.zst here (no zstd)"; exit 2; }
+  fi
 fi
 libdirs=$(find "$PWD/$bundle/lib" -name '*.so*' -printf '%h\n' | sort -u | paste -sd:)
-export LD_LIBRARY_PATH=$libdirs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+export LD_LIBRARY_PATH=$PWD/$bundle/stub:$libdirs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
 
 step() {  # step NAME LIMIT_S CMD...: runs CMD under a time limit, output to the terminal and OUT/NAME.log
   local name=$1 limit=$(($2 * scale)) t0=$SECONDS

@@ -40,7 +40,9 @@ bool sync_launches() {
   return on;
 }
 
-size_t build_threads() {
+// Oclgrind's compiler crashes when two programs build at once (21.10: SIGSEGV), so it builds one at a time.
+size_t build_threads(const DeviceInfo& d) {
+  if (d.platform_name == "Oclgrind") return 1;
   const char* e = std::getenv("RAYTREE_BUILD_THREADS");
   long n = e && *e ? std::strtol(e, nullptr, 10) : long(std::thread::hardware_concurrency());
   return size_t(std::max(1L, n));
@@ -84,8 +86,8 @@ Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache
   auto t0 = std::chrono::steady_clock::now();
   if (variant.double_precision) require_fp64(cl.device, "--precision double");
   // The programs are built concurrently, on as many threads as there are cores (clBuildProgram is thread-safe, and
-  // each build is single-threaded in the drivers measured); $RAYTREE_BUILD_THREADS=N sets the count (1: one by one,
-  // to see what each program costs alone).
+  // each build is single-threaded in the drivers measured; not on Oclgrind); $RAYTREE_BUILD_THREADS=N sets the count
+  // (1: one by one, to see what each program costs alone).
   const std::vector<Stage>& list = stages;
   std::vector<cl::Program> programs(list.size());
   std::vector<double> ms(list.size(), 0.0);
@@ -108,7 +110,7 @@ Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache
       for (size_t i; (i = next++) < list.size();) build(i);
     };
     std::vector<std::thread> threads;
-    for (size_t t = 1; t < std::min(build_threads(), list.size()); ++t) threads.emplace_back(worker);
+    for (size_t t = 1; t < std::min(build_threads(cl.device), list.size()); ++t) threads.emplace_back(worker);
     worker();
     for (std::thread& t : threads) t.join();
   }
