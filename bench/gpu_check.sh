@@ -16,8 +16,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bundle=.gpu
-dragon=../shared/scenes/stanford_dragon/dragon_vrip.ply.gz
-sponza=../shared/scenes/sponza_dabrovic/sponza.obj.gz
+shared=../shared
+[[ -d $shared/scenes || ! -d ../../shared/scenes ]] || shared=../../shared  # a worktree one level deeper
+dragon=$shared/scenes/stanford_dragon/dragon_vrip.ply.gz
+sponza=$shared/scenes/sponza_dabrovic/sponza.obj.gz
 
 if [[ ${1:-} == --prepare ]]; then
   build=${2:-build}
@@ -40,7 +42,7 @@ if [[ ${1:-} == --prepare ]]; then
   for f in "$bundle/raytree" "$bundle/tests/raytree_tests" "$bundle/clinfo"; do LD_LIBRARY_PATH=$PWD/$bundle/stub ldd "$f"; done |
     awk '/=> \//{print $3}' | sort -u | grep -v "/$bundle/stub/" |
     grep -Ev '/(libc|libm|libdl|libpthread|librt|ld-linux[^/]*)\.so' >"$bundle/libs.txt"
-  tar -cf - -C / --dereference $(sed 's|^/||' "$bundle/libs.txt") | zstd -q -19 -T0 -o "$bundle/lib.tar.zst"
+  tar -cf - -C / --dereference $(sed 's|^/||' "$bundle/libs.txt") | xz -6 -T0 >"$bundle/lib.tar.xz"
   rm "$bundle/stub/oiio_stub.c"
   for s in "$dragon" "$sponza"; do [[ -f $s ]] && cp "$s" "$bundle/scenes/" || echo "not bundled (missing): $s"; done
   du -sh "$bundle" "$bundle"/* | sed 's/^/  /'
@@ -54,14 +56,10 @@ out=${1:-${OUT:-gpu-check}}
 mkdir -p "$out"
 scale=${GPU_CHECK_SCALE:-1}
 [[ -x $bundle/raytree ]] || { echo "no $bundle/raytree: run bash bench/gpu_check.sh --prepare here first, then carry $bundle"; exit 2; }
-if [[ -z $(ls -A "$bundle/lib" 2>/dev/null) ]]; then
-  if command -v zstd >/dev/null; then
-    zstd -dc "$bundle/lib.tar.zst" | tar -xf - -C "$bundle/lib"
-  else  # Python's zstandard module, else tar's own support
-    python3 -c "import sys, zstandard; zstandard.ZstdDecompressor().copy_stream(open(sys.argv[1], 'rb'), sys.stdout.buffer)" \
-      "$bundle/lib.tar.zst" 2>/dev/null | tar -xf - -C "$bundle/lib" || tar --zstd -xf "$bundle/lib.tar.zst" -C "$bundle/lib" ||
-      { echo "cannot unpack $bundle/lib.tar.zst here (no zstd)"; exit 2; }
-  fi
+if [[ -z $(ls -A "$bundle/lib" 2>/dev/null) ]]; then  # xz, else Python's own tarfile (lzma is in its library)
+  tar -xJf "$bundle/lib.tar.xz" -C "$bundle/lib" 2>/dev/null ||
+    python3 -c "import sys, tarfile; tarfile.open(sys.argv[1]).extractall(sys.argv[2])" "$bundle/lib.tar.xz" "$bundle/lib" ||
+    { echo "cannot unpack $bundle/lib.tar.xz here"; exit 2; }
 fi
 libdirs=$(find "$PWD/$bundle/lib" -name '*.so*' -printf '%h\n' | sort -u | paste -sd:)
 export LD_LIBRARY_PATH=$PWD/$bundle/stub:$libdirs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
