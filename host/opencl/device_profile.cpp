@@ -40,7 +40,12 @@ namespace {
 
 constexpr int kCalibrationSize = 128;  // calibration rays: a 128 x 128 view
 constexpr size_t kBatchRays = size_t(1) << 20;
-constexpr const char* kProfileVersion = "raytree device profile 1";
+constexpr const char* kProfileVersion = "raytree device profile 2";
+// Single rays replace packets only when clearly faster: near a tie (PoCL, within the noise of a busy machine) the
+// choice stays where it was, so it does not flip between runs of the calibration and images stay as they were.
+constexpr double kSingleMargin = 1.2;
+
+bool prefer_packets(double single_mrays, double packet_mrays) { return !(single_mrays > kSingleMargin * packet_mrays); }
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -113,7 +118,7 @@ Measured measure_traversal(OpenClSession& cl, bool no_auto_vectorize) {
   double s = median_cast_ms(cl, k, g, ray_buf, hit_buf, probe, false, 3);
   double p = median_cast_ms(cl, k, g, ray_buf, hit_buf, probe, true, 3);
   size_t n = probe;
-  if (p < 2.0 * s && s < 2.0 * p) {
+  if (p < 2.0 * s && s < 2.0 * p) {  // no clear answer from the probe
     s = median_cast_ms(cl, k, g, ray_buf, hit_buf, rays.size(), false, 3);
     p = median_cast_ms(cl, k, g, ray_buf, hit_buf, rays.size(), true, 3);
     n = rays.size();
@@ -121,7 +126,7 @@ Measured measure_traversal(OpenClSession& cl, bool no_auto_vectorize) {
   Measured m;
   m.single_mrays = mrays(n, s);
   m.packet_mrays = mrays(n, p);
-  m.packets = p < s;
+  m.packets = prefer_packets(m.single_mrays, m.packet_mrays);
   return m;
 }
 
@@ -148,7 +153,7 @@ bool read_cached(const fs::path& path, Measured& m) {
   int packets = -1;
   in >> packets >> m.single_mrays >> m.packet_mrays;
   if (!in || (packets != 0 && packets != 1)) return false;
-  m.packets = packets == 1;
+  m.packets = prefer_packets(m.single_mrays, m.packet_mrays);
   m.from_cache = true;
   return true;
 }

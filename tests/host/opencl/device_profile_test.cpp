@@ -48,7 +48,7 @@ TEST(DeviceProfile, ChoosesByTypeMeasuresCpusOnceAndCachesIt) {
         << p.traversal_from;
     EXPECT_GT(p.single_mrays, 0.0);
     EXPECT_GT(p.packet_mrays, 0.0);
-    EXPECT_EQ(p.packets, p.packet_mrays > p.single_mrays);
+    EXPECT_EQ(p.packets, !(p.single_mrays > 1.2 * p.packet_mrays));  // single rays only when clearly faster
     bool cached = false;
     const char* xdg = std::getenv("XDG_CACHE_HOME");
     ASSERT_NE(xdg, nullptr);
