@@ -11,7 +11,7 @@ INLINE float4 item_radiance(uint i, uint shadow_slots, __global const float4* lo
   float4 c = local_radiance[i];
   for (uint j = 0; j < shadow_slots; ++j) {
     __global const ShadowRay* s = &shadow_rays[i * shadow_slots + j];
-    if (s->ray.dir.w >= 0.0f) c += s->radiance;
+    if (!ray_is_dead(s->ray)) c += s->radiance;
   }
   return c;
 }

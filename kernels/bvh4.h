@@ -56,7 +56,7 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
 
 /* Tests one primitive; on a hit inside (tmin, *tmax) updates *tmax and *hit. s: the ray's triangle_ray(d). */
 INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
+  uint kind = prim_kind(ref), index = prim_index(ref);
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
@@ -91,7 +91,7 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
     if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t)) {
       *tmax = t;
       hit->t = (float)t;
-      hit->prim = (PRIM_PLANE << PRIM_KIND_SHIFT) | i;
+      hit->prim = prim_ref(PRIM_PLANE, i);
       hit->u = hit->v = 0.0f;
       found = 1;
       if (any_hit) return 1;

@@ -209,8 +209,8 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
 
 /* The packet form of intersect_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
 INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
-  if (FEATURE(FEATURE_TRIANGLES) && (ref >> PRIM_KIND_SHIFT) == PRIM_TRIANGLE)
-    return packet_triangle(p, lanes, ref, &g.triangles[ref & PRIM_INDEX_MASK]);
+  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
+    return packet_triangle(p, lanes, ref, &g.triangles[prim_index(ref)]);
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 

@@ -29,7 +29,7 @@ INLINE uint group_exclusive_scan(__local uint* s, uint lid, uint v, uint* total)
 
 INLINE uint live_in_run(uint n, __global const Ray* slots, uint begin) {
   uint c = 0;
-  for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) c += slots[k].dir.w >= 0.0f ? 1u : 0u;
+  for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) c += ray_is_dead(slots[k]) ? 0u : 1u;
   return c;
 }
 
@@ -68,7 +68,7 @@ __kernel void scatter_rays(uint n, __global const Ray* slots, __global const Pat
   uint total;
   uint dst = tile_offsets[tile] + group_exclusive_scan(s, lid, live_in_run(n, slots, begin), &total);
   for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) {
-    if (slots[k].dir.w < 0.0f) continue;
+    if (ray_is_dead(slots[k])) continue;
     out_rays[dst] = slots[k];
     out_paths[dst] = slot_paths[k];
     if (FEATURE(FEATURE_REFRACTION)) out_media[dst] = slot_media[k];

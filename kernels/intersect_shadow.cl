@@ -11,7 +11,7 @@ __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __gl
   uint i = get_global_id(0);
   if (i >= count) return;
   Ray r = shadow_rays[i].ray;
-  if (r.dir.w < 0.0f) return;
+  if (ray_is_dead(r)) return;
   COUNT(counters, COUNTER_SHADOW);
   float3 t = shadow_transmittance(scene_geometry(SCENE_GEOMETRY_ARGS), materials, r, transmissive);
   shadow_rays[i].radiance *= (float4)(t, 0.0f);
@@ -28,13 +28,13 @@ __kernel void intersect_shadow_packet(uint count, uint slots, __global ShadowRay
   Hit h[PACKET_SIZE];
   for (uint k = 0; k < n; ++k) {
     r[k] = shadow_rays[(base + k) * slots + slot].ray;
-    live += r[k].dir.w >= 0.0f ? 1u : 0u;
+    live += ray_is_dead(r[k]) ? 0u : 1u;
   }
   if (live == 0) return;
   atomic_add(&counters[COUNTER_SHADOW], live);
   intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
   for (uint k = 0; k < n; ++k) /* as intersect_shadow: scaled by (1, 1, 1, 0) when unblocked, by 0 when blocked */
-    if (r[k].dir.w >= 0.0f)
+    if (!ray_is_dead(r[k]))
       shadow_rays[(base + k) * slots + slot].radiance *=
           h[k].prim == PRIM_NONE ? (float4)(1.0f, 1.0f, 1.0f, 0.0f) : (float4)(0.0f);
 }

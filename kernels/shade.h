@@ -135,7 +135,7 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
 }
 
 INLINE uint prim_material(SceneGeometry g, uint ref) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
+  uint kind = prim_kind(ref), index = prim_index(ref);
   if (kind == PRIM_TRIANGLE) return g.triangles[index].material;
   if (kind == PRIM_SPHERE) return g.spheres[index].material;
   if (kind == PRIM_SDF) return g.sdf_objects[index].material;
@@ -268,8 +268,8 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   float3 eye = to_float3(ray.org);
   light_shadow_rays(g, sd, sc, m, od, sp, eye, -d, weight, path, shadow_out, counters);
   if (spawns) {
-    if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && hit.prim >> PRIM_KIND_SHIFT == PRIM_SDF)
-      sp.curvature = sdf_surface_curvature(g, hit.prim & PRIM_INDEX_MASK, sp, sp.cone); /* bends the children's cones */
+    if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && prim_kind(hit.prim) == PRIM_SDF)
+      sp.curvature = sdf_surface_curvature(g, prim_index(hit.prim), sp, sp.cone); /* bends the children's cones */
     spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
   }
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);

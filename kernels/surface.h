@@ -105,7 +105,7 @@ INLINE float sdf_surface_curvature(SceneGeometry g, uint index, SurfacePoint sp,
 
 INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit hit) {
   SurfacePoint sp;
-  uint kind = hit.prim >> PRIM_KIND_SHIFT, index = hit.prim & PRIM_INDEX_MASK;
+  uint kind = prim_kind(hit.prim), index = prim_index(hit.prim);
   float3 o = to_float3(ray.org), d = to_float3(ray.dir);
   sp.u = sp.v = 0.0f;
   sp.bary = make_float3(1.0f, 0.0f, 0.0f);

@@ -39,11 +39,18 @@
 #define PRIM_INDEX_MASK 0x0fffffffu
 #define PRIM_NONE 0xffffffffu
 
+INLINE uint prim_ref(uint kind, uint index) { return kind << PRIM_KIND_SHIFT | index; }
+INLINE uint prim_kind(uint ref) { return ref >> PRIM_KIND_SHIFT; }
+INLINE uint prim_index(uint ref) { return ref & PRIM_INDEX_MASK; }
+
 /* A ray: origin and tmin, direction and tmax. Directions need not be normalised; t is in units of dir. */
 typedef struct Ray {
   float4 org; /* xyz origin, w tmin */
   float4 dir; /* xyz direction, w tmax */
 } Ray;
+
+/* A ray with tmax < 0 is dead: a queue slot (child, shadow ray) that holds no ray to trace (ray_tree.h kill_ray). */
+INLINE int ray_is_dead(Ray r) { return r.dir.w < 0.0f; }
 
 /* The closest hit of a ray: prim == PRIM_NONE for a miss. (u, v) are the primitive's own parameters. */
 typedef struct Hit {

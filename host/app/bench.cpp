@@ -93,7 +93,7 @@ Packets tile_packets(const std::vector<Ray>& by_pixel, size_t per_pixel, int w, 
           bool inside = x < w && y < h;
           Ray r = inside ? by_pixel[(size_t(y) * size_t(w) + size_t(x)) * per_pixel + j] : Ray{};
           p.lanes.push_back(r);
-          p.valid.push_back(inside && r.dir.w >= 0.0f);
+          p.valid.push_back(inside && !ray_is_dead(r));
         }
   return p;
 }
@@ -151,7 +151,7 @@ bool same_hit(const Hit& a, const Hit& b, bool any_hit) {
 std::string describe_hit(const Hit& h) {
   if (h.prim == PRIM_NONE) return "miss";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "t %.9g prim %u:%u", double(h.t), h.prim >> PRIM_KIND_SHIFT, h.prim & PRIM_INDEX_MASK);
+  std::snprintf(buf, sizeof buf, "t %.9g prim %u:%u", double(h.t), prim_kind(h.prim), prim_index(h.prim));
   return buf;
 }
 

@@ -49,7 +49,7 @@ void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims,
   auto* n = static_cast<LeafNode*>(rtcThreadLocalAlloc(alloc, bytes, 16));
   n->leaf = true;
   n->count = unsigned(count);
-  for (size_t i = 0; i < count; ++i) n->refs[i] = (prims[i].geomID << PRIM_KIND_SHIFT) | prims[i].primID;
+  for (size_t i = 0; i < count; ++i) n->refs[i] = prim_ref(prims[i].geomID, prims[i].primID);
   return n;
 }
 

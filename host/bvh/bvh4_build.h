@@ -15,7 +15,7 @@ enum class BuildQuality { low, medium, high };  // RTC_BUILD_QUALITY_*; high add
 
 struct Bvh4 {
   std::vector<Bvh4Node> nodes;  // nodes[0] is the root; empty for a scene without bounded primitives
-  std::vector<uint> prim_refs;  // (kind << PRIM_KIND_SHIFT) | index, referenced by leaves
+  std::vector<uint> prim_refs;  // prim_ref(kind, index), referenced by leaves
   int depth = 0;                // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;
 };

@@ -268,7 +268,7 @@ Hit miss(const Ray& r) { return Hit{r.dir.w, PRIM_NONE, 0.0f, 0.0f}; }
 
 Hit embree_hit(unsigned geom_id, unsigned prim_id, float t, float u, float v) {
   uint kind = geom_id == kTriangleGeom ? PRIM_TRIANGLE : (geom_id == kSphereGeom ? PRIM_SPHERE : PRIM_SDF);
-  return Hit{t, (kind << PRIM_KIND_SHIFT) | prim_id, u, v};
+  return Hit{t, prim_ref(kind, prim_id), u, v};
 }
 
 RTCIntersectContext context(RTCIntersectContextFlags flags) {
@@ -286,7 +286,7 @@ bool EmbreeScene::intersect_planes(const Ray& ray, Hit* hit) const {
   for (size_t i = 0; i < s_.planes.size(); ++i) {
     float t;
     if (ray_plane(o, d, ray.org.w, hit->t, s_.planes[i].normal_d, &t)) {
-      *hit = Hit{t, (PRIM_PLANE << PRIM_KIND_SHIFT) | uint(i), 0.0f, 0.0f};
+      *hit = Hit{t, prim_ref(PRIM_PLANE, uint(i)), 0.0f, 0.0f};
       found = true;
     }
   }

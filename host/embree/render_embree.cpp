@@ -84,13 +84,13 @@ struct PixelTracer {
                                counters);
       for (size_t j = 0; j < sc.shadow_slots; ++j) {
         if (record && camera_hit && one_sample) record->camera_shadow.push_back(shadow[j].ray);
-        if (shadow[j].ray.dir.w < 0.0f) continue;
+        if (ray_is_dead(shadow[j].ray)) continue;
         if (record) record->kind[RECORDED_SHADOW].push_back(shadow[j].ray);
         ++counters[COUNTER_SHADOW];
         c += to_float3(shadow[j].radiance) * shadow_transmittance(rtc, scene, shadow[j].ray);
       }
       for (int k = 1; k >= 0; --k)
-        if (child_rays[k].dir.w >= 0.0f) stack.push_back({child_rays[k], child_paths[k], child_media[k]});
+        if (!ray_is_dead(child_rays[k])) stack.push_back({child_rays[k], child_paths[k], child_media[k]});
     }
     return c;
   }

@@ -25,7 +25,7 @@ json pick_json(const Scene& scene, const Pick& p) {
   json j = {{"x", p.pixel.x}, {"y", p.pixel.y}, {"hit", p.hit.prim != PRIM_NONE}};
   if (p.hit.prim == PRIM_NONE) return j;
   j["object"] = {{"index", p.hit.object}, {"name", object_name(scene, p.hit.object)}};
-  j["primitive"] = {{"kind", prim_kind_name(p.hit.prim >> PRIM_KIND_SHIFT)}, {"index", p.hit.prim & PRIM_INDEX_MASK}};
+  j["primitive"] = {{"kind", prim_kind_name(prim_kind(p.hit.prim))}, {"index", prim_index(p.hit.prim)}};
   j["material"] = {{"index", p.hit.material}, {"name", material_name(scene, p.hit.material)}};
   j["point"] = vec3_json(p.hit.position);
   j["distance"] = p.hit.position.w;
@@ -41,8 +41,8 @@ std::string pick_line(const Scene& scene, const Pick& p) {
   const GBufferSample& h = p.hit;
   std::snprintf(buf, sizeof buf,
                 "object %u %s, %s %u, material %u %s, point %.7g %.7g %.7g, distance %.7g, normal %.6g %.6g %.6g\n",
-                h.object, json(object_name(scene, h.object)).dump().c_str(), prim_kind_name(h.prim >> PRIM_KIND_SHIFT),
-                h.prim & PRIM_INDEX_MASK, h.material, json(material_name(scene, h.material)).dump().c_str(),
+                h.object, json(object_name(scene, h.object)).dump().c_str(), prim_kind_name(prim_kind(h.prim)),
+                prim_index(h.prim), h.material, json(material_name(scene, h.material)).dump().c_str(),
                 double(h.position.x), double(h.position.y), double(h.position.z), double(h.position.w),
                 double(h.normal.x), double(h.normal.y), double(h.normal.z));
   return line + buf;

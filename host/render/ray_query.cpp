@@ -8,7 +8,7 @@
 namespace raytree {
 
 uint prim_id(const Scene& scene, uint ref) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
+  uint kind = prim_kind(ref), index = prim_index(ref);
   if (kind == PRIM_TRIANGLE) return index;
   if (kind == PRIM_SPHERE) return uint(scene.triangles.size()) + index;
   if (kind == PRIM_SDF) return uint(scene.triangles.size() + scene.spheres.size() + scene.planes.size()) + index;

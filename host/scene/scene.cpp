@@ -233,8 +233,8 @@ void add_default_camera_and_light(Scene& scene) {
 }
 
 PrimOwner prim_owner(const Scene& scene, uint ref) {
-  uint kind = ref >> PRIM_KIND_SHIFT;
-  size_t index = ref & PRIM_INDEX_MASK;
+  uint kind = prim_kind(ref);
+  size_t index = prim_index(ref);
   auto owner = [&](const auto& prims) {
     return index < prims.size() ? PrimOwner{prims[index].object, prims[index].material} : PrimOwner{};
   };

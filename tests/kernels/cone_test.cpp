@@ -110,7 +110,7 @@ TEST(Cone, ShadingHandsTheConeToTheReflectedRay) {
   Ray ray;
   ray.org = make_float4(0, 0, 10, 0);
   ray.dir = make_float4(0, 0, -1, RT_INFINITY);
-  Hit hit{8.0f, (PRIM_SPHERE << PRIM_KIND_SHIFT) | 0u, 0, 0};
+  Hit hit{8.0f, prim_ref(PRIM_SPHERE, 0u), 0, 0};
   PathState path = test::camera_path_state();
   path.weight.w = 0.001f;  // spread: the width at the hit is 8 * 0.001
   std::vector<ShadowRay> shadow(std::max<uint>(1, sc.shadow_slots));

@@ -123,7 +123,7 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
       float best = INFINITY;
       uint best_ref = PRIM_NONE;
       for (uint i = 0; i < s.triangles.size() + s.spheres.size(); ++i) {
-        uint ref = i < s.triangles.size() ? i : ((PRIM_SPHERE << PRIM_KIND_SHIFT) | uint(i - s.triangles.size()));
+        uint ref = i < s.triangles.size() ? i : prim_ref(PRIM_SPHERE, uint(i - s.triangles.size()));
         float tmax = best;
         Hit h{};
         if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f,

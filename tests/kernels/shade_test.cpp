@@ -128,7 +128,7 @@ TEST(Shade, LightsSumOneShadowRayEach) {
   g.num_planes = 1;
   SceneConstants sc = scene_constants(s);
   Ray ray{make_float4(0, 1, 0, 0), make_float4(0, -1, 0, INFINITY)};
-  Hit hit{1.0f, (PRIM_PLANE << PRIM_KIND_SHIFT), 0, 0};
+  Hit hit{1.0f, prim_ref(PRIM_PLANE, 0u), 0, 0};
   ShadowRay shadow[2];
   Ray child_rays[2];
   PathState child_paths[2];

@@ -44,7 +44,7 @@ struct TriangleScene {
     uint counters[NUM_COUNTERS] = {};
     shade_surface_point(g(), sd(), scene_constants(s), ray, hit, test::camera_path_state(), air_medium(), shadow, cr,
                         cp, cm, counters);
-    return shadow[0].ray.dir.w < 0 ? 0.0f : shadow[0].radiance.x;
+    return ray_is_dead(shadow[0].ray) ? 0.0f : shadow[0].radiance.x;
   }
 };
 

@@ -53,13 +53,13 @@ TEST_F(PickScene, KnownObjectsAtKnownPixels) {
     ASSERT_EQ(p.size(), 5u);
     EXPECT_EQ(p[0].hit.object, 0u) << backend;
     EXPECT_EQ(object_name(scene, p[0].hit.object), "left ball");
-    EXPECT_EQ(p[0].hit.prim, (PRIM_SPHERE << PRIM_KIND_SHIFT) | 0u);
+    EXPECT_EQ(p[0].hit.prim, prim_ref(PRIM_SPHERE, 0u));
     EXPECT_EQ(p[0].hit.material, material("red"));
     EXPECT_EQ(p[1].hit.object, 1u) << backend;
-    EXPECT_EQ(p[1].hit.prim, (PRIM_SPHERE << PRIM_KIND_SHIFT) | 1u);
+    EXPECT_EQ(p[1].hit.prim, prim_ref(PRIM_SPHERE, 1u));
     EXPECT_EQ(p[1].hit.material, material("blue"));
     EXPECT_EQ(p[2].hit.object, 2u) << backend;
-    EXPECT_EQ(p[2].hit.prim, (PRIM_PLANE << PRIM_KIND_SHIFT) | 0u);
+    EXPECT_EQ(p[2].hit.prim, prim_ref(PRIM_PLANE, 0u));
     EXPECT_EQ(p[2].hit.material, material("grey"));
     EXPECT_EQ(p[3].hit.prim, PRIM_NONE) << backend;
     EXPECT_EQ(p[4].hit.prim, PRIM_NONE) << backend;
@@ -130,7 +130,7 @@ TEST(Pick, SdfObjects) {
   for (const char* backend : {"opencl", "embree"}) {
     o.backend = backend;
     std::vector<Pick> p = pick_pixels(s, {{32, 24}}, o);
-    EXPECT_EQ(p[0].hit.prim, (PRIM_SDF << PRIM_KIND_SHIFT) | 1u) << backend;
+    EXPECT_EQ(p[0].hit.prim, prim_ref(PRIM_SDF, 1u)) << backend;
     EXPECT_EQ(object_name(s, p[0].hit.object), "glass blob") << backend;
     EXPECT_NE(format_picks(s, p, false).find(", sdf 1, material "), std::string::npos) << backend;
   }

@@ -62,7 +62,7 @@ TEST(GBuffer, DepthOfAPlaneFacingTheCamera) {
         EXPECT_EQ(xyz(p.albedo), glm::vec3(0.2f, 0.4f, 0.6f));
         EXPECT_EQ(p.object, 0u);
         EXPECT_EQ(p.material, 0u);
-        EXPECT_EQ(p.prim, PRIM_PLANE << PRIM_KIND_SHIFT);
+        EXPECT_EQ(p.prim, prim_ref(PRIM_PLANE, 0u));
       }
     std::printf("%s: largest relative depth error on the plane %.3g\n", name, worst);
     EXPECT_LT(worst, 1e-6) << name;
@@ -98,7 +98,7 @@ TEST(GBuffer, SphereNormalsAlbedoIdsAndMisses) {
         EXPECT_EQ(xyz(p.albedo), glm::vec3(0.9f, 0.5f, 0.1f));
         EXPECT_EQ(p.object, 1u);
         EXPECT_EQ(p.material, 1u);
-        EXPECT_EQ(p.prim, PRIM_SPHERE << PRIM_KIND_SHIFT);
+        EXPECT_EQ(p.prim, prim_ref(PRIM_SPHERE, 0u));
       }
     EXPECT_GT(hits, 50) << name;
     EXPECT_GT(misses, 500) << name;
@@ -132,7 +132,7 @@ TEST(GBuffer, SupersamplingTakesTheCentreSample) {
     for (int y = 0; y < 16; ++y)
       for (int x = 0; x < 24; ++x) {
         const GBufferSample& p = four.at(x, y);
-        if (p.prim != (PRIM_PLANE << PRIM_KIND_SHIFT)) continue;
+        if (p.prim != prim_ref(PRIM_PLANE, 0u)) continue;
         Ray r = camera_ray(cam, float(x) + 0.75f, float(y) + 0.75f);
         EXPECT_NEAR(p.position.w, 4.0f / -r.dir.z, 1e-5f) << name << " " << x << " " << y;
       }

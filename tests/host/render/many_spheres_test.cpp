@@ -65,7 +65,7 @@ TEST(ManySpheres, TheBvhHoldsEverySphereOnceWithinTheTraversalStack) {
   std::vector<uint> refs = bvh.prim_refs;
   std::sort(refs.begin(), refs.end());
   std::vector<uint> expected(s.spheres.size());
-  std::iota(expected.begin(), expected.end(), uint(PRIM_SPHERE) << PRIM_KIND_SHIFT);
+  std::iota(expected.begin(), expected.end(), prim_ref(PRIM_SPHERE, 0u));
   EXPECT_EQ(refs, expected);
   EXPECT_LE(bvh.depth, BVH4_MAX_DEPTH);
   std::cout << "100000 spheres: " << bvh.nodes.size() << " BVH nodes, depth " << bvh.depth << "\n";

@@ -114,7 +114,7 @@ TEST(SdfRender, CastNumbersSdfHitsAfterThePlanes) {
   o.backend = "embree";
   std::vector<Hit> em = cast_rays(s, rays, o);
   for (size_t i = 0; i < rays.size(); ++i) {
-    ASSERT_EQ(cl[i].prim >> PRIM_KIND_SHIFT, PRIM_SDF) << i;
+    ASSERT_EQ(prim_kind(cl[i].prim), PRIM_SDF) << i;
     EXPECT_EQ(prim_id(s, cl[i].prim), first_sdf + uint(i));
     EXPECT_EQ(em[i].prim, cl[i].prim);
     EXPECT_EQ(dbl[i].prim, cl[i].prim);
