@@ -14,39 +14,47 @@
 #define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
 #define PACKET_SIZE 16 /* rays per packet of bvh4_packet.h (here for the host, which launches them) */
 
+/* The members of SceneGeometry, written once, in the order of the kernels' parameters: BUFFER(type, name) is a
+ * GLOBAL type* and VALUE(type, name) a value; KIND(row of RT_PRIM_KINDS) stands for the buffer of each primitive kind
+ * (types.h), after prim_refs. The struct, SCENE_GEOMETRY_PARAMS and _ARGS, scene_geometry() and the host's upload and
+ * binding (host/opencl/device_scene.h: DeviceGeometry) are all made from it, so they cannot disagree. */
+/* clang-format off */
+#define SCENE_GEOMETRY_MEMBERS(BUFFER, VALUE, KIND)                                                        \
+  BUFFER(const Bvh4Node, nodes)                                                                            \
+  VALUE(uint, num_nodes)                                                                                   \
+  BUFFER(const uint, prim_refs)                                                                            \
+  RT_PRIM_KINDS(KIND)                                                                                      \
+  VALUE(uint, num_planes)                                                                                  \
+  BUFFER(const SdfNode, sdf_nodes)                                                                         \
+  BUFFER(uint, sdf_counters) /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
+/* clang-format on */
+
+#define SCENE_GEOMETRY_FIELD(type, name) type name;
+#define SCENE_GEOMETRY_FIELD_BUFFER(type, name) GLOBAL type* name;
+#define SCENE_GEOMETRY_FIELD_KIND(KIND, name, Type, field, feature, bounded, what) GLOBAL const Type* field;
 typedef struct SceneGeometry {
-  GLOBAL const Bvh4Node* nodes;
-  GLOBAL const uint* prim_refs;
-  GLOBAL const Triangle* triangles;
-  GLOBAL const Sphere* spheres;
-  GLOBAL const Plane* planes;
-  uint num_nodes;
-  uint num_planes;
-  GLOBAL const SdfObject* sdf_objects;
-  GLOBAL const SdfNode* sdf_nodes;
-  GLOBAL uint* sdf_counters; /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
+  SCENE_GEOMETRY_MEMBERS(SCENE_GEOMETRY_FIELD_BUFFER, SCENE_GEOMETRY_FIELD, SCENE_GEOMETRY_FIELD_KIND)
 } SceneGeometry;
 
-/* The kernel parameters that make a SceneGeometry, in the order scene_geometry() takes them. */
-#define SCENE_GEOMETRY_PARAMS                                                                                         \
-  GLOBAL const Bvh4Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles,       \
-      GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes, GLOBAL const SdfObject *sdf_objects, \
-      GLOBAL const SdfNode *sdf_nodes, GLOBAL uint *sdf_counters
+/* The kernel parameters that make a SceneGeometry, and the arguments that pass them on (each member with a leading
+ * comma; RT_DROP_FIRST drops the first). */
+#define RT_DROP_FIRST(...) RT_DROP_FIRST_(__VA_ARGS__)
+#define RT_DROP_FIRST_(first, ...) __VA_ARGS__
+#define SCENE_GEOMETRY_PARAM(type, name) , type name
+#define SCENE_GEOMETRY_PARAM_BUFFER(type, name) , GLOBAL type* name
+#define SCENE_GEOMETRY_PARAM_KIND(KIND, name, Type, field, feature, bounded, what) , GLOBAL const Type* field
+#define SCENE_GEOMETRY_PARAMS \
+  RT_DROP_FIRST(SCENE_GEOMETRY_MEMBERS(SCENE_GEOMETRY_PARAM_BUFFER, SCENE_GEOMETRY_PARAM, SCENE_GEOMETRY_PARAM_KIND))
+#define SCENE_GEOMETRY_ARG(type, name) , name
+#define SCENE_GEOMETRY_ARG_KIND(KIND, name, Type, field, feature, bounded, what) , field
 #define SCENE_GEOMETRY_ARGS \
-  nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes, sdf_objects, sdf_nodes, sdf_counters
+  RT_DROP_FIRST(SCENE_GEOMETRY_MEMBERS(SCENE_GEOMETRY_ARG, SCENE_GEOMETRY_ARG, SCENE_GEOMETRY_ARG_KIND))
 
+#define SCENE_GEOMETRY_SET(type, name) g.name = name;
+#define SCENE_GEOMETRY_SET_KIND(KIND, name, Type, field, feature, bounded, what) g.field = field;
 INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
   SceneGeometry g;
-  g.nodes = nodes;
-  g.num_nodes = num_nodes;
-  g.prim_refs = prim_refs;
-  g.triangles = triangles;
-  g.spheres = spheres;
-  g.planes = planes;
-  g.num_planes = num_planes;
-  g.sdf_objects = sdf_objects;
-  g.sdf_nodes = sdf_nodes;
-  g.sdf_counters = sdf_counters;
+  SCENE_GEOMETRY_MEMBERS(SCENE_GEOMETRY_SET, SCENE_GEOMETRY_SET, SCENE_GEOMETRY_SET_KIND)
   return g;
 }
 

@@ -19,6 +19,7 @@
 #define COUNT(counters, k) atomic_inc(&(counters)[k])
 #define COUNT_ADD(counters, k, n) atomic_add(&(counters)[k], (n))
 #define COUNT_MAX(counters, k, n) atomic_max(&(counters)[k], (n))
+#define RT_UINT_ENUM enum /* OpenCL C: int constants, converted where they meet a uint */
 
 /* The real-type switch: intersection and traversal compute in `real`, float unless the program is built
  * with -DRT_DOUBLE (raytree cast --precision double, on devices with cl_khr_fp64). Stored data stays float. */
@@ -58,6 +59,8 @@ typedef float4 real4;
 #define COUNT(counters, k) (++(counters)[k]) /* C++ callers pass a per-thread array */
 #define COUNT_ADD(counters, k, n) ((counters)[k] += (n))
 #define COUNT_MAX(counters, k, n) ((counters)[k] = std::max((counters)[k], (uint)(n)))
+/* The constants of types.h's kind tables: uint, as in OpenCL C they convert to where they meet one. */
+#define RT_UINT_ENUM enum : uint
 
 typedef uint32_t uint;
 typedef uint16_t ushort;

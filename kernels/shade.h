@@ -29,7 +29,14 @@
 /* Shadow rays light L casts per shaded point (its shadow slots). */
 INLINE uint light_samples(GLOBAL const Light* L) { return L->samples > 0u ? L->samples : 1u; }
 
-INLINE int is_sampled_light(GLOBAL const Light* L) { return FEATURE(FEATURE_AREA_LIGHTS) && L->type >= LIGHT_QUAD; }
+/* Sampled lights (types.h: RT_LIGHT_KINDS) cast light_samples(L) shadow rays toward points spread over them; area
+ * lights, sampled on a grid, are the sampled lights that are not line lights. */
+INLINE int is_sampled_light(GLOBAL const Light* L) {
+  return FEATURE(FEATURE_AREA_LIGHTS) && ((LIGHT_SAMPLED_KINDS >> L->type) & 1u) != 0u;
+}
+INLINE int is_area_light(GLOBAL const Light* L) {
+  return FEATURE(FEATURE_AREA_LIGHTS) && ((LIGHT_AREA_KINDS >> L->type) & 1u) != 0u;
+}
 
 /* The unit normal an area light emits toward, and its area. */
 INLINE float light_area(GLOBAL const Light* L, float3* normal) {
@@ -87,7 +94,7 @@ INLINE int light_incidence(GLOBAL const Light* L, float3 q, float3 p, float3* l,
   if (!(d > 0.0f)) return 0;
   *l = v / d;
   *dist = d;
-  if (is_sampled_light(L) && L->type != LIGHT_LINE) {
+  if (is_area_light(L)) {
     float3 normal;
     float area = light_area(L, &normal);
     float cos_light = -dot(*l, normal);
@@ -134,12 +141,13 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
   s->radiance = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
 }
 
+/* The material of the primitive a reference names, whatever its kind (types.h: RT_PRIM_KINDS). */
+#define PRIM_MATERIAL_OF_KIND(KIND, name, Type, field, feature, bounded, what) \
+  if (kind == PRIM_##KIND) return g.field[index].material;
 INLINE uint prim_material(SceneGeometry g, uint ref) {
   uint kind = prim_kind(ref), index = prim_index(ref);
-  if (kind == PRIM_TRIANGLE) return g.triangles[index].material;
-  if (kind == PRIM_SPHERE) return g.spheres[index].material;
-  if (kind == PRIM_SDF) return g.sdf_objects[index].material;
-  return g.planes[index].material;
+  RT_PRIM_KINDS(PRIM_MATERIAL_OF_KIND)
+  return NO_INDEX;
 }
 
 #define MAX_SHADOW_CROSSINGS 16

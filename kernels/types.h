@@ -13,28 +13,52 @@
 
 /* Scene features: the kernels are compiled with -DRT_FEATURES=<mask> holding only what a scene uses
  * (host/scene/scene_features.h derives it), so the code for everything else folds away; without the option (the generic
- * variant, and the host) every feature is on. FEATURE(f) is a compile-time constant. */
-#define FEATURE_TRIANGLES (1u << 0)
-#define FEATURE_SPHERES (1u << 1)
-#define FEATURE_PLANES (1u << 2)
-#define FEATURE_REFLECTION (1u << 3)     /* mirror reflection rays */
-#define FEATURE_REFRACTION (1u << 4)     /* dielectrics: refraction, Fresnel, media */
-#define FEATURE_SURFACE_DETAIL (1u << 5) /* vertex normals (Phong, Gouraud), textures, checkers */
-#define FEATURE_SPOT_LIGHTS (1u << 6)
-#define FEATURE_TRANSMISSIVE_SHADOWS (1u << 7)
-#define FEATURE_AREA_LIGHTS (1u << 8) /* sampled lights: quad, triangle, disc and line lights */
-#define FEATURE_SDF (1u << 9)         /* ray-marched signed-distance (CSG) objects (kernels/sdf.h) */
-#define FEATURE_ALL 0x3ffu
+ * variant, and the host) every feature is on. FEATURE(f) is a compile-time constant.
+ * One row per feature, in bit order: X(NAME, "name") makes FEATURE_NAME = 1u << its row, and "name" is what
+ * `raytree info` and --stats print for the bit (host/scene/scene_features.cpp). */
+/* clang-format off */
+#define RT_FEATURE_LIST(X)                                                                                \
+  X(TRIANGLES, "triangles")                                                                               \
+  X(SPHERES, "spheres")                                                                                   \
+  X(PLANES, "planes")                                                                                     \
+  X(REFLECTION, "reflection")                     /* mirror reflection rays */                            \
+  X(REFRACTION, "refraction")                     /* dielectrics: refraction, Fresnel, media */           \
+  X(SURFACE_DETAIL, "surface-detail")             /* vertex normals (Phong, Gouraud), textures, checkers */ \
+  X(SPOT_LIGHTS, "spot-lights")                                                                           \
+  X(TRANSMISSIVE_SHADOWS, "transparent-shadows")                                                          \
+  X(AREA_LIGHTS, "area-lights")                   /* sampled lights (RT_LIGHT_KINDS): area and line lights */ \
+  X(SDF, "sdf")                                   /* ray-marched signed-distance (CSG) objects (kernels/sdf.h) */
+/* clang-format on */
+#define RT_FEATURE_BIT(NAME, name) FEATURE_BIT_##NAME,
+RT_UINT_ENUM{RT_FEATURE_LIST(RT_FEATURE_BIT) NUM_FEATURES};
+#define RT_FEATURE_MASK(NAME, name) FEATURE_##NAME = 1u << FEATURE_BIT_##NAME,
+RT_UINT_ENUM{RT_FEATURE_LIST(RT_FEATURE_MASK) FEATURE_ALL = (1u << NUM_FEATURES) - 1u};
 #ifndef RT_FEATURES
 #define RT_FEATURES FEATURE_ALL
 #endif
 #define FEATURE(f) ((RT_FEATURES & (f)) != 0u)
 
+/* The primitive kinds, one row each, in the order of their numbers (PRIM_KIND):
+ *   X(KIND, name, Type, field, feature, bounded, what)
+ * name: what `raytree pick` and the tests call it (prim_kind_name); Type: its struct below; field: the vector of
+ * them in the host's Scene and the buffer of them in SceneGeometry (kernels/bvh4.h); feature: the FEATURE_* bit of
+ * scenes that have one; bounded: 1 for kinds in the BVH, 0 for kinds tested beside it (planes); what: how messages
+ * name a list of them. Everything that goes by kind without knowing its geometry is made from this table: the
+ * geometry buffers, their upload and binding, the owner and material of a hit, `raytree cast`'s primitive numbering
+ * (kinds in this order), the feature bits of a scene, the BVH's and Embree's primitive lists (host/scene/kinds.h).
+ * What a kind's geometry is stays written out: its intersection (bvh4.h intersect_prim), its surface (surface.h
+ * surface_point), its bounds (host/scene/kinds.h prim_bounds) and its loader. */
+/* clang-format off */
+#define RT_PRIM_KINDS(X)                                                           \
+  X(TRIANGLE, triangle, Triangle, triangles, FEATURE_TRIANGLES, 1, "triangles")    \
+  X(SPHERE, sphere, Sphere, spheres, FEATURE_SPHERES, 1, "spheres")                \
+  X(PLANE, plane, Plane, planes, FEATURE_PLANES, 0, "planes")                      \
+  X(SDF, sdf, SdfObject, sdf_objects, FEATURE_SDF, 1, "SDF objects") /* marched by kernels/sdf.h */
+/* clang-format on */
+#define RT_PRIM_ENUM(KIND, name, Type, field, feature, bounded, what) PRIM_##KIND,
+RT_UINT_ENUM{RT_PRIM_KINDS(RT_PRIM_ENUM) NUM_PRIM_KINDS};
+
 /* A primitive reference packs the primitive kind in the top bits and its index below. */
-#define PRIM_TRIANGLE 0u
-#define PRIM_SPHERE 1u
-#define PRIM_PLANE 2u
-#define PRIM_SDF 3u /* an SdfObject, marched by kernels/sdf.h */
 #define PRIM_KIND_SHIFT 28
 #define PRIM_INDEX_MASK 0x0fffffffu
 #define PRIM_NONE 0xffffffffu
@@ -238,17 +262,44 @@ typedef struct Material {
   uint texture; /* index of the diffuse-colour texture, or NO_INDEX */
 } Material;
 
-#define LIGHT_POINT 0u
-#define LIGHT_DIRECTIONAL 1u
-#define LIGHT_SPOT 2u
-#define LIGHT_QUAD 3u     /* position: a corner; edge1, edge2: its edges; emits toward cross(edge1, edge2) */
-#define LIGHT_TRIANGLE 4u /* position, position + edge1, position + edge2; emits toward cross(edge1, edge2) */
-#define LIGHT_DISC                                                                                                   \
-  5u                  /* position: the centre; direction: the unit normal it emits toward; edge1, edge2: radius-long \
-                       * orthogonal axes in its plane */
-#define LIGHT_LINE 6u /* the segment from position to position + edge1 */
+/* The light kinds, one row each, in the order of their numbers (LIGHT_KIND):
+ *   X(KIND, name, sampling, samples, feature_name, feature)
+ * name: the scene format's and --stats' word for it (light_type_name); sampling: LIGHT_SAMPLES_ONE (one shadow ray,
+ * toward its position), LIGHT_SAMPLES_GRID (area lights: a stratified n x n grid over the light) or
+ * LIGHT_SAMPLES_SEGMENT (line lights: strata along the segment); samples: the shadow rays a sampled light casts unless
+ * the scene or --light-samples asks for others (light_sample_count); feature_name: what `raytree info` calls scenes
+ * with one; feature: the FEATURE_* bit its shading needs (every sampled light needs FEATURE_AREA_LIGHTS), 0 for none.
+ * The sampled-light rule (shade.h is_sampled_light), the shadow rays a light casts, the light names and the light
+ * features of a scene are made from it; how a kind emits (its points, direction and incidence) is shade.h's. */
+/* clang-format off */
+#define RT_LIGHT_KINDS(X)                                                      \
+  X(POINT, point, ONE, 1, "point-lights", 0)                                   \
+  X(DIRECTIONAL, directional, ONE, 1, "directional-lights", 0)                 \
+  X(SPOT, spot, ONE, 1, "spot-lights", FEATURE_SPOT_LIGHTS)                    \
+  X(QUAD, quad, GRID, 16, "area-lights", FEATURE_AREA_LIGHTS)                  \
+  X(TRIANGLE, triangle, GRID, 16, "area-lights", FEATURE_AREA_LIGHTS)          \
+  X(DISC, disc, GRID, 16, "area-lights", FEATURE_AREA_LIGHTS)                  \
+  X(LINE, line, SEGMENT, 8, "line-lights", FEATURE_AREA_LIGHTS)
+/* clang-format on */
+#define LIGHT_SAMPLES_ONE 0u
+#define LIGHT_SAMPLES_GRID 1u
+#define LIGHT_SAMPLES_SEGMENT 2u
+#define RT_LIGHT_ENUM(KIND, name, sampling, samples, feature_name, feature) LIGHT_##KIND,
+RT_UINT_ENUM{RT_LIGHT_KINDS(RT_LIGHT_ENUM) NUM_LIGHT_KINDS};
+/* Bit t set for the light kinds t cast more than one shadow ray (LIGHT_SAMPLED_KINDS) and for the area lights, sampled
+ * on a grid (LIGHT_AREA_KINDS). */
+#define RT_LIGHT_SAMPLED_BIT(KIND, name, sampling, samples, feature_name, feature) \
+  | (LIGHT_SAMPLES_##sampling != LIGHT_SAMPLES_ONE ? 1u << LIGHT_##KIND : 0u)
+#define RT_LIGHT_AREA_BIT(KIND, name, sampling, samples, feature_name, feature) \
+  | (LIGHT_SAMPLES_##sampling == LIGHT_SAMPLES_GRID ? 1u << LIGHT_##KIND : 0u)
+RT_UINT_ENUM{LIGHT_SAMPLED_KINDS = 0u RT_LIGHT_KINDS(RT_LIGHT_SAMPLED_BIT),
+             LIGHT_AREA_KINDS = 0u RT_LIGHT_KINDS(RT_LIGHT_AREA_BIT)};
 
-/* Attenuation is 1 / (kc + kl d + kq d^2) for point, spot and line lights; directional lights have none.
+/* Where a light is: point and spot lights at position; a quad has a corner at position and edges edge1 and edge2; a
+ * triangle the corners position, position + edge1 and position + edge2; a disc its centre at position, its unit normal
+ * in direction and radius-long orthogonal axes edge1 and edge2 in its plane; a line light is the segment from
+ * position to position + edge1. Quads and triangles emit toward cross(edge1, edge2), discs toward direction.
+ * Attenuation is 1 / (kc + kl d + kq d^2) for point, spot and line lights; directional lights have none.
  * Area lights (quad, triangle, disc) emit radiance `intensity` from their front side, with no attenuation
  * but the form factor (kernels/shade.h). Sampled lights (area and line lights) cast `samples` shadow rays
  * (a square number for area lights); the others cast one. A spot light scales by clamp((cos a - cos_outer) / (cos_inner
@@ -261,7 +312,7 @@ typedef struct Light {
   uint type;
   float cos_inner, cos_outer, falloff;
   uint samples; /* shadow rays per shaded point: 1 but for area and line lights */
-  float4 edge1; /* quad, triangle, disc, line: see LIGHT_*; w unused */
+  float4 edge1; /* quad, triangle, disc, line: see above; w unused */
   float4 edge2;
 } Light;
 
@@ -354,6 +405,8 @@ typedef struct SceneConstants {
 
 #ifndef __OPENCL_C_VERSION__
 #include <cstddef>
+static_assert(NUM_PRIM_KINDS < 15u, "a primitive kind must fit PRIM_KIND_SHIFT's bits and differ from PRIM_NONE's");
+static_assert(NUM_LIGHT_KINDS <= 32u && NUM_FEATURES <= 32u, "the light-kind and feature masks are 32-bit");
 #define RT_CHECK_LAYOUT(T, size) static_assert(sizeof(T) == (size) && alignof(T) <= 16, #T " layout")
 RT_CHECK_LAYOUT(Ray, 32);
 RT_CHECK_LAYOUT(Hit, 16);

@@ -77,26 +77,6 @@ void print_device_memory(const RenderStats& st, const Scene& s) {
       double(st.texture_bytes) / mib);
 }
 
-const char* light_type_name(uint type) {
-  switch (type) {
-    case LIGHT_POINT:
-      return "point";
-    case LIGHT_DIRECTIONAL:
-      return "directional";
-    case LIGHT_SPOT:
-      return "spot";
-    case LIGHT_QUAD:
-      return "quad";
-    case LIGHT_TRIANGLE:
-      return "triangle";
-    case LIGHT_DISC:
-      return "disc";
-    case LIGHT_LINE:
-      return "line";
-  }
-  return "unknown";
-}
-
 // Camera samples per pixel, and the shadow rays traced toward each light (with its samples per shaded point).
 void print_sampling_stats(const RenderStats& s, const std::vector<Light>& lights) {
   std::printf("samples per pixel: mean %g max %d\n", s.samples_per_pixel_mean, s.samples_per_pixel_max);

@@ -65,30 +65,20 @@ void split_primitive(const RTCBuildPrimitive* prim, unsigned int dim, float pos,
   (&rb->lower_x)[dim] = pos;
 }
 
-RTCBuildPrimitive make_prim(uint kind, uint index, glm::vec3 lo, glm::vec3 hi) {
+RTCBuildPrimitive make_prim(uint kind, uint index, PrimBounds b) {
   RTCBuildPrimitive p{};
-  p.lower_x = lo.x, p.lower_y = lo.y, p.lower_z = lo.z, p.geomID = kind;
-  p.upper_x = hi.x, p.upper_y = hi.y, p.upper_z = hi.z, p.primID = index;
+  p.lower_x = b.lo.x, p.lower_y = b.lo.y, p.lower_z = b.lo.z, p.geomID = kind;
+  p.upper_x = b.hi.x, p.upper_y = b.hi.y, p.upper_z = b.hi.z, p.primID = index;
   return p;
 }
 
-glm::vec3 v3(float4 v) { return glm::vec3(v.x, v.y, v.z); }
-
+// Every primitive of the bounded kinds (RT_PRIM_KINDS), kind after kind.
 std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
   std::vector<RTCBuildPrimitive> prims;
-  prims.reserve(scene.triangles.size() + scene.spheres.size());
-  for (size_t i = 0; i < scene.triangles.size(); ++i) {
-    const Triangle& t = scene.triangles[i];
-    glm::vec3 a = v3(t.v0), b = v3(t.v1), c = v3(t.v2);
-    prims.push_back(make_prim(PRIM_TRIANGLE, uint(i), glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c))));
-  }
-  for (size_t i = 0; i < scene.spheres.size(); ++i) {
-    glm::vec3 c = v3(scene.spheres[i].center_radius);
-    float r = scene.spheres[i].center_radius.w;
-    prims.push_back(make_prim(PRIM_SPHERE, uint(i), c - glm::vec3(r), c + glm::vec3(r)));
-  }
-  for (size_t i = 0; i < scene.sdf_objects.size(); ++i)
-    prims.push_back(make_prim(PRIM_SDF, uint(i), v3(scene.sdf_objects[i].lo), v3(scene.sdf_objects[i].hi)));
+  for_each_prim_kind(scene, [&](const PrimKind& k, const auto& v) {
+    if (!k.bounded) return;
+    for (size_t i = 0; i < v.size(); ++i) prims.push_back(make_prim(k.kind, uint(i), prim_bounds(v[i])));
+  });
   return prims;
 }
 

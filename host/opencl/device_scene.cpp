@@ -48,16 +48,11 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, c
 }
 
 cl_uint DeviceGeometry::set_args(cl::Kernel& k, cl_uint i) const {
-  k.setArg(i++, nodes);
-  k.setArg(i++, num_nodes);
-  k.setArg(i++, prim_refs);
-  k.setArg(i++, triangles);
-  k.setArg(i++, spheres);
-  k.setArg(i++, planes);
-  k.setArg(i++, num_planes);
-  k.setArg(i++, sdf_objects);
-  k.setArg(i++, sdf_nodes);
-  k.setArg(i++, sdf_counters);
+#define SET_GEOMETRY_ARG(type, name) k.setArg(i++, name);
+#define SET_GEOMETRY_ARG_KIND(KIND, name, Type, field, feature, bounded, what) k.setArg(i++, field);
+  SCENE_GEOMETRY_MEMBERS(SET_GEOMETRY_ARG, SET_GEOMETRY_ARG, SET_GEOMETRY_ARG_KIND)
+#undef SET_GEOMETRY_ARG
+#undef SET_GEOMETRY_ARG_KIND
   return i;
 }
 
@@ -77,17 +72,15 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
   g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.prim_refs.size() * sizeof(uint) +
-            scene.triangles.size() * sizeof(Triangle) + scene.spheres.size() * sizeof(Sphere) +
-            scene.planes.size() * sizeof(Plane) + scene.sdf_objects.size() * sizeof(SdfObject) +
             scene.sdf_nodes.size() * sizeof(SdfNode);
+  for_each_prim_kind(scene, [&](const PrimKind&, const auto& prims) { g.bytes += prims.size() * sizeof(prims[0]); });
   check_fits(cl, g.bytes, bvh, scene);
   auto t0 = std::chrono::steady_clock::now();
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
   g.prim_refs = upload_buffer(cl, bvh.prim_refs, "BVH primitive references");
-  g.triangles = upload_buffer(cl, scene.triangles, "triangles");
-  g.spheres = upload_buffer(cl, scene.spheres, "spheres");
-  g.planes = upload_buffer(cl, scene.planes, "planes");
-  g.sdf_objects = upload_buffer(cl, scene.sdf_objects, "SDF objects");
+#define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) g.field = upload_buffer(cl, scene.field, what);
+  RT_PRIM_KINDS(UPLOAD_KIND)
+#undef UPLOAD_KIND
   g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
   g.sdf_counters = cl::Buffer(cl.context, CL_MEM_READ_WRITE, NUM_SDF_COUNTERS * sizeof(uint));
   cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "kernels/bvh4.h"
 #include "opencl/opencl.h"
 
 namespace raytree {
@@ -36,10 +37,13 @@ cl::Buffer upload_buffer(OpenClSession& cl, const std::vector<T>& v, const char*
   return b;
 }
 
+// The members of SceneGeometry (kernels/bvh4.h: SCENE_GEOMETRY_MEMBERS) on the device: a cl::Buffer for each buffer,
+// one per primitive kind among them; sdf_counters is zeroed at upload (kernels/types.h: COUNTER_SDF_*).
+#define DEVICE_GEOMETRY_BUFFER(type, name) cl::Buffer name;
+#define DEVICE_GEOMETRY_VALUE(type, name) type name = 0;
+#define DEVICE_GEOMETRY_KIND(KIND, name, Type, field, feature, bounded, what) cl::Buffer field;
 struct DeviceGeometry {
-  cl::Buffer nodes, prim_refs, triangles, spheres, planes, sdf_objects, sdf_nodes;
-  cl::Buffer sdf_counters;  // NUM_SDF_COUNTERS, zeroed at upload (kernels/types.h: COUNTER_SDF_*)
-  uint num_nodes = 0, num_planes = 0;
+  SCENE_GEOMETRY_MEMBERS(DEVICE_GEOMETRY_BUFFER, DEVICE_GEOMETRY_VALUE, DEVICE_GEOMETRY_KIND)
   int bvh_depth = 0;
   double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
   size_t bytes = 0;  // device memory of the geometry

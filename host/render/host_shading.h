@@ -9,16 +9,20 @@
 
 namespace raytree {
 
-// The scene's primitives as the shading code reads them (no BVH: Embree traverses; marches are counted by
-// EmbreeScene).
-inline SceneGeometry host_geometry(const Scene& s) {
+// The scene's primitives as the kernels read them, one buffer per primitive kind (RT_PRIM_KINDS), with the BVH if
+// given (without one, only the Embree traversal can trace; marches are not counted: sdf_counters is 0).
+inline SceneGeometry host_geometry(const Scene& s, const Bvh4* bvh = nullptr) {
   SceneGeometry g{};
-  g.triangles = s.triangles.data();
-  g.spheres = s.spheres.data();
-  g.planes = s.planes.data();
+#define HOST_GEOMETRY_KIND(KIND, name, Type, field, feature, bounded, what) g.field = s.field.data();
+  RT_PRIM_KINDS(HOST_GEOMETRY_KIND)
+#undef HOST_GEOMETRY_KIND
   g.num_planes = uint(s.planes.size());
-  g.sdf_objects = s.sdf_objects.data();
   g.sdf_nodes = s.sdf_nodes.data();
+  if (bvh) {
+    g.nodes = bvh->nodes.data();
+    g.num_nodes = uint(bvh->nodes.size());
+    g.prim_refs = bvh->prim_refs.data();
+  }
   return g;
 }
 

@@ -8,11 +8,12 @@
 namespace raytree {
 
 uint prim_id(const Scene& scene, uint ref) {
-  uint kind = prim_kind(ref), index = prim_index(ref);
-  if (kind == PRIM_TRIANGLE) return index;
-  if (kind == PRIM_SPHERE) return uint(scene.triangles.size()) + index;
-  if (kind == PRIM_SDF) return uint(scene.triangles.size() + scene.spheres.size() + scene.planes.size()) + index;
-  return uint(scene.triangles.size() + scene.spheres.size()) + index;
+  uint first = 0, id = 0;  // first: the id of the kind's first primitive
+  for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
+    if (k.kind == prim_kind(ref)) id = first + prim_index(ref);
+    first += uint(prims.size());
+  });
+  return id;
 }
 
 void write_hits(const std::string& path, const Scene& scene, const std::vector<Hit>& hits, bool any_hit) {

@@ -28,7 +28,8 @@ struct CastStats {
   double kernel_ms = 0.0, total_ms = 0.0;
 };
 
-// The user-facing primitive id: triangles first, then spheres, then planes, in scene order.
+// The user-facing primitive id: the kinds in the order of RT_PRIM_KINDS (triangles, spheres, planes, SDF objects),
+// each in scene order.
 uint prim_id(const Scene& scene, uint prim_ref);
 
 // Writes exactly one line per ray: "t prim_id object_id u v", or "miss"; with any_hit, "1" or "0".

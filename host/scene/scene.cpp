@@ -120,8 +120,10 @@ Camera make_camera(const CameraSpec& spec, int width, int height) {
 }
 
 uint light_sample_count(uint type, int requested) {
-  if (type == LIGHT_LINE) return uint(std::max(1, requested));
-  if (type != LIGHT_QUAD && type != LIGHT_TRIANGLE && type != LIGHT_DISC) return 1u;
+  const LightKind* k = light_kind(type);
+  uint sampling = k ? k->sampling : LIGHT_SAMPLES_ONE;
+  if (sampling == LIGHT_SAMPLES_SEGMENT) return uint(std::max(1, requested));
+  if (sampling != LIGHT_SAMPLES_GRID) return 1u;
   int n = std::max(1, int(std::lround(std::sqrt(double(std::max(1, requested))))));
   return uint(n * n);
 }
@@ -233,31 +235,20 @@ void add_default_camera_and_light(Scene& scene) {
 }
 
 PrimOwner prim_owner(const Scene& scene, uint ref) {
-  uint kind = prim_kind(ref);
+  PrimOwner o;
   size_t index = prim_index(ref);
-  auto owner = [&](const auto& prims) {
-    return index < prims.size() ? PrimOwner{prims[index].object, prims[index].material} : PrimOwner{};
-  };
-  if (ref == PRIM_NONE) return PrimOwner{};
-  if (kind == PRIM_TRIANGLE) return owner(scene.triangles);
-  if (kind == PRIM_SPHERE) return owner(scene.spheres);
-  if (kind == PRIM_PLANE) return owner(scene.planes);
-  if (kind == PRIM_SDF) return owner(scene.sdf_objects);
-  return PrimOwner{};
+  if (ref == PRIM_NONE) return o;
+  for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
+    if (k.kind == prim_kind(ref) && index < prims.size()) o = PrimOwner{prims[index].object, prims[index].material};
+  });
+  return o;
 }
 
-const char* prim_kind_name(uint kind) {
-  switch (kind) {
-    case PRIM_TRIANGLE:
-      return "triangle";
-    case PRIM_SPHERE:
-      return "sphere";
-    case PRIM_PLANE:
-      return "plane";
-    case PRIM_SDF:
-      return "sdf";
-  }
-  return "unknown";
+const char* prim_kind_name(uint kind) { return kind < NUM_PRIM_KINDS ? kPrimKinds[kind].name : "unknown"; }
+
+const char* light_type_name(uint type) {
+  const LightKind* k = light_kind(type);
+  return k ? k->name : "unknown";
 }
 
 std::string object_name(const Scene& scene, uint index) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kernels/types.h"
+#include "scene/kinds.h"
 
 namespace raytree {
 
@@ -66,6 +67,7 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<std::string> material_names;  // parallel to materials
   std::vector<Light> lights;
+  // One vector per primitive kind, named by the field of its row of RT_PRIM_KINDS (kernels/types.h).
   std::vector<Triangle> triangles;
   std::vector<TriangleAttributes> triangle_attributes;  // referenced by Triangle::attributes
   std::vector<Sphere> spheres;
@@ -76,16 +78,19 @@ struct Scene {
   std::vector<TextureImage> textures;     // referenced by Material::texture
 };
 
-// The object and material a primitive reference (Hit::prim: kind and index) belongs to; the one place that maps
-// a primitive kind to its vector, so a new kind adds one case here. Objects are what the scene file lists
-// (object_names); NO_INDEX for a reference to nothing.
+// The object and material a primitive reference (Hit::prim: kind and index) belongs to, for every kind of
+// RT_PRIM_KINDS (for_each_prim_kind). Objects are what the scene file lists (object_names); NO_INDEX for a reference
+// to nothing.
 struct PrimOwner {
   uint object = NO_INDEX, material = NO_INDEX;
 };
 PrimOwner prim_owner(const Scene& scene, uint prim_ref);
 
-// "triangle", "sphere", "plane" for PRIM_TRIANGLE, ...; "unknown" otherwise.
+// "triangle", "sphere", "plane", "sdf" for PRIM_TRIANGLE, ... (RT_PRIM_KINDS); "unknown" otherwise.
 const char* prim_kind_name(uint kind);
+
+// "point", "directional", ... for LIGHT_POINT, ... (RT_LIGHT_KINDS); "unknown" otherwise.
+const char* light_type_name(uint type);
 
 // The name of object or material `index`, or "" if it has none.
 std::string object_name(const Scene& scene, uint index);

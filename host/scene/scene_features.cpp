@@ -1,6 +1,7 @@
 // scene_features.cpp: see scene_features.h.
 #include "scene/scene_features.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace raytree {
@@ -10,8 +11,8 @@ bool any3(float4 v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
 
 struct Uses {
   bool reflection = false, refraction = false, fresnel = false, textures = false, checker = false, emission = false;
-  bool point = false, directional = false, spot = false, flat = false, gouraud = false, phong = false;
-  bool area = false, line = false;
+  bool flat = false, gouraud = false, phong = false;
+  uint light_kinds = 0;  // bit t: the scene has a light of kind t
 };
 
 Uses scan(const Scene& s, const SceneConstants& sc) {
@@ -25,42 +26,34 @@ Uses scan(const Scene& s, const SceneConstants& sc) {
     u.checker |= m.pattern == PATTERN_CHECKER;
     u.emission |= any3(m.emission);
   }
-  for (const Light& l : s.lights) {
-    u.point |= l.type == LIGHT_POINT;
-    u.directional |= l.type == LIGHT_DIRECTIONAL;
-    u.spot |= l.type == LIGHT_SPOT;
-    u.area |= l.type == LIGHT_QUAD || l.type == LIGHT_TRIANGLE || l.type == LIGHT_DISC;
-    u.line |= l.type == LIGHT_LINE;
-  }
+  for (const Light& l : s.lights)
+    if (light_kind(l.type)) u.light_kinds |= 1u << l.type;
   for (const Triangle& t : s.triangles) {
     bool smooth = t.attributes != NO_INDEX && t.shading != SHADING_FLAT;
     u.flat |= !smooth;
     u.gouraud |= smooth && t.shading == SHADING_GOURAUD;
     u.phong |= smooth && t.shading == SHADING_PHONG;
   }
-  if (!s.spheres.empty() || !s.planes.empty() || !s.sdf_objects.empty()) u.flat = true;
+  for_each_prim_kind(s, [&](const PrimKind& k, const auto& prims) {
+    if (k.kind != PRIM_TRIANGLE && !prims.empty()) u.flat = true;  // only triangles have other shading modes
+  });
   return u;
 }
-
-const char* const kBitNames[] = {
-    "triangles",           "spheres",     "planes", "reflection", "refraction", "surface-detail", "spot-lights",
-    "transparent-shadows", "area-lights", "sdf"};
 
 }  // namespace
 
 uint scene_features(const Scene& s, const SceneConstants& sc) {
   Uses u = scan(s, sc);
   uint f = 0;
-  if (!s.triangles.empty()) f |= FEATURE_TRIANGLES;
-  if (!s.spheres.empty()) f |= FEATURE_SPHERES;
-  if (!s.planes.empty()) f |= FEATURE_PLANES;
-  if (!s.sdf_objects.empty()) f |= FEATURE_SDF;
+  for_each_prim_kind(s, [&](const PrimKind& k, const auto& prims) {
+    if (!prims.empty()) f |= k.feature;
+  });
   if (u.reflection || u.refraction) f |= FEATURE_REFLECTION;  // total internal reflection needs it too
   if (u.refraction) f |= FEATURE_REFRACTION;
   if (u.textures || u.checker || u.gouraud || u.phong) f |= FEATURE_SURFACE_DETAIL;
-  if (u.spot) f |= FEATURE_SPOT_LIGHTS;
   if (u.refraction && sc.transmissive_shadows) f |= FEATURE_TRANSMISSIVE_SHADOWS;
-  if (u.area || u.line) f |= FEATURE_AREA_LIGHTS;  // every sampled light
+  for (const LightKind& k : kLightKinds)
+    if (u.light_kinds & (1u << k.type)) f |= k.feature;  // spot lights, and every sampled light
   return f;
 }
 
@@ -72,8 +65,8 @@ std::string feature_build_option(uint mask) {
 
 std::vector<std::string> feature_bit_names(uint mask) {
   std::vector<std::string> names;
-  for (int b = 0; b < int(sizeof kBitNames / sizeof kBitNames[0]); ++b)
-    if (mask & (1u << b)) names.push_back(kBitNames[b]);
+  for (uint b = 0; b < NUM_FEATURES; ++b)
+    if (mask & (1u << b)) names.push_back(kFeatureNames[b]);
   return names;
 }
 
@@ -83,10 +76,7 @@ std::vector<std::string> scene_feature_names(const Scene& s, const SceneConstant
   auto add = [&](bool on, const char* name) {
     if (on) n.push_back(name);
   };
-  add(!s.triangles.empty(), "triangles");
-  add(!s.spheres.empty(), "spheres");
-  add(!s.planes.empty(), "planes");
-  add(!s.sdf_objects.empty(), "sdf");
+  for_each_prim_kind(s, [&](const PrimKind& k, const auto& prims) { add(!prims.empty(), feature_name(k.feature)); });
   add(u.reflection, "reflection");
   add(u.refraction, "refraction");
   add(u.fresnel, "fresnel");
@@ -94,11 +84,8 @@ std::vector<std::string> scene_feature_names(const Scene& s, const SceneConstant
   add(u.textures, "textures");
   add(u.checker, "checker");
   add(u.emission, "emission");
-  add(u.point, "point-lights");
-  add(u.directional, "directional-lights");
-  add(u.spot, "spot-lights");
-  add(u.area, "area-lights");
-  add(u.line, "line-lights");
+  for (const LightKind& k : kLightKinds)  // kinds that share a name (the area lights) add it once
+    add((u.light_kinds & (1u << k.type)) && std::find(n.begin(), n.end(), k.feature_name) == n.end(), k.feature_name);
   add(u.flat, "flat");
   add(u.gouraud, "gouraud");
   add(u.phong, "phong");

@@ -181,7 +181,7 @@ Light read_light(const Node& n) {
     n["type"].fail("unknown light type \"" + type +
                    "\" (expected point, directional, spot, quad, triangle, disc or line)");
   }
-  int requested = l.type == LIGHT_LINE ? 8 : 16;
+  int requested = light_kind(l.type)->samples;
   if (n.has("samples")) requested = n["samples"].positive_int();
   if (requested > 4096) n["samples"].fail("must be at most 4096");
   l.samples = light_sample_count(l.type, requested);

@@ -4,6 +4,7 @@
 
 #include "bvh/bvh4_build.h"
 #include "kernels/bvh4.h"
+#include "render/host_shading.h"
 #include "test_util.h"
 
 namespace raytree {
@@ -106,16 +107,7 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
   EmbreeDevice dev;
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
     Bvh4 bvh = build_bvh4(dev, s, q);
-    SceneGeometry g{bvh.nodes.data(),
-                    bvh.prim_refs.data(),
-                    s.triangles.data(),
-                    s.spheres.data(),
-                    nullptr,
-                    uint(bvh.nodes.size()),
-                    0,
-                    nullptr,
-                    nullptr,
-                    nullptr};
+    SceneGeometry g = host_geometry(s, &bvh);
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
@@ -145,16 +137,7 @@ TEST(Bvh4, RaysWithNanOrInfinityAreMisses) {
   test::add_sphere(s, {0, 0, 0}, 1.0f, test::add_material(s, default_material(), "m"));
   EmbreeDevice dev;
   Bvh4 bvh = build_bvh4(dev, s);
-  SceneGeometry g{bvh.nodes.data(),
-                  bvh.prim_refs.data(),
-                  s.triangles.data(),
-                  s.spheres.data(),
-                  nullptr,
-                  uint(bvh.nodes.size()),
-                  0,
-                  nullptr,
-                  nullptr,
-                  nullptr};
+  SceneGeometry g = host_geometry(s, &bvh);
   float nan = std::nanf("");
   EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
   EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);

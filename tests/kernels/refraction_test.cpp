@@ -4,6 +4,7 @@
 
 #include "bvh/bvh4_build.h"
 #include "kernels/shade.h"
+#include "render/host_shading.h"
 #include "test_util.h"
 
 namespace raytree {
@@ -100,18 +101,7 @@ struct HostTracer {
     EmbreeDevice dev;
     bvh = build_bvh4(dev, scene);
   }
-  SceneGeometry geometry() const {
-    return SceneGeometry{bvh.nodes.data(),
-                         bvh.prim_refs.data(),
-                         scene.triangles.data(),
-                         scene.spheres.data(),
-                         scene.planes.data(),
-                         uint(bvh.nodes.size()),
-                         uint(scene.planes.size()),
-                         nullptr,
-                         nullptr,
-                         nullptr};
-  }
+  SceneGeometry geometry() const { return host_geometry(scene, &bvh); }
   TreeStep step(Ray ray, PathState path, MediumStack medium = air_medium()) {
     TreeStep s;
     s.hit = intersect_bvh4(geometry(), ray, 0);

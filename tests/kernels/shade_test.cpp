@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "kernels/shade.h"
+#include "render/host_shading.h"
 #include "test_util.h"
 
 namespace raytree {
@@ -123,9 +124,7 @@ TEST(Shade, LightsSumOneShadowRayEach) {
   s.ambient = glm::vec3(0.5f);
   s.lights.push_back(test::point_light({0, 2, 0}, {4, 4, 4}, 0, 0, 1));  // straight above at 2: Ip = 1
   s.lights.push_back(test::point_light({2, 2, 0}, {8, 8, 8}, 0, 0, 1));  // 45 degrees at 2 sqrt 2: Ip = 1
-  SceneGeometry g{};
-  g.planes = s.planes.data();
-  g.num_planes = 1;
+  SceneGeometry g = host_geometry(s);
   SceneConstants sc = scene_constants(s);
   Ray ray{make_float4(0, 1, 0, 0), make_float4(0, -1, 0, INFINITY)};
   Hit hit{1.0f, prim_ref(PRIM_PLANE, 0u), 0, 0};

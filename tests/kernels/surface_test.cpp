@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "kernels/shade.h"
+#include "render/host_shading.h"
 #include "test_util.h"
 
 namespace raytree {
@@ -30,9 +31,7 @@ struct TriangleScene {
     ray = Ray{make_float4(0.25f, 0.25f, 2, 0), make_float4(0, 0, -1, INFINITY)};
     hit = Hit{2.0f, 0, 0.25f, 0.25f};  // barycentrics (0.5, 0.25, 0.25)
   }
-  SceneGeometry g() const {
-    return SceneGeometry{nullptr, nullptr, s.triangles.data(), nullptr, nullptr, 0, 0, nullptr, nullptr, nullptr};
-  }
+  SceneGeometry g() const { return host_geometry(s); }
   ShadingData sd() const {
     return ShadingData{s.materials.data(), s.lights.data(), s.triangle_attributes.data(), nullptr, nullptr};
   }
