@@ -404,6 +404,28 @@ typedef struct SceneConstants {
 /* clang-format on */
 
 #ifndef __OPENCL_C_VERSION__
+/* The material every loader starts from (the defaults of the JSON format): white, ka 0.1, kd 0.9, no specular, no
+ * reflection or transmission, ior 1.5. A new Material field with a default other than 0 gets it here, in the same file
+ * as the field. Host only: the kernels read materials, they never make one. */
+inline Material default_material() {
+  Material m{};
+  m.color = make_float4(1.0f, 1.0f, 1.0f, 0.0f);
+  m.color2 = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
+  m.ka = 0.1f;
+  m.kd = 0.9f;
+  m.ks = 0.0f;
+  m.shininess = 32.0f;
+  m.specular_model = SPECULAR_PHONG;
+  m.highlight = HIGHLIGHT_PLASTIC;
+  m.pattern = PATTERN_NONE;
+  m.pattern_scale = 1.0f;
+  m.ior = 1.5f;
+  m.fresnel = FRESNEL_NONE;
+  m.priority = 0;
+  m.texture = NO_INDEX;
+  return m;
+}
+
 #include <cstddef>
 static_assert(NUM_PRIM_KINDS < 15u, "a primitive kind must fit PRIM_KIND_SHIFT's bits and differ from PRIM_NONE's");
 static_assert(NUM_LIGHT_KINDS <= 32u && NUM_FEATURES <= 32u, "the light-kind and feature masks are 32-bit");

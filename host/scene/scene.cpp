@@ -143,25 +143,6 @@ SceneConstants scene_constants(const Scene& scene) {
   return sc;
 }
 
-Material default_material() {
-  Material m{};
-  m.color = make_float4(1.0f, 1.0f, 1.0f, 0.0f);
-  m.color2 = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
-  m.ka = 0.1f;
-  m.kd = 0.9f;
-  m.ks = 0.0f;
-  m.shininess = 32.0f;
-  m.specular_model = SPECULAR_PHONG;
-  m.highlight = HIGHLIGHT_PLASTIC;
-  m.pattern = PATTERN_NONE;
-  m.pattern_scale = 1.0f;
-  m.ior = 1.5f;
-  m.fresnel = FRESNEL_NONE;
-  m.priority = 0;
-  m.texture = NO_INDEX;
-  return m;
-}
-
 Triangle make_triangle(float4 v0, float4 v1, float4 v2, uint material, uint object) {
   Triangle t{};
   t.v0 = v0, t.v1 = v1, t.v2 = v2;

@@ -111,9 +111,6 @@ Camera make_camera(const CameraSpec& spec, int width, int height);
 
 SceneConstants scene_constants(const Scene& scene);
 
-// A material with the defaults of the JSON format: white, ka 0.1, kd 0.9, no specular.
-Material default_material();
-
 // A flat-shaded triangle without vertex attributes.
 Triangle make_triangle(float4 v0, float4 v1, float4 v2, uint material, uint object);
 
