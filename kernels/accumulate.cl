@@ -4,20 +4,11 @@
  * kernels/reconstruct.cl's filters). Queues are kept in pixel order and, within a pixel, in sample order, so the
  * items of one slot are contiguous: the first item of each run sums the run and is the only writer of that slot
  * in this pass. The order of every sum is fixed, so the image is the same bit for bit run after run. */
-#include "types.h"
+#include "accumulate.h"
 
-INLINE float4 item_radiance(uint i, uint shadow_slots, __global const float4* local_radiance,
-                            __global const ShadowRay* shadow_rays) {
-  float4 c = local_radiance[i];
-  for (uint j = 0; j < shadow_slots; ++j) {
-    __global const ShadowRay* s = &shadow_rays[i * shadow_slots + j];
-    if (!ray_is_dead(s->ray)) c += s->radiance;
-  }
-  return c;
-}
-
-INLINE uint frame_slot(__global const PathState* p, uint sample_slots) {
-  return sample_slots > 1u ? p->pixel * sample_slots + p->sample : p->pixel;
+/* The slot of queue item i's camera sample. */
+INLINE uint item_slot(__global const PathState* p, uint sample_slots) {
+  return frame_slot(p->pixel, p->sample, sample_slots);
 }
 
 __kernel void accumulate(uint first, uint count, uint shadow_slots, uint sample_slots, __global const PathState* paths,
@@ -25,10 +16,10 @@ __kernel void accumulate(uint first, uint count, uint shadow_slots, uint sample_
                          __global float4* frame) {
   uint i = get_global_id(0);
   if (i >= count) return;
-  uint slot = frame_slot(&paths[first + i], sample_slots);
-  if (i > 0 && frame_slot(&paths[first + i - 1], sample_slots) == slot) return;
+  uint slot = item_slot(&paths[first + i], sample_slots);
+  if (i > 0 && item_slot(&paths[first + i - 1], sample_slots) == slot) return;
   float4 sum = (float4)(0.0f);
-  for (uint j = i; j < count && frame_slot(&paths[first + j], sample_slots) == slot; ++j)
-    sum += item_radiance(j, shadow_slots, local_radiance, shadow_rays);
+  for (uint j = i; j < count && item_slot(&paths[first + j], sample_slots) == slot; ++j)
+    sum += add_shadow_radiance(local_radiance[j], &shadow_rays[j * shadow_slots], shadow_slots);
   frame[slot] += sum;
 }

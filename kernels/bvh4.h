@@ -1,10 +1,11 @@
-/* bvh4.h: closest-hit and any-hit traversal of one ray through the "Bvh4" layout (types.h: Bvh4Node), plus
- * the infinite planes that live beside it, and intersect_prim, the one per-primitive test every leaf calls
- * (bvh4_packet.h's packets too). Iterative, with a fixed-size private stack: an inner node pushes at most
- * three children, and the host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot
- * overflow. The four child boxes of a node are tested at once with the slab test of intersect.h's ray_box
- * in real4 lanes (the same operations in the same order, so the same answers).
- * Rays with non-finite or zero directions are answered as misses before any node is touched. */
+/* bvh4.h: the scene's geometry as the kernels read it (SceneGeometry), and closest-hit and any-hit traversal of one
+ * ray through the "Bvh4" layout (types.h: Bvh4Node), plus the infinite planes that live beside it, and intersect_prim,
+ * the one per-primitive test every leaf calls (bvh4_packet.h's packets and the Embree path's user geometries too).
+ * Stages trace with scene_intersect, under which the host may put Embree.
+ * Iterative, with a fixed-size private stack: an inner node pushes at most three children, and the host builder
+ * refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot overflow. The four child boxes of a node are tested
+ * at once with the slab test of intersect.h's ray_box in real4 lanes (the same operations in the same order, so the
+ * same answers). Rays with non-finite or zero directions are answered as misses before any node is touched. */
 #ifndef RAYTREE_BVH4_H
 #define RAYTREE_BVH4_H
 
@@ -29,11 +30,17 @@
   BUFFER(uint, sdf_counters) /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
 /* clang-format on */
 
+/* The host may put a traversal of its own under scene_intersect (the Embree path: host/embree/embree_scene.h), as
+ * Cycles puts Embree under its scene_intersect; every stage then runs unchanged over it. */
+HOST_ONLY(struct SceneGeometry;
+          typedef Hit(*HostTraversal)(const void* scene, const struct SceneGeometry* g, Ray ray, int any_hit);)
+
 #define SCENE_GEOMETRY_FIELD(type, name) type name;
 #define SCENE_GEOMETRY_FIELD_BUFFER(type, name) GLOBAL type* name;
 #define SCENE_GEOMETRY_FIELD_KIND(KIND, name, Type, field, feature, bounded, what) GLOBAL const Type* field;
 typedef struct SceneGeometry {
   SCENE_GEOMETRY_MEMBERS(SCENE_GEOMETRY_FIELD_BUFFER, SCENE_GEOMETRY_FIELD, SCENE_GEOMETRY_FIELD_KIND)
+  HOST_ONLY(HostTraversal traversal = nullptr; /* null: the BVH above */ const void* traversal_scene = nullptr;)
 } SceneGeometry;
 
 /* The kernel parameters that make a SceneGeometry, and the arguments that pass them on (each member with a leading
@@ -197,6 +204,13 @@ INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
   if (intersect_planes(g, o, d, tmin, &tmax, &hit, any_hit) && any_hit) return hit;
   if (g.num_nodes != 0) bvh4_traverse(g, 0, o, d, safe_inverse3(d), tmin, &tmax, &hit, any_hit);
   return hit;
+}
+
+/* The closest hit of a ray in the scene (any_hit: some hit, PRIM_NONE if there is none), as every stage traces:
+ * the BVH, or on the host the traversal the geometry carries (SceneGeometry.traversal: Embree). */
+INLINE Hit scene_intersect(SceneGeometry g, Ray ray, int any_hit) {
+  HOST_ONLY(if (g.traversal) return g.traversal(g.traversal_scene, &g, ray, any_hit);)
+  return intersect_bvh4(g, ray, any_hit);
 }
 
 #endif /* RAYTREE_BVH4_H */

@@ -20,6 +20,7 @@
 #define COUNT_ADD(counters, k, n) atomic_add(&(counters)[k], (n))
 #define COUNT_MAX(counters, k, n) atomic_max(&(counters)[k], (n))
 #define RT_UINT_ENUM enum /* OpenCL C: int constants, converted where they meet a uint */
+#define HOST_ONLY(...)    /* what only the host has (C++): kernels/bvh4.h's host traversal */
 
 /* The real-type switch: intersection and traversal compute in `real`, float unless the program is built
  * with -DRT_DOUBLE (raytree cast --precision double, on devices with cl_khr_fp64). Stored data stays float. */
@@ -61,6 +62,7 @@ typedef float4 real4;
 #define COUNT_MAX(counters, k, n) ((counters)[k] = std::max((counters)[k], (uint)(n)))
 /* The constants of types.h's kind tables: uint, as in OpenCL C they convert to where they meet one. */
 #define RT_UINT_ENUM enum : uint
+#define HOST_ONLY(...) __VA_ARGS__
 
 typedef uint32_t uint;
 typedef uint16_t ushort;

@@ -6,6 +6,7 @@
 #ifndef RAYTREE_FILTER_H
 #define RAYTREE_FILTER_H
 
+#include "accumulate.h"
 #include "camera.h"
 
 /* The weight of a sample at offset d (pixels) from a pixel centre along one axis. */
@@ -20,8 +21,8 @@ INLINE float filter_1d(Filter f, float d) {
 
 INLINE float filter_weight(Filter f, float dx, float dy) { return filter_1d(f, dx) * filter_1d(f, dy); }
 
-/* Pixel (x, y) of the image whose camera samples are samples[(py * width + px) * spp + s], each already scaled by
- * its path weight 1 / spp (kernels/camera.h). */
+/* Pixel (x, y) of the image whose camera sample s of pixel (px, py) is in its frame slot (accumulate.h:
+ * samples[frame_slot(py * width + px, s, spp)]), each already scaled by its path weight 1 / spp (kernels/camera.h). */
 INLINE float4 reconstruct_pixel(Camera cam, Filter f, GLOBAL const float4* samples, int x, int y) {
   int w = (int)cam.width, h = (int)cam.height;
   uint spp = camera_spp(cam);
@@ -36,7 +37,7 @@ INLINE float4 reconstruct_pixel(Camera cam, Filter f, GLOBAL const float4* sampl
         float4 o = camera_sample_offset(cam, (uint)px, (uint)py, s);
         float k = filter_weight(f, (float)px + o.x - cx, (float)py + o.y - cy);
         if (k == 0.0f) continue;
-        sum = sum + samples[((uint)py * cam.width + (uint)px) * spp + s] * k;
+        sum = sum + samples[frame_slot((uint)py * cam.width + (uint)px, s, spp)] * k;
         weights += k;
       }
   return weights > 0.0f ? sum * ((float)spp / weights) : sum;

@@ -1,20 +1,16 @@
 /* intersect_shadow: scales each live shadow ray's radiance by the share that reaches its light (0 when
- * blocked; see shadow_transmittance). Dead shadow rays (tmax < 0) are skipped.
+ * blocked): intersect_shadow.h's intersect_shadow_ray, one ray per work-item. Dead shadow rays (tmax < 0) are skipped.
  * intersect_shadow_packet: the same for opaque shadows (no transmissive shadows) of coherent rays, in packets
  * of PACKET_SIZE rays toward the same light: the shadow rays of `slots` per item are interleaved
  * (ray j of item i at i * slots + j), so packet p holds slot p % slots of PACKET_SIZE consecutive items. */
 #include "bvh4_packet.h"
-#include "shade.h"
+#include "intersect_shadow.h"
 
 __kernel void intersect_shadow(uint count, __global ShadowRay* shadow_rays, __global const Material* materials,
                                uint transmissive, __global uint* counters, SCENE_GEOMETRY_PARAMS) {
   uint i = get_global_id(0);
   if (i >= count) return;
-  Ray r = shadow_rays[i].ray;
-  if (ray_is_dead(r)) return;
-  COUNT(counters, COUNTER_SHADOW);
-  float3 t = shadow_transmittance(scene_geometry(SCENE_GEOMETRY_ARGS), materials, r, transmissive);
-  shadow_rays[i].radiance *= (float4)(t, 0.0f);
+  intersect_shadow_ray(scene_geometry(SCENE_GEOMETRY_ARGS), materials, transmissive, &shadow_rays[i], counters);
 }
 
 #ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */

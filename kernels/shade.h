@@ -141,36 +141,6 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
   s->radiance = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
 }
 
-/* The material of the primitive a reference names, whatever its kind (types.h: RT_PRIM_KINDS). */
-#define PRIM_MATERIAL_OF_KIND(KIND, name, Type, field, feature, bounded, what) \
-  if (kind == PRIM_##KIND) return g.field[index].material;
-INLINE uint prim_material(SceneGeometry g, uint ref) {
-  uint kind = prim_kind(ref), index = prim_index(ref);
-  RT_PRIM_KINDS(PRIM_MATERIAL_OF_KIND)
-  return NO_INDEX;
-}
-
-#define MAX_SHADOW_CROSSINGS 16
-
-/* The share of a shadow ray's radiance that reaches its light: 0 when an opaque surface is in the way.
- * With transmissive shadows, each transparent surface crossed scales it by its kt (no bending: Whitted's
- * shadows are straight), up to MAX_SHADOW_CROSSINGS surfaces. */
-INLINE float3 shadow_transmittance(SceneGeometry g, GLOBAL const Material* materials, Ray r, uint transmissive) {
-  float3 zero = make_float3(0.0f, 0.0f, 0.0f), t = make_float3(1.0f, 1.0f, 1.0f);
-  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive)
-    return intersect_bvh4(g, r, 1).prim == PRIM_NONE ? t : zero;
-  for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
-    Hit h = intersect_bvh4(g, r, 0);
-    if (h.prim == PRIM_NONE) return t;
-    GLOBAL const Material* m = &materials[prim_material(g, h.prim)];
-    if (!is_dielectric(m)) return zero;
-    t = t * to_float3(m->kt);
-    if (max3(t) <= 0.0f) return zero;
-    r.org.w = nextafter(h.t, RT_INFINITY); /* go on beyond this surface (tmin is inclusive) */
-  }
-  return zero;
-}
-
 /* Light terms below this radiance are dropped without a shadow ray: invisible in any image, and where
  * pow() underflows (a tight highlight seen off its peak) devices may disagree on exact zeros. */
 #define SHADOW_MIN_RADIANCE 1e-6f

@@ -13,6 +13,7 @@
 #include "kernels/camera.h"
 #include "kernels/filter.h"
 #include "kernels/gbuffer.h"
+#include "kernels/intersect_shadow.h"
 #include "kernels/shade.h"
 #include "render/adaptive.h"
 #include "render/gbuffer.h"
