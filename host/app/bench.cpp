@@ -109,14 +109,11 @@ std::vector<T> live(const Packets& p, const std::vector<T>& per_lane) {
 
 // ---- The three ways of casting ----
 
-Hit occlusion_hit(const Ray& r, bool occluded) { return Hit{r.dir.w, occluded ? 0u : PRIM_NONE, 0.0f, 0.0f}; }
-
 // Embree one ray at a time over all cores; any_hit: rtcOccluded1, reported as prim 0 or PRIM_NONE.
 void embree1(const EmbreeScene& rtc, const std::vector<Ray>& rays, bool any_hit, RTCIntersectContextFlags flags,
              std::vector<Hit>& hits) {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i)
-      hits[i] = any_hit ? occlusion_hit(rays[i], rtc.occluded(rays[i], flags)) : rtc.intersect_closest(rays[i], flags);
+    for (size_t i = r.begin(); i < r.end(); ++i) hits[i] = rtc.intersect(rays[i], any_hit, flags);
   });
 }
 

@@ -16,14 +16,7 @@ std::vector<Hit> cast_rays_embree(const Scene& scene, const std::vector<Ray>& ra
   EmbreeScene rtc(device, scene, o.embree_watertight);
   std::vector<Hit> hits(rays.size());
   auto t0 = std::chrono::steady_clock::now();
-  tbb::parallel_for(size_t(0), rays.size(), [&](size_t i) {
-    if (!o.any_hit) {
-      hits[i] = rtc.intersect_closest(rays[i]);
-    } else {
-      hits[i] = Hit{rays[i].dir.w, PRIM_NONE, 0.0f, 0.0f};
-      if (rtc.occluded(rays[i])) hits[i].prim = 0;
-    }
-  });
+  tbb::parallel_for(size_t(0), rays.size(), [&](size_t i) { hits[i] = rtc.intersect(rays[i], o.any_hit); });
   st.kernel_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   device.check("casting rays");
   return hits;

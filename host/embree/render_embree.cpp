@@ -1,8 +1,8 @@
-// render_embree.cpp: the Embree reference path. The same scene is intersected by Embree's own
-// rtcIntersect1/rtcOccluded1 (triangles as an Embree triangle mesh, spheres as a user geometry calling the
-// kernels' ray_sphere, planes tested beside with the kernels' ray_plane), over all cores with TBB, and
-// shaded with the same functions as the kernels (kernels/shade.h), so the images differ only by
-// intersection rounding.
+// render_embree.cpp: the Embree reference path. Each pixel's ray tree is walked on the host through the kernels' own
+// stages, in the wavefront's order (host/opencl/render_opencl.cpp): intersect_closest (scene_intersect),
+// shade_surface (kernels/shade.h), intersect_shadow (kernels/intersect_shadow.h), accumulate (kernels/accumulate.h),
+// then the live children; only traversal differs, Embree's under scene_intersect (EmbreeScene::geometry), over all
+// cores with TBB. So the images differ from the OpenCL path's only by intersection rounding and the order of sums.
 #include <tbb/parallel_for.h>
 #include <chrono>
 #include <cmath>
@@ -10,6 +10,7 @@
 
 #include "embree/embree_scene.h"
 #include "embree/render_embree.h"
+#include "kernels/accumulate.h"
 #include "kernels/camera.h"
 #include "kernels/filter.h"
 #include "kernels/gbuffer.h"
@@ -26,32 +27,21 @@
 namespace raytree {
 namespace {
 
-// kernels/shade.h's shadow_transmittance, with Embree's queries.
-float3 shadow_transmittance(const EmbreeScene& scene, const Scene& s, Ray r) {
-  float3 zero = make_float3(0, 0, 0), t = make_float3(1, 1, 1);
-  if (!s.ray_tree.transmissive_shadows) return scene.occluded(r) ? zero : t;
-  for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
-    Hit h = scene.intersect_closest(r);
-    if (h.prim == PRIM_NONE) return t;
-    const Material& m = s.materials[prim_material(host_geometry(s), h.prim)];
-    if (!is_dielectric(&m)) return zero;
-    t = t * to_float3(m.kt);
-    if (max3(t) <= 0.0f) return zero;
-    r.org.w = std::nextafter(h.t, INFINITY);  // as in the kernels: tnear is inclusive
-  }
-  return zero;
-}
-
 // How a ray of the tree is recorded: pass-through continuations keep their parent's kind, and are counted
 // (COUNTER_REFRACTION) and recorded as refraction rays.
 RecordedKind recorded_kind(uint path_kind) {
   return path_kind == RAY_REFLECTION ? RECORDED_REFLECTION : RECORDED_REFRACTION;
 }
 
-// One pixel's ray tree, walked with an explicit stack, shaded by kernels/shade.h like the kernels.
+// One thread's tracer: ray trees, one camera sample at a time, counted into its own counters.
 struct PixelTracer {
-  const EmbreeScene& rtc;
-  const Scene& scene;
+  PixelTracer(const EmbreeScene& rtc, const ShadingData& sd, const SceneConstants& sc)
+      : g(rtc.geometry(sdf_counters)), sd(sd), sc(sc), shadow(std::max<size_t>(1, sc.shadow_slots)) {}
+  PixelTracer(const PixelTracer&) = delete;  // g points at sdf_counters
+  PixelTracer& operator=(const PixelTracer&) = delete;
+
+  uint counters[NUM_COUNTERS] = {};
+  uint sdf_counters[NUM_SDF_COUNTERS] = {};  // since the last flush_sdf
   SceneGeometry g;
   ShadingData sd;
   SceneConstants sc;
@@ -62,38 +52,50 @@ struct PixelTracer {
     MediumStack medium;
   };
   std::vector<TreeRay> stack;
-  uint counters[NUM_COUNTERS] = {};
   RayRecorder* record = nullptr;  // this row's rays, if recording
   bool one_sample = true;         // 1 spp: camera_shadow is recorded only then (one camera ray per pixel)
 
-  // aov, if not null, gets the camera ray's primary hit (kernels/gbuffer.h), as shade_surface.cl writes it.
+  // The radiance of one camera sample's ray tree, depth first. aov, if not null, gets the camera ray's primary hit
+  // (kernels/gbuffer.h), as shade_surface.cl writes it.
   float3 trace(Ray camera, PathState start, GBufferSample* aov = nullptr) {
-    float3 c = make_float3(0, 0, 0);
+    float4 c = make_float4(0, 0, 0, 0);
     stack.assign(1, {camera, start, air_medium()});
     for (bool camera_hit = true; !stack.empty(); camera_hit = false) {
       auto [ray, path, medium] = stack.back();
       stack.pop_back();
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
-      Hit hit = rtc.intersect_closest(ray);
+      Hit hit = scene_intersect(g, ray, 0);  // intersect_closest
       if (aov && camera_hit) *aov = gbuffer_sample(g, sd, ray, hit);
       Ray child_rays[2];  // dead unless shading spawns a child (it writes none at depth limit 0)
       kill_ray(&child_rays[0]);
       kill_ray(&child_rays[1]);
       PathState child_paths[2] = {};
       MediumStack child_media[2] = {air_medium(), air_medium()};
-      c += shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths, child_media,
-                               counters);
-      for (size_t j = 0; j < sc.shadow_slots; ++j) {
-        if (record && camera_hit && one_sample) record->camera_shadow.push_back(shadow[j].ray);
-        if (ray_is_dead(shadow[j].ray)) continue;
-        if (record) record->kind[RECORDED_SHADOW].push_back(shadow[j].ray);
-        ++counters[COUNTER_SHADOW];
-        c += to_float3(shadow[j].radiance) * shadow_transmittance(rtc, scene, shadow[j].ray);
-      }
-      for (int k = 1; k >= 0; --k)
+      float3 local = shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths,
+                                         child_media, counters);  // shade_surface
+      if (record) record_shadow_rays(camera_hit);
+      for (size_t j = 0; j < sc.shadow_slots; ++j)  // intersect_shadow
+        intersect_shadow_ray(g, sd.materials, sc.transmissive_shadows, &shadow[j], counters);
+      c = add_shadow_radiance(c + make_float4(local.x, local.y, local.z, 0.0f), shadow.data(), sc.shadow_slots);
+      for (int k = 1; k >= 0; --k)  // the live children, reflection first
         if (!ray_is_dead(child_rays[k])) stack.push_back({child_rays[k], child_paths[k], child_media[k]});
     }
-    return c;
+    return to_float3(c);
+  }
+
+  void record_shadow_rays(bool camera_hit) {
+    for (size_t j = 0; j < sc.shadow_slots; ++j) {
+      if (camera_hit && one_sample) record->camera_shadow.push_back(shadow[j].ray);
+      if (!ray_is_dead(shadow[j].ray)) record->kind[RECORDED_SHADOW].push_back(shadow[j].ray);
+    }
+  }
+
+  // Adds the sphere-tracing counters to st and zeroes them, before 32 bits can overflow (after each camera sample).
+  void flush_sdf(RenderStats& st, std::mutex& mutex) {
+    if (sdf_counters[COUNTER_SDF_MARCHES] == 0) return;  // nothing counted: no SDF object was reached
+    std::lock_guard<std::mutex> lock(mutex);
+    st.add_sdf_counters(sdf_counters);
+    std::fill(std::begin(sdf_counters), std::end(sdf_counters), 0u);
   }
 };
 
@@ -121,7 +123,6 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
   std::vector<float4> samples(gather ? size_t(w) * size_t(h) * spp : 0);
   SceneConstants sc = render_constants(scene, options);
   HostShading host(scene, options);
-  const SceneGeometry& g = host.g;
   const ShadingData& sd = host.sd;
   if (options.gbuffer) options.gbuffer->reset(w, h);
   uint aov_sample = camera_gbuffer_sample(cam);
@@ -140,9 +141,11 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
     auto trace_points = [&](const std::vector<float4>& points) {
       std::vector<float3> out(points.size());
       tbb::parallel_for(size_t(0), points.size(), size_t(256), [&](size_t begin) {
-        PixelTracer tracer{rtc, scene, g, sd, sc, std::vector<ShadowRay>(std::max<size_t>(1, sc.shadow_slots)), {}};
-        for (size_t i = begin; i < std::min(points.size(), begin + 256); ++i)
+        PixelTracer tracer(rtc, sd, sc);
+        for (size_t i = begin; i < std::min(points.size(), begin + 256); ++i) {
           out[i] = tracer.trace(camera_ray(cam, points[i].x, points[i].y), camera_point_path(cam, uint(i), points[i]));
+          tracer.flush_sdf(st, mutex);
+        }
         std::lock_guard<std::mutex> lock(mutex);
         for (int k = 0; k < NUM_COUNTERS; ++k) counters[k] += tracer.counters[k];
       });
@@ -151,7 +154,7 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
     img = adaptive_supersample(w, h, options.adaptive, trace_points, st);
   } else {
     tbb::parallel_for(0, h, [&](int y) {
-      PixelTracer tracer{rtc, scene, g, sd, sc, std::vector<ShadowRay>(std::max<size_t>(1, sc.shadow_slots)), {}};
+      PixelTracer tracer(rtc, sd, sc);
       if (options.recorder) tracer.record = &rows[size_t(y)];
       tracer.one_sample = spp == 1;
       for (int x = 0; x < w; ++x) {
@@ -161,8 +164,9 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
         for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
           float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s),
                                   camera_grid_path(cam, uint(x), uint(y), s), s == aov_sample ? aov : nullptr);
-          if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
+          if (gather) samples[frame_slot(pixel, s, spp)] = make_float4(v.x, v.y, v.z, 0.0f);
           c += v;
+          tracer.flush_sdf(st, mutex);
         }
         float* px = img.at(x, y);
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
@@ -188,17 +192,8 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
     *options.recorder = RayRecorder{};
     for (const RayRecorder& row : rows) options.recorder->append(row);
   }
-  if (!options.adaptive.on) {
-    st.primary_rays = (unsigned long long)w * (unsigned long long)h * spp;
-    st.samples_per_pixel_mean = double(spp);
-    st.samples_per_pixel_max = int(spp);
-  }
   st.add_counters(counters);
-  unsigned long long sdf[NUM_SDF_COUNTERS];
-  rtc.sdf_counters(sdf);
-  st.add_sdf_counters(sdf);
-  st.max_depth = int(sc.max_depth);
-  st.min_weight = render_min_weight(scene, options);
+  finish_render_stats(st, scene, options, size_t(w) * size_t(h), spp, sc.max_depth);
   st.add_stage("trace_and_shade", st.render_ms);
   device.check("rendering");
   return img;

@@ -97,6 +97,7 @@ struct RenderStats {
   // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.
   unsigned long long sdf_marches = 0, sdf_steps = 0, sdf_max_steps = 0, sdf_capped = 0;
   void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
+  void add_sdf_counters(const uint* c);                // the same from 32-bit device or host counters
   unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
 };
 
@@ -126,6 +127,12 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
 inline float render_min_weight(const Scene& scene, const RenderOptions& o) {
   return o.min_weight >= 0.0f ? o.min_weight : scene.ray_tree.min_weight;
 }
+
+// What both backends report at the end of a render of `pixels` pixels at spp camera samples each: a grid render's
+// camera rays and samples per pixel (adaptive_supersample reports an adaptive render's), the ray tree's depth limit
+// and its weight cutoff.
+void finish_render_stats(RenderStats& st, const Scene& scene, const RenderOptions& o, size_t pixels, uint spp,
+                         uint max_depth);
 
 // Throws InputError if the options ask for a G-buffer that the render cannot give (adaptive sampling).
 void check_gbuffer_options(const RenderOptions& o);

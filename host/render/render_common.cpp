@@ -31,6 +31,12 @@ void RenderStats::add_counters(const uint* c) {
   for (int j = 0; j < MAX_COUNTED_LIGHTS; ++j) shadow_rays_per_light[size_t(j)] += c[COUNTER_LIGHT_BASE + j];
 }
 
+void RenderStats::add_sdf_counters(const uint* c) {
+  unsigned long long wide[NUM_SDF_COUNTERS];
+  for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
+  add_sdf_counters(wide);
+}
+
 void RenderStats::add_sdf_counters(const unsigned long long* c) {
   sdf_marches += c[COUNTER_SDF_MARCHES];
   sdf_steps += c[COUNTER_SDF_STEPS];
@@ -101,6 +107,17 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
   for (const Light& l : render_lights(scene, o)) sc.shadow_slots += l.samples;
   sc.min_weight = render_min_weight(scene, o) / float(render_spp(scene, o));
   return sc;
+}
+
+void finish_render_stats(RenderStats& st, const Scene& scene, const RenderOptions& o, size_t pixels, uint spp,
+                         uint max_depth) {
+  if (!o.adaptive.on) {
+    st.primary_rays = (unsigned long long)pixels * spp;
+    st.samples_per_pixel_mean = double(spp);
+    st.samples_per_pixel_max = int(spp);
+  }
+  st.max_depth = int(max_depth);
+  st.min_weight = render_min_weight(scene, o);
 }
 
 void check_gbuffer_options(const RenderOptions& o) {

@@ -50,6 +50,16 @@ inline PrimBounds prim_bounds(const Sphere& s) {
 inline PrimBounds prim_bounds(const Plane&) { return {glm::vec3(-INFINITY), glm::vec3(INFINITY)}; }  // unbounded
 inline PrimBounds prim_bounds(const SdfObject& o) { return {bounds_point(o.lo), bounds_point(o.hi)}; }
 
+// The bounds of the primitive a reference names, whatever its kind.
+template <class S>
+PrimBounds prim_bounds_of(const S& scene, uint ref) {
+  PrimBounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+  for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
+    if (k.kind == prim_kind(ref)) b = prim_bounds(prims[prim_index(ref)]);
+  });
+  return b;
+}
+
 // One row of RT_LIGHT_KINDS.
 struct LightKind {
   uint type;                 // LIGHT_*: its number, the index of its row
