@@ -6,9 +6,11 @@ include(GoogleTest)
 # tests/ mirrors the code: tests/kernels/ for kernels/, tests/host/FOLDER/ for host/FOLDER/.
 add_executable(raytree_tests
   robustness_cases.cpp
+  kernels/accumulate_test.cpp
   kernels/bvh4_packet_test.cpp
   kernels/camera_test.cpp
   kernels/cone_test.cpp
+  kernels/intersect_shadow_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp
@@ -17,6 +19,7 @@ add_executable(raytree_tests
   kernels/surface_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
+  host/embree/embree_scene_test.cpp
   host/opencl/faults_test.cpp
   host/opencl/program_loader_test.cpp
   host/query/pick_test.cpp
@@ -29,6 +32,7 @@ add_executable(raytree_tests
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp
   host/scene/default_camera_test.cpp
+  host/scene/kinds_test.cpp
   host/scene/mesh_normals_test.cpp
   host/scene/mesh_obj_test.cpp
   host/scene/mesh_ply_test.cpp
