@@ -70,6 +70,7 @@ class Wavefront {
           w, h, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
       stats_.render_ms = ms_since(t0);
       read_counters();
+      finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
       return img;
     }
     Progress progress(options_.progress);
@@ -85,10 +86,8 @@ class Wavefront {
     Image img = read_frame(w, h, sample_slots_ > 1 ? image_ : frame_);
     read_gbuffer(w, h);
     stats_.render_ms = ms_since(t0);
-    stats_.primary_rays = pixels * spp_;
-    stats_.samples_per_pixel_mean = double(spp_);
-    stats_.samples_per_pixel_max = int(spp_);
     read_counters();
+    finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
     return img;
   }
 
@@ -174,8 +173,6 @@ class Wavefront {
     stats_.bvh_depth = geometry_.bvh_depth;
     stats_.bvh_nodes = geometry_.num_nodes;
     stats_.geometry_bytes = geometry_.bytes;
-    stats_.max_depth = int(sc_.max_depth);
-    stats_.min_weight = render_min_weight(scene_, options_);
     auto t0 = std::chrono::steady_clock::now();
     lights_ = render_lights(scene_, options_);
     shading_ = upload_shading_data(cl_, scene_, lights_);
@@ -307,9 +304,7 @@ class Wavefront {
   void read_sdf_counters() {
     uint c[NUM_SDF_COUNTERS];
     read_and_reset_sdf_counters(cl_, geometry_, c);
-    unsigned long long wide[NUM_SDF_COUNTERS];
-    for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
-    stats_.add_sdf_counters(wide);
+    stats_.add_sdf_counters(c);
   }
 
   // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing.
