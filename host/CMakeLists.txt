@@ -41,11 +41,11 @@ raytree_module(util
   LIBS ZLIB::ZLIB)
 # The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone.
 raytree_module(scene
-  SOURCES scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp scene/scene.cpp
-          scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
+  SOURCES scene/floating_origin.cpp scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp
+          scene/scene.cpp scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
           scene/scene_nff.cpp scene/sdf_build.cpp
   DEPS util
-  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF glm::glm)
+  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF glm::glm)
 if(RAYTREE_FUZZ)
   return()
 endif()
@@ -67,14 +67,14 @@ add_custom_command(
   COMMENT "Embedding kernels/"
   VERBATIM)
 raytree_module(opencl
-  SOURCES opencl/device_scene.cpp opencl/kernels.cpp opencl/opencl.cpp opencl/program_loader.cpp
+  SOURCES opencl/device_profile.cpp opencl/device_scene.cpp opencl/kernels.cpp opencl/opencl.cpp opencl/program_loader.cpp
           opencl/ray_caster.cpp opencl/ray_queues.cpp opencl/render_opencl.cpp ${KERNEL_CPP}
   DEPS render
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
 raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
 raytree_module(app
-  SOURCES app/bench.cpp app/bench_variants.cpp app/view/display.cpp app/view/progressive.cpp
+  SOURCES app/bench.cpp app/bench_variants.cpp app/devices.cpp app/view/display.cpp app/view/progressive.cpp
           app/view/terminal_image.cpp app/view/view.cpp app/view/view_camera.cpp app/view/view_controls.cpp
           app/view/view_terminal.cpp app/view/view_window.cpp app/view/viewer.cpp
   DEPS query

@@ -17,8 +17,9 @@
 
 #include "bvh4.h"
 
-/* Packets exist in float32 kernels with the robust (watertight) triangle test only: RT_PACKETS says so. */
-#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE) && !defined(RT_NAIVE_INTERSECT)
+/* Packets exist in float32 kernels with the robust (watertight) triangle test only, and not in builds for a device
+ * that traces single rays (-DRT_NO_PACKETS, the device profile's choice: smaller programs): RT_PACKETS says so. */
+#if defined(__OPENCL_C_VERSION__) && !defined(RT_DOUBLE) && !defined(RT_NAIVE_INTERSECT) && !defined(RT_NO_PACKETS)
 #define RT_PACKETS 1
 
 /* The packet's rays in lanes, and the lanes' answers so far. */
@@ -209,8 +210,8 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
 
 /* The packet form of intersect_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
 INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
-  if (FEATURE(FEATURE_TRIANGLES) && (ref >> PRIM_KIND_SHIFT) == PRIM_TRIANGLE)
-    return packet_triangle(p, lanes, ref, &g.triangles[ref & PRIM_INDEX_MASK]);
+  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
+    return packet_triangle(p, lanes, ref, &g.triangles[prim_index(ref)]);
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 

@@ -29,7 +29,14 @@
 /* Shadow rays light L casts per shaded point (its shadow slots). */
 INLINE uint light_samples(GLOBAL const Light* L) { return L->samples > 0u ? L->samples : 1u; }
 
-INLINE int is_sampled_light(GLOBAL const Light* L) { return FEATURE(FEATURE_AREA_LIGHTS) && L->type >= LIGHT_QUAD; }
+/* Sampled lights (types.h: RT_LIGHT_KINDS) cast light_samples(L) shadow rays toward points spread over them; area
+ * lights, sampled on a grid, are the sampled lights that are not line lights. */
+INLINE int is_sampled_light(GLOBAL const Light* L) {
+  return FEATURE(FEATURE_AREA_LIGHTS) && ((LIGHT_SAMPLED_KINDS >> L->type) & 1u) != 0u;
+}
+INLINE int is_area_light(GLOBAL const Light* L) {
+  return FEATURE(FEATURE_AREA_LIGHTS) && ((LIGHT_AREA_KINDS >> L->type) & 1u) != 0u;
+}
 
 /* The unit normal an area light emits toward, and its area. */
 INLINE float light_area(GLOBAL const Light* L, float3* normal) {
@@ -87,7 +94,7 @@ INLINE int light_incidence(GLOBAL const Light* L, float3 q, float3 p, float3* l,
   if (!(d > 0.0f)) return 0;
   *l = v / d;
   *dist = d;
-  if (is_sampled_light(L) && L->type != LIGHT_LINE) {
+  if (is_area_light(L)) {
     float3 normal;
     float area = light_area(L, &normal);
     float cos_light = -dot(*l, normal);
@@ -132,35 +139,6 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
   s->ray.org = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
   s->ray.dir = make_float4(0.0f, 0.0f, 1.0f, -1.0f);
   s->radiance = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
-}
-
-INLINE uint prim_material(SceneGeometry g, uint ref) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
-  if (kind == PRIM_TRIANGLE) return g.triangles[index].material;
-  if (kind == PRIM_SPHERE) return g.spheres[index].material;
-  if (kind == PRIM_SDF) return g.sdf_objects[index].material;
-  return g.planes[index].material;
-}
-
-#define MAX_SHADOW_CROSSINGS 16
-
-/* The share of a shadow ray's radiance that reaches its light: 0 when an opaque surface is in the way.
- * With transmissive shadows, each transparent surface crossed scales it by its kt (no bending: Whitted's
- * shadows are straight), up to MAX_SHADOW_CROSSINGS surfaces. */
-INLINE float3 shadow_transmittance(SceneGeometry g, GLOBAL const Material* materials, Ray r, uint transmissive) {
-  float3 zero = make_float3(0.0f, 0.0f, 0.0f), t = make_float3(1.0f, 1.0f, 1.0f);
-  if (!FEATURE(FEATURE_TRANSMISSIVE_SHADOWS) || !transmissive)
-    return intersect_bvh4(g, r, 1).prim == PRIM_NONE ? t : zero;
-  for (int i = 0; i < MAX_SHADOW_CROSSINGS; ++i) {
-    Hit h = intersect_bvh4(g, r, 0);
-    if (h.prim == PRIM_NONE) return t;
-    GLOBAL const Material* m = &materials[prim_material(g, h.prim)];
-    if (!is_dielectric(m)) return zero;
-    t = t * to_float3(m->kt);
-    if (max3(t) <= 0.0f) return zero;
-    r.org.w = nextafter(h.t, RT_INFINITY); /* go on beyond this surface (tmin is inclusive) */
-  }
-  return zero;
 }
 
 /* Light terms below this radiance are dropped without a shadow ray: invisible in any image, and where
@@ -268,8 +246,8 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   float3 eye = to_float3(ray.org);
   light_shadow_rays(g, sd, sc, m, od, sp, eye, -d, weight, path, shadow_out, counters);
   if (spawns) {
-    if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && hit.prim >> PRIM_KIND_SHIFT == PRIM_SDF)
-      sp.curvature = sdf_surface_curvature(g, hit.prim & PRIM_INDEX_MASK, sp, sp.cone); /* bends the children's cones */
+    if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && prim_kind(hit.prim) == PRIM_SDF)
+      sp.curvature = sdf_surface_curvature(g, prim_index(hit.prim), sp, sp.cone); /* bends the children's cones */
     spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
   }
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);

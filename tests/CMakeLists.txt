@@ -5,10 +5,13 @@ include(GoogleTest)
 
 # tests/ mirrors the code: tests/kernels/ for kernels/, tests/host/FOLDER/ for host/FOLDER/.
 add_executable(raytree_tests
+  offset_scenes.cpp
   robustness_cases.cpp
+  kernels/accumulate_test.cpp
   kernels/bvh4_packet_test.cpp
   kernels/camera_test.cpp
   kernels/cone_test.cpp
+  kernels/intersect_shadow_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp
@@ -19,8 +22,11 @@ add_executable(raytree_tests
   host/app/cli_test.cpp
   host/app/view_test.cpp
   host/app/view_ui_test.cpp
+  host/embree/embree_scene_test.cpp
+  host/opencl/device_profile_test.cpp
   host/opencl/faults_test.cpp
   host/opencl/program_loader_test.cpp
+  host/query/far_from_origin_test.cpp
   host/query/pick_test.cpp
   host/query/robustness_test.cpp
   host/render/adaptive_test.cpp
@@ -32,6 +38,8 @@ add_executable(raytree_tests
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp
   host/scene/default_camera_test.cpp
+  host/scene/floating_origin_test.cpp
+  host/scene/kinds_test.cpp
   host/scene/mesh_normals_test.cpp
   host/scene/mesh_obj_test.cpp
   host/scene/mesh_ply_test.cpp

@@ -20,7 +20,13 @@ cache=()  # the normal build's kernel binary cache, if there is one: the same pr
 { cmake -S . -B build-asan -DRAYTREE_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "${cache[@]}" &&
   cmake --build build-asan -j2 --target raytree raytree_tests; } > build-asan/build.log 2>&1 || { tail -50 build-asan/build.log; exit 1; }
 
-# The OpenCL runtime loads PoCL (and PoCL its LLVM) into the process, uninstrumented; see tests/sanitizers/.
+# The OpenCL runtime loads PoCL (and PoCL its LLVM) into the process, uninstrumented; see tests/sanitizers/. Only
+# PoCL: the other implementations .ci/install adds for the device matrix (tests/devices.sh) are not what this suite
+# checks, and Mesa's rusticl leaks a little at exit by design.
+icd=$(mktemp -d)
+trap 'rm -rf "$icd"' EXIT
+cp /etc/OpenCL/vendors/pocl.icd "$icd/"
+export OCL_ICD_VENDORS=$icd
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:halt_on_error=1:suppressions=$sup/asan.supp"
 export LSAN_OPTIONS="suppressions=$sup/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$sup/ubsan.supp"

@@ -93,7 +93,7 @@ Packets tile_packets(const std::vector<Ray>& by_pixel, size_t per_pixel, int w, 
           bool inside = x < w && y < h;
           Ray r = inside ? by_pixel[(size_t(y) * size_t(w) + size_t(x)) * per_pixel + j] : Ray{};
           p.lanes.push_back(r);
-          p.valid.push_back(inside && r.dir.w >= 0.0f);
+          p.valid.push_back(inside && !ray_is_dead(r));
         }
   return p;
 }
@@ -109,14 +109,11 @@ std::vector<T> live(const Packets& p, const std::vector<T>& per_lane) {
 
 // ---- The three ways of casting ----
 
-Hit occlusion_hit(const Ray& r, bool occluded) { return Hit{r.dir.w, occluded ? 0u : PRIM_NONE, 0.0f, 0.0f}; }
-
 // Embree one ray at a time over all cores; any_hit: rtcOccluded1, reported as prim 0 or PRIM_NONE.
 void embree1(const EmbreeScene& rtc, const std::vector<Ray>& rays, bool any_hit, RTCIntersectContextFlags flags,
              std::vector<Hit>& hits) {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i < r.end(); ++i)
-      hits[i] = any_hit ? occlusion_hit(rays[i], rtc.occluded(rays[i], flags)) : rtc.intersect_closest(rays[i], flags);
+    for (size_t i = r.begin(); i < r.end(); ++i) hits[i] = rtc.intersect(rays[i], any_hit, flags);
   });
 }
 
@@ -151,7 +148,7 @@ bool same_hit(const Hit& a, const Hit& b, bool any_hit) {
 std::string describe_hit(const Hit& h) {
   if (h.prim == PRIM_NONE) return "miss";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "t %.9g prim %u:%u", double(h.t), h.prim >> PRIM_KIND_SHIFT, h.prim & PRIM_INDEX_MASK);
+  std::snprintf(buf, sizeof buf, "t %.9g prim %u:%u", double(h.t), prim_kind(h.prim), prim_index(h.prim));
   return buf;
 }
 
@@ -183,11 +180,13 @@ struct Replayers {
   std::ostream& log;
 };
 
-// coherent: the rays come in packets (4x4 tiles), traced by cast_rays_packet.
+// coherent: the rays come in packets (4x4 tiles), traced as the device profile traces a render's coherent rays
+// (cast_rays_packet, or one ray per work-item).
 double opencl_ms(Replayers& r, const std::vector<Ray>& rays, bool any_hit, bool coherent, std::vector<Hit>& hits) {
+  bool packets = coherent && r.caster.profile().packets;
   return median_ms(r.runs, [&] {
     CastStats st;
-    hits = r.caster.cast(rays, any_hit, &st, coherent);
+    hits = r.caster.cast(rays, any_hit, &st, packets);
     return st.kernel_ms;
   });
 }

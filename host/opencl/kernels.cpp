@@ -1,7 +1,13 @@
 // kernels.cpp: see kernels.h.
 #include "opencl/kernels.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <thread>
 
 #include "opencl/program_loader.h"
 #include "render/render.h"
@@ -24,6 +30,23 @@ constexpr const char* kStageNames[] = {RT_STAGES(RT_STAGE_NAME_)};
 #undef RT_STAGE_NAME_
 
 size_t round_up(size_t n, size_t m) { return (n + m - 1) / m * m; }
+
+// $RAYTREE_SYNC_LAUNCHES=1: wait for each launch and name it on stderr, to tell which kernel a driver fails in.
+bool sync_launches() {
+  static const bool on = [] {
+    const char* e = std::getenv("RAYTREE_SYNC_LAUNCHES");
+    return e && *e && std::string(e) != "0";
+  }();
+  return on;
+}
+
+// Oclgrind's compiler crashes when two programs build at once (21.10: SIGSEGV), so it builds one at a time.
+size_t build_threads(const DeviceInfo& d) {
+  if (d.platform_name == "Oclgrind") return 1;
+  const char* e = std::getenv("RAYTREE_BUILD_THREADS");
+  long n = e && *e ? std::strtol(e, nullptr, 10) : long(std::thread::hardware_concurrency());
+  return size_t(std::max(1L, n));
+}
 
 }  // namespace
 
@@ -52,20 +75,52 @@ std::string kernel_build_options(const KernelVariant& v) {
   std::string o = v.generic ? "" : feature_build_option(v.features);
   if (v.double_precision) o += " -DRT_DOUBLE";
   if (v.naive_intersection) o += " -DRT_NAIVE_INTERSECT";
+  if (!v.packets && !v.double_precision && !v.naive_intersection) o += " -DRT_NO_PACKETS";
+  if (v.no_auto_vectorize) o += " -DRT_NO_AUTO_VECTORIZE";
   if (!v.extra.empty()) o += " " + v.extra;
   return o;
 }
 
-Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, std::initializer_list<Stage> stages)
+Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache, const std::vector<Stage>& stages)
     : cl_(cl), variant_(variant) {
   auto t0 = std::chrono::steady_clock::now();
   if (variant.double_precision) require_fp64(cl.device, "--precision double");
-  ProgramLoader loader(cl.context, cl.device, use_cache, kernel_build_options(variant));
-  for (Stage s : stages) {
-    cl.doing = std::string("building kernels/") + stage_name(s) + ".cl";
-    cl::Program program = loader.load(std::string(stage_name(s)) + ".cl");
+  // The programs are built concurrently, on as many threads as there are cores (clBuildProgram is thread-safe, and
+  // each build is single-threaded in the drivers measured; not on Oclgrind); $RAYTREE_BUILD_THREADS=N sets the count
+  // (1: one by one, to see what each program costs alone).
+  const std::vector<Stage>& list = stages;
+  std::vector<cl::Program> programs(list.size());
+  std::vector<double> ms(list.size(), 0.0);
+  std::vector<std::exception_ptr> errors(list.size());
+  std::string options = kernel_build_options(variant);
+  auto build = [&](size_t i) {
+    try {
+      auto t = std::chrono::steady_clock::now();
+      ProgramLoader loader(cl.context, cl.device, use_cache, options);
+      programs[i] = loader.load(std::string(stage_name(list[i])) + ".cl");
+      ms[i] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  cl.doing = "building the kernels";
+  {
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i; (i = next++) < list.size();) build(i);
+    };
+    std::vector<std::thread> threads;
+    for (size_t t = 1; t < std::min(build_threads(cl.device), list.size()); ++t) threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : threads) t.join();
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    cl.doing = std::string("building kernels/") + stage_name(list[i]) + ".cl";
+    if (errors[i]) std::rethrow_exception(errors[i]);
+    program_ms_.emplace_back(list[i], ms[i]);
+    Stage s = list[i];
     std::vector<cl::Kernel> ks;
-    program.createKernels(&ks);
+    programs[i].createKernels(&ks);
     for (cl::Kernel& k : ks) {
       std::string name = k.getInfo<CL_KERNEL_FUNCTION_NAME>();
       name = name.c_str();  // some implementations count the terminating NUL in the name's length
@@ -73,6 +128,8 @@ Kernels::Kernels(OpenClSession& cl, const KernelVariant& variant, bool use_cache
         if (name == kKernelInfo[j].name && kKernelInfo[j].stage == s) {
           kernels_[j] = k;
           num_args_[j] = k.getInfo<CL_KERNEL_NUM_ARGS>();
+          max_group_[j] = k.getWorkGroupInfo<CL_KERNEL_WORK_GROUP_SIZE>(cl.device.device);
+          preferred_multiple_[j] = k.getWorkGroupInfo<CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE>(cl.device.device);
         }
     }
   }
@@ -95,14 +152,29 @@ void Kernels::check_bound(Kernel k, cl_uint bound) {
                      std::to_string(bound));
 }
 
+void Kernels::set_work_groups(size_t items, size_t packets, bool simt) {
+  item_group_ = std::max<size_t>(1, items);
+  packet_group_ = std::max<size_t>(1, packets);
+  simt_ = simt;
+}
+
+size_t Kernels::local_size(Kernel k) const {
+  int shape = kernel_shape(k);
+  if (shape != LAUNCH_ITEMS && shape != LAUNCH_PACKETS) return SCAN_GROUP;
+  size_t local = shape == LAUNCH_ITEMS ? item_group_ : packet_group_;
+  size_t j = size_t(k), multiple = preferred_multiple_[j];
+  if (simt_ && multiple > 1) local = round_up(local, multiple);
+  size_t most = max_group_[j] ? max_group_[j] : local;
+  if (local > most) local = simt_ && multiple > 1 && most >= multiple ? most / multiple * multiple : most;
+  return std::max<size_t>(1, local);
+}
+
 cl::Event Kernels::enqueue(Kernel k, size_t n) {
   size_t global = 0, local = 0;
   switch (kernel_shape(k)) {
     case LAUNCH_ITEMS:
-      local = STAGE_GROUP_SIZE, global = round_up(n, local);
-      break;
     case LAUNCH_PACKETS:
-      local = PACKET_GROUP_SIZE, global = round_up(n, local);
+      local = local_size(k), global = round_up(n, local);
       break;
     case LAUNCH_TILES:
       local = SCAN_GROUP, global = n * SCAN_GROUP;
@@ -116,6 +188,11 @@ cl::Event Kernels::enqueue(Kernel k, size_t n) {
   cl_.queue.enqueueNDRangeKernel(kernels_[size_t(k)], cl::NullRange, cl::NDRange(global), cl::NDRange(local), nullptr,
                                  &ev);
   events_.emplace_back(kernel_stage(k), ev);
+  if (sync_launches()) {
+    std::fprintf(stderr, "raytree: launched %s (%zu x %zu)\n", kernel_name(k), global, local);
+    cl_.queue.finish();
+    std::fprintf(stderr, "raytree: finished %s\n", kernel_name(k));
+  }
   return ev;
 }
 

@@ -3,6 +3,8 @@
 
 #include <chrono>
 
+#include "util/errors.h"
+
 namespace raytree {
 
 RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
@@ -10,7 +12,11 @@ RayCaster::RayCaster(const Scene& scene, const CastOptions& o) : cl_(o.device) {
     KernelVariant v;  // generic: ray queries do not depend on a scene's features
     v.double_precision = o.double_precision;
     v.naive_intersection = o.naive_intersection;
-    kernels_.emplace(cl_, v, o.kernel_cache, std::initializer_list<Stage>{Stage::cast_rays});
+    profile_ = device_profile(cl_, o.choices);
+    v.packets = o.packets || profile_.packets;
+    v.no_auto_vectorize = profile_.no_auto_vectorize;  // coherent replays follow the profile; --packets asks for them
+    kernels_.emplace(cl_, v, o.kernel_cache, std::vector<Stage>{Stage::cast_rays});
+    kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     geometry_ = upload_geometry(cl_, scene, o.bvh_quality);
   } catch (const cl::Error& e) {
     cl_.fail(e);
@@ -28,8 +34,11 @@ std::vector<Hit> RayCaster::cast(const std::vector<Ray>& rays, bool any_hit, Cas
   CastStats& st = stats ? *stats : local;
   st.device = describe();
   auto t0 = std::chrono::steady_clock::now();
+  packets = packets && kernels_->variant().has_packets();
+  std::string fault = packets ? known_driver_fault(cl_.device, 0, false, true) : "";
+  if (!fault.empty() && !known_fault_allowed()) throw RuntimeError(fault);
   try {
-    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets && kernels_->variant().has_packets());
+    std::vector<Hit> hits = cast_all(rays, any_hit, st, packets);
     st.total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return hits;
   } catch (const cl::Error& e) {

@@ -11,9 +11,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <optional>
 
 #include "kernels/camera.h"
+#include "opencl/device_profile.h"
 #include "opencl/device_scene.h"
 #include "opencl/kernels.h"
 #include "opencl/ray_queues.h"
@@ -30,7 +32,7 @@ namespace raytree {
 struct OpenClRenderer::Session {
   explicit Session(const std::string& device) : cl(device) {}
   OpenClSession cl;
-  std::optional<Kernels> kernels;  // rebuilt when a render needs another variant (kernel_build_options)
+  std::optional<Kernels> kernels;  // rebuilt when a render needs another variant or a program they lack
   bool uploaded = false;           // geometry holds the scene's BVH and primitives
   DeviceGeometry geometry;
   int light_samples = -1;     // the RenderOptions::light_samples of lights and shading; -1: none uploaded yet
@@ -73,15 +75,16 @@ class Wavefront {
                     (options_.naive_intersection ? ", naive intersection" : "");
     check_gbuffer_options(options_);
     features_ = scene_features(scene_, sc_);
+    refuse_known_faults();
     secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
     if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
-    build_kernels();
-    upload_scene();
     auto [w, h] = render_size(scene_, options_);
     camera_ = render_camera(scene_, options_, w, h);
     filter_ = render_filter(scene_, options_);
     spp_ = camera_traced_samples(camera_);  // the rays per pixel: camera_.spp, or 1 in a progressive pass
     sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
+    build_kernels();
+    upload_scene();
     size_t pixels = size_t(w) * size_t(h);
     allocate(pixels);
 
@@ -91,6 +94,7 @@ class Wavefront {
           w, h, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
       stats_.render_ms = ms_since(t0);
       read_counters();
+      finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
       return img;
     }
     Progress progress(options_.progress);
@@ -107,10 +111,8 @@ class Wavefront {
     Image img = read_frame(w, h, sample_slots_ > 1 ? image_ : frame_);
     read_gbuffer(w, h);
     stats_.render_ms = ms_since(t0);
-    stats_.primary_rays = pixels * spp_;
-    stats_.samples_per_pixel_mean = double(spp_);
-    stats_.samples_per_pixel_max = int(spp_);
     read_counters();
+    finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
     return img;
   }
 
@@ -123,6 +125,12 @@ class Wavefront {
     kernels_->collect_times();
     if (features_ & FEATURE_SDF) read_sdf_counters();  // leave the session's counters at zero
     throw RenderCancelled();
+  }
+
+  void refuse_known_faults() const {
+    bool packets = options_.choices.traversal == Traversal::packets;
+    std::string fault = known_driver_fault(cl_.device, features_, !scene_.textures.empty(), packets);
+    if (!fault.empty() && !known_fault_allowed()) throw RuntimeError(fault);
   }
 
   // The radiance of the camera rays through image points (adaptive supersampling), in chunks.
@@ -177,13 +185,30 @@ class Wavefront {
     v.naive_intersection = options_.naive_intersection;
     v.extra = options_.extra_build_options;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
-    packets_ = options_.packets && v.has_packets();
-    if (!kernels_ || kernel_build_options(kernels_->variant()) != kernel_build_options(v))
-      kernels_.emplace(cl_, v, options_.kernel_cache,
-                       std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
-                                                    Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
-                                                    Stage::compact_rays, Stage::reconstruct});
+    profile_ = device_profile(cl_, options_.choices);
+    stats_.profile = profile_.describe();
+    v.packets = profile_.packets;  // a single-ray device builds no packet kernels
+    v.no_auto_vectorize = profile_.no_auto_vectorize;
+    packets_ = v.has_packets();
+    // Only the programs this render launches: compaction with secondary rays, reconstruction for gathering filters.
+    std::vector<Stage> stages{Stage::generate_camera_rays, Stage::intersect_closest, Stage::shade_surface,
+                              Stage::intersect_shadow, Stage::accumulate};
+    if (secondary_) stages.push_back(Stage::compact_rays);
+    if (sample_slots_ > 1 && !options_.adaptive.on) stages.push_back(Stage::reconstruct);
+    // The session's programs serve while their variant is this render's and they hold every program it launches;
+    // a rebuild of the same variant keeps the programs it had, so renders that alternate (a gathering filter or
+    // not) do not rebuild each time.
+    bool same_variant = kernels_ && kernel_build_options(kernels_->variant()) == kernel_build_options(v);
+    std::vector<Stage> built;
+    if (same_variant)
+      for (const auto& [stage, ms] : kernels_->program_build_ms()) built.push_back(stage);
+    bool missing = false;
+    for (Stage st : stages)
+      if (std::find(built.begin(), built.end(), st) == built.end()) missing = true, built.push_back(st);
+    if (!same_variant || missing) kernels_.emplace(cl_, v, options_.kernel_cache, built);
+    kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     stats_.kernel_build_ms = kernels_->build_ms();
+    for (auto& [stage, ms] : kernels_->program_build_ms()) stats_.program_build_ms.emplace_back(stage_name(stage), ms);
   }
 
   // Once per session; the shading data again when the light samples change.
@@ -195,8 +220,6 @@ class Wavefront {
     stats_.bvh_depth = geometry_.bvh_depth;
     stats_.bvh_nodes = geometry_.num_nodes;
     stats_.geometry_bytes = geometry_.bytes;
-    stats_.max_depth = int(sc_.max_depth);
-    stats_.min_weight = render_min_weight(scene_, options_);
     if (session_.light_samples != options_.light_samples) {
       auto t0 = std::chrono::steady_clock::now();
       lights_ = render_lights(scene_, options_);
@@ -212,6 +235,7 @@ class Wavefront {
     QueuePlan plan;
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
+    plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);
     cl_.doing = "allocating the frame buffer";
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
@@ -331,9 +355,7 @@ class Wavefront {
   void read_sdf_counters() {
     uint c[NUM_SDF_COUNTERS];
     read_and_reset_sdf_counters(cl_, geometry_, c);
-    unsigned long long wide[NUM_SDF_COUNTERS];
-    for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
-    stats_.add_sdf_counters(wide);
+    stats_.add_sdf_counters(c);
   }
 
   // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing.
@@ -358,6 +380,7 @@ class Wavefront {
   SceneConstants sc_;
   OpenClRenderer::Session& session_;
   OpenClSession& cl_;
+  DeviceProfile profile_;  // this render's (device_profile: the same for the device unless the choices differ)
   std::optional<Kernels>& kernels_;
   DeviceGeometry& geometry_;
   std::vector<Light>& lights_;  // render_lights

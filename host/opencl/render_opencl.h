@@ -13,8 +13,10 @@ namespace raytree {
 // and queue, the kernel programs and the scene uploaded with its BVH (raytree view renders frame after frame
 // through one). Each render takes its own options and reads scene.camera anew; the scene's geometry, materials
 // and lights must not change while the renderer lives, and the scene must outlive it. The BVH is built at the
-// first render (its bvh_quality); the kernels are rebuilt only when a render needs another variant (say, a depth
-// limit of 0 or not), the shading data only when the light samples change. Not thread-safe: one render at a time.
+// first render (its bvh_quality); the kernels (built through the device profile, with only the programs the
+// renders launch) are rebuilt only when a render needs another variant (say, a depth limit of 0 or not) or a
+// program they lack (reconstruct, for a gathering filter), the shading data only when the light samples change.
+// Not thread-safe: one render at a time.
 class OpenClRenderer {
  public:
   OpenClRenderer(const Scene& scene, const std::string& device);  // device: select_device's selector

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "render/device_choices.h"
 #include "scene/scene.h"
 
 namespace raytree {
@@ -20,7 +21,8 @@ struct CastOptions {
   bool embree_watertight = false;   // Embree path: raytree's watertight triangle test instead of Embree's
   bool naive_intersection = false;  // OpenCL: Moeller-Trumbore and a plain slab test (not robust; reports only)
   BuildQuality bvh_quality = BuildQuality::medium;
-  bool packets = false;  // OpenCL float32, watertight: trace consecutive rays as coherent packets (cast_rays_packet)
+  bool packets = false;   // OpenCL float32, watertight: trace consecutive rays as coherent packets (cast_rays_packet)
+  DeviceChoices choices;  // OpenCL: overrides of the device profile (its work-group size; `packets` decides traversal)
 };
 
 struct CastStats {
@@ -28,7 +30,8 @@ struct CastStats {
   double kernel_ms = 0.0, total_ms = 0.0;
 };
 
-// The user-facing primitive id: triangles first, then spheres, then planes, in scene order.
+// The user-facing primitive id: the kinds in the order of RT_PRIM_KINDS (triangles, spheres, planes, SDF objects),
+// each in scene order.
 uint prim_id(const Scene& scene, uint prim_ref);
 
 // Writes exactly one line per ray: "t prim_id object_id u v", or "miss"; with any_hit, "1" or "0".

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bvh/bvh4_build.h"
+#include "render/device_choices.h"
 #include "scene/scene.h"
 
 namespace raytree {
@@ -34,7 +35,7 @@ struct RenderOptions {
   std::string device;             // OpenCL device selector (see select_device)
   bool kernel_cache = true;       // the persistent program-binary cache
   bool generic_kernels = false;   // compile every feature in, not only the scene's (scene_features.h)
-  bool packets = true;            // OpenCL: camera rays and their shadow rays traced in packets (kernels/bvh4_packet.h)
+  DeviceChoices choices;          // OpenCL: overrides of the device profile's traversal and work-group size
   bool double_precision = false;  // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
   bool naive_intersection =
       false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
@@ -94,6 +95,7 @@ struct Image {
 
 struct RenderStats {
   std::string backend, device;
+  std::string profile;  // OpenCL: the device profile in use (opencl/device_profile.h: DeviceProfile::describe)
   unsigned long long primary_rays = 0, shadow_rays = 0, reflection_rays = 0, refraction_rays = 0;
   unsigned long long cut_by_weight = 0, cut_by_depth = 0, total_internal = 0;
   std::vector<unsigned long long> shadow_rays_per_light;  // live shadow rays toward light j (the last counts the rest)
@@ -105,8 +107,9 @@ struct RenderStats {
   std::vector<std::pair<std::string, double>> stage_ms;  // per wavefront stage, summed over batches
   double bvh_build_ms = 0.0, bvh_flatten_ms = 0.0, upload_ms = 0.0, render_ms = 0.0;
   int batches = 0, bvh_depth = 0;
-  uint features = 0;             // the kernel variant's FEATURE_* mask
-  double kernel_build_ms = 0.0;  // building or loading the programs
+  uint features = 0;                                             // the kernel variant's FEATURE_* mask
+  double kernel_build_ms = 0.0;                                  // building or loading the programs
+  std::vector<std::pair<std::string, double>> program_build_ms;  // OpenCL: each program's build (or load) ms
   size_t bvh_nodes = 0;
   size_t geometry_bytes = 0;  // OpenCL: device memory of the BVH and the primitives (DeviceGeometry::bytes)
   size_t texture_bytes = 0;   // OpenCL: device memory of the texels, mip levels included (texture_buffers)
@@ -115,6 +118,7 @@ struct RenderStats {
   // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.
   unsigned long long sdf_marches = 0, sdf_steps = 0, sdf_max_steps = 0, sdf_capped = 0;
   void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
+  void add_sdf_counters(const uint* c);                // the same from 32-bit device or host counters
   unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
 };
 
@@ -146,6 +150,12 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o);
 inline float render_min_weight(const Scene& scene, const RenderOptions& o) {
   return o.min_weight >= 0.0f ? o.min_weight : scene.ray_tree.min_weight;
 }
+
+// What both backends report at the end of a render of `pixels` pixels at spp camera samples each (the samples it
+// traces: 1 in a progressive pass, camera_traced_samples): a grid render's camera rays and samples per pixel
+// (adaptive_supersample reports an adaptive render's), the ray tree's depth limit and its weight cutoff.
+void finish_render_stats(RenderStats& st, const Scene& scene, const RenderOptions& o, size_t pixels, uint spp,
+                         uint max_depth);
 
 // Throws InputError if the options ask for a G-buffer that the render cannot give (adaptive sampling).
 void check_gbuffer_options(const RenderOptions& o);

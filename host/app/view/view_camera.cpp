@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "scene/floating_origin.h"
+
 namespace raytree {
 namespace {
 
@@ -84,17 +86,19 @@ float pixel_size_at_pivot(const CameraSpec& c, int height) {
   return 2.0f * dist * std::tan(glm::radians(c.fov_deg) * 0.5f) / float(std::max(1, height));
 }
 
-std::string camera_json(const CameraSpec& c, int width, int height) {
-  char buf[512];
-  auto v = [](glm::vec3 p) {
-    char b[128];
-    std::snprintf(b, sizeof b, "[%.9g, %.9g, %.9g]", double(p.x), double(p.y), double(p.z));
+std::string camera_json(const CameraSpec& c, int width, int height, const glm::dvec3& origin) {
+  char buf[1024];
+  int digits = origin == glm::dvec3(0.0) ? 9 : 17;  // a moved scene's world positions need double's digits
+  auto v = [digits](glm::dvec3 p) {
+    char b[256];
+    std::snprintf(b, sizeof b, "[%.*g, %.*g, %.*g]", digits, p.x, digits, p.y, digits, p.z);
     return std::string(b);
   };
   std::snprintf(buf, sizeof buf,
                 "\"camera\": {\"position\": %s, \"look_at\": %s, \"up\": %s, \"fov\": %.9g, \"width\": %d, "
                 "\"height\": %d}",
-                v(c.position).c_str(), v(c.look_at).c_str(), v(c.up).c_str(), double(c.fov_deg), width, height);
+                v(to_world(origin, c.position)).c_str(), v(to_world(origin, c.look_at)).c_str(),
+                v(glm::dvec3(c.up)).c_str(), double(c.fov_deg), width, height);
   return buf;
 }
 

@@ -35,7 +35,9 @@ CameraSpec fly(const CameraSpec& c, float forward, float right, float up);
 float pixel_size_at_pivot(const CameraSpec& c, int height);
 
 // "camera": {"position": [...], "look_at": [...], "up": [...], "fov": F, "width": W, "height": H}, the numbers
-// printed so that they read back as the same floats (9 significant digits).
-std::string camera_json(const CameraSpec& c, int width, int height);
+// printed so that they read back as the same floats (9 significant digits). Positions are in world coordinates:
+// the spec's (in the working frame of the scene's origin, Scene::origin) plus `origin`, in double, printed to 17
+// digits for a moved scene, so that the block read back into the scene gives the same camera.
+std::string camera_json(const CameraSpec& c, int width, int height, const glm::dvec3& origin = glm::dvec3(0.0));
 
 }  // namespace raytree

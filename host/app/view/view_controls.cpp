@@ -119,7 +119,7 @@ bool ViewControls::key(int k) {
         if (set_mode((mode_ + i) % NUM_DISPLAY_MODES)) break;
       break;
     case 'c':
-      message_ = camera_json(c, core_.width(), core_.height());
+      message_ = camera_json(c, core_.width(), core_.height(), core_.scene().origin);
       std::fprintf(options_.out, "%s\n", message_.c_str());
       std::fflush(options_.out);
       break;

@@ -227,6 +227,7 @@ void ViewerCore::run() {
       o.spp = 1, o.sampling = int(SAMPLING_REGULAR), o.sample_index = -1;
     }
     std::shared_ptr<GBuffer> pass_gbuffer = acc.passes() == 0 ? std::make_shared<GBuffer>() : nullptr;
+    if (pass_gbuffer) pass_gbuffer->origin = scene_.origin;  // AOV P (display, S) in world coordinates
     o.gbuffer = pass_gbuffer.get();
     o.cancel = &cancel_;
     RenderStats stats;
@@ -280,6 +281,7 @@ void ViewerCore::run() {
       big.width = width_, big.height = height_, big.rgb = double_size(pass.rgb, 3, width_, height_);
       auto big_gbuffer = std::make_shared<GBuffer>();
       big_gbuffer->width = width_, big_gbuffer->height = height_;
+      big_gbuffer->origin = pass_gbuffer->origin;
       big_gbuffer->samples = double_size(pass_gbuffer->samples, 1, width_, height_);
       f.image = std::make_shared<const Image>(std::move(big));
       f.gbuffer = big_gbuffer;

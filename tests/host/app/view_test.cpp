@@ -103,6 +103,30 @@ TEST(ViewCamera, TheJsonBlockReadsBackAsTheSameCamera) {
   EXPECT_EQ(s.camera.height, 120);
 }
 
+// A scene far from the world origin is stored in a working frame (Scene::origin): its block is printed in world
+// coordinates, and reads back into the same scene as the same camera.
+TEST(ViewCamera, AMovedScenesBlockIsInWorldCoordinates) {
+  test::TempDir dir("view-camera-far");
+  auto scene_with = [&](const std::string& name, const std::string& camera) {
+    return dir.write(name, "{\"format\": \"raytree-scene\", \"version\": 1, " + camera +
+                               ", \"objects\": [{\"type\": \"sphere\", \"center\": [1000000.25, -3000000, 7], "
+                               "\"radius\": 1}]}");
+  };
+  Scene far = load_scene(scene_with("far.json",
+                                    "\"camera\": {\"position\": [1000000.5, -3000000.125, 12], "
+                                    "\"look_at\": [1000000.25, -3000000, 7], \"up\": [0, 1, 0], "
+                                    "\"fov\": 40, \"width\": 64, \"height\": 48}"));
+  ASSERT_NE(far.origin, glm::dvec3(0.0));
+  CameraSpec c = orbit(far.camera, 0.3f, 0.1f);
+  std::string block = camera_json(c, 64, 48, far.origin);
+  EXPECT_NE(block.find("[1000000"), std::string::npos) << block;
+  Scene back = load_scene(scene_with("back.json", block));
+  EXPECT_EQ(back.origin, far.origin);
+  EXPECT_EQ(back.camera.position, c.position);
+  EXPECT_EQ(back.camera.look_at, c.look_at);
+  EXPECT_EQ(back.camera.up, c.up);
+}
+
 TEST(Progressive, OrderStartsAtTheGBufferSampleAndTakesEachOnce) {
   for (int spp : {1, 4, 9, 16, 25, 256}) {
     std::vector<int> order = progressive_order(spp);

@@ -91,6 +91,19 @@ TEST_P(ProgressivePass, APassIsOneSampleOfTheGrid) {
   Image pass = GetParam() == "embree" ? render_embree(s, o, &st) : render_opencl(s, o, &st);
   EXPECT_EQ(st.primary_rays, 40u * 30u);
   EXPECT_EQ(st.samples_per_pixel_max, 1);
+  EXPECT_EQ(st.samples_per_pixel_mean, 1.0);
+  // The ray tree's limits (finish_render_stats) are the whole render's.
+  RenderOptions whole_o = o;
+  whole_o.sample_index = -1;
+  RenderStats whole;
+  if (GetParam() == "embree")
+    render_embree(s, whole_o, &whole);
+  else
+    render_opencl(s, whole_o, &whole);
+  EXPECT_EQ(whole.primary_rays, 4u * 40u * 30u);
+  EXPECT_EQ(st.max_depth, whole.max_depth);
+  EXPECT_EQ(st.min_weight, whole.min_weight);
+  EXPECT_GT(st.max_depth, 0);
   // Another sample of the same grid lands elsewhere in the pixel: a different image, of the same brightness.
   o.sample_index = 1;
   Image other = render_with(GetParam(), s, o);
@@ -170,6 +183,18 @@ TEST_P(ProgressivePass, ARendererSessionGivesTheFreshRendersImages) {
   d.gbuffer = &g2;
   EXPECT_TRUE(same_bits(a, render_with(GetParam(), moved, d)));
   EXPECT_EQ(std::memcmp(g1.samples.data(), g2.samples.data(), g1.samples.size() * sizeof(GBufferSample)), 0);
+  EXPECT_TRUE(same_bits(frame(o), after));
+  // A gathering filter needs the reconstruct program, which the session's kernels (built for the box) lack.
+  RenderOptions t = o;
+  t.spp = 4, t.filter = int(FILTER_TENT);
+  RenderStats ts;
+  Image tent = rtc ? rtc->render(t, &ts) : cl->render(t, &ts);
+  EXPECT_TRUE(same_bits(tent, render_with(GetParam(), moved, t)));
+  if (cl) {
+    bool reconstruct = false;
+    for (const auto& [program, ms] : ts.program_build_ms) reconstruct |= program == "reconstruct";
+    EXPECT_TRUE(reconstruct);
+  }
   EXPECT_TRUE(same_bits(frame(o), after));
 }
 
