@@ -20,6 +20,8 @@ add_executable(raytree_tests
   kernels/surface_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
+  host/app/view_test.cpp
+  host/app/view_ui_test.cpp
   host/embree/embree_scene_test.cpp
   host/opencl/device_profile_test.cpp
   host/opencl/faults_test.cpp
@@ -31,6 +33,7 @@ add_executable(raytree_tests
   host/render/filter_test.cpp
   host/render/gbuffer_test.cpp
   host/render/many_spheres_test.cpp
+  host/render/progressive_pass_test.cpp
   host/render/render_test.cpp
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp
