@@ -16,9 +16,17 @@
 #define to_float3(v) ((v).xyz)
 #define RT_INFINITY INFINITY
 #define RT_STATIC_ASSERT(cond, msg)
+/* The --stats counters (types.h: COUNTER_*): global atomics, which every work-item of a stage contends for, so
+ * they are compiled in only when a render asks for them (-DRT_COUNT_RAYS: RenderOptions::count_rays). */
+#ifdef RT_COUNT_RAYS
 #define COUNT(counters, k) atomic_inc(&(counters)[k])
 #define COUNT_ADD(counters, k, n) atomic_add(&(counters)[k], (n))
 #define COUNT_MAX(counters, k, n) atomic_max(&(counters)[k], (n))
+#else
+#define COUNT(counters, k) ((void)(counters))
+#define COUNT_ADD(counters, k, n) ((void)(counters), (void)(n))
+#define COUNT_MAX(counters, k, n) ((void)(counters), (void)(n))
+#endif
 #define RT_UINT_ENUM enum /* OpenCL C: int constants, converted where they meet a uint */
 #define HOST_ONLY(...)    /* what only the host has (C++): kernels/bvh4.h's host traversal */
 

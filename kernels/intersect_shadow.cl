@@ -26,7 +26,7 @@ __kernel void intersect_shadow_packet(KERNEL_PARAMS(intersect_shadow_packet)) {
     live += ray_is_dead(r[k]) ? 0u : 1u;
   }
   if (live == 0) return;
-  atomic_add(&counters[COUNTER_SHADOW], live);
+  COUNT_ADD(counters, COUNTER_SHADOW, live);
   intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
   for (uint k = 0; k < n; ++k) /* as intersect_shadow: scaled by (1, 1, 1, 0) when unblocked, by 0 when blocked */
     if (!ray_is_dead(r[k]))

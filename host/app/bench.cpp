@@ -281,6 +281,7 @@ struct SceneResult {
   KindResult kinds[NUM_RECORDED_KINDS];
   BuildResult build;
   RenderTimes opencl, embree;
+  RenderTimes opencl_counted;  // OpenCL renders with the ray counters on (as with --stats): the rays, and their cost
   VariantResult variants;
 };
 
@@ -291,6 +292,7 @@ RenderOptions render_options(const BenchOptions& o) {
   ro.device = o.device;
   ro.kernel_cache = o.kernel_cache;
   ro.bvh_quality = kQuality;
+  ro.count_rays = false;  // timed as `render` without --stats; one more render counts (bench_scene)
   return ro;
 }
 
@@ -351,6 +353,7 @@ SceneResult bench_scene(const Scene& scene, const std::string& name, const Bench
   RayRecorder rec;
   RenderOptions recording = ro;
   recording.recorder = &rec;
+  recording.count_rays = true;  // checked against the recording
   RenderStats rec_stats;
   render_embree(scene, recording, &rec_stats);  // also the Embree render's warm-up
   check_recording(rec, rec_stats, scene.lights.size());
@@ -367,6 +370,13 @@ SceneResult bench_scene(const Scene& scene, const std::string& name, const Bench
   res.embree = time_renders(o.runs, false, [&] {
     RenderStats st;
     render_embree(scene, ro, &st);
+    return st;
+  });
+  RenderOptions counted = ro;
+  counted.count_rays = true;
+  res.opencl_counted = time_renders(o.runs, true, [&] {
+    RenderStats st;
+    render_opencl(scene, counted, &st);
     return st;
   });
   log << "bench: " << name << ": kernel variants\n";
@@ -421,7 +431,8 @@ json render_json(const SceneResult& s) {
           {"opencl_ms", s.opencl.ms},
           {"embree_ms", s.embree.ms},
           {"time_ratio_vs_embree", s.embree.ms > 0.0 ? json(s.opencl.ms / s.embree.ms) : json(nullptr)},
-          {"opencl_rays", s.opencl.run.total_rays()},
+          {"opencl_rays", s.opencl_counted.run.total_rays()},
+          {"opencl_counted_ms", s.opencl_counted.ms},
           {"embree_rays", s.embree.run.total_rays()},
           {"opencl_intersect_ms", intersect},
           {"opencl_other_stages_ms", other},
@@ -502,18 +513,20 @@ void print_render_table(std::ostream& out, const std::vector<SceneResult>& resul
   out << "\nRenders (RenderStats::render_ms, median of " << runs
       << "): CL/E = OpenCL time over Embree's (> 1: OpenCL slower);\n"
          "OpenCL kernel time split into intersection (intersect_closest + intersect_shadow) and the other stages\n"
-         "(camera rays, shading, accumulation, compaction); host = render time not in any kernel.\n";
+         "(camera rays, shading, accumulation, compaction); host = render time not in any kernel; stats = OpenCL time\n"
+         "with the ray counters on (--stats).\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-22s %9s %10s %10s %6s %10s %10s %9s %7s\n", "scene", "size", "OpenCL ms",
-                "Embree ms", "CL/E", "intersect", "other", "host", "isect%");
+  std::snprintf(line, sizeof line, "%-22s %9s %10s %10s %6s %10s %10s %9s %7s %9s\n", "scene", "size", "OpenCL ms",
+                "Embree ms", "CL/E", "intersect", "other", "host", "isect%", "stats ms");
   out << line;
   for (const SceneResult& s : results) {
     auto [intersect, other] = intersection_split(s.opencl.run);
     std::string size = std::to_string(s.width) + "x" + std::to_string(s.height);
     double share = intersect + other > 0.0 ? 100.0 * intersect / (intersect + other) : 0.0;
-    std::snprintf(line, sizeof line, "%-22s %9s %10.1f %10.1f %6.2f %10.1f %10.1f %9.1f %6.1f%%\n", s.name.c_str(),
-                  size.c_str(), s.opencl.ms, s.embree.ms, s.embree.ms > 0.0 ? s.opencl.ms / s.embree.ms : 0.0,
-                  intersect, other, s.opencl.run.render_ms - intersect - other, share);
+    std::snprintf(line, sizeof line, "%-22s %9s %10.1f %10.1f %6.2f %10.1f %10.1f %9.1f %6.1f%% %9.1f\n",
+                  s.name.c_str(), size.c_str(), s.opencl.ms, s.embree.ms,
+                  s.embree.ms > 0.0 ? s.opencl.ms / s.embree.ms : 0.0, intersect, other,
+                  s.opencl.run.render_ms - intersect - other, share, s.opencl_counted.ms);
     out << line;
   }
 }

@@ -202,6 +202,7 @@ int cmd_render(const RenderArgs& a) {
   GBuffer gbuffer;
   gbuffer.origin = scene.origin;
   if (aovs) o.gbuffer = &gbuffer;
+  o.count_rays = a.stats;
   RenderStats stats;
   Image img = a.backend == "embree" ? render_embree(scene, o, &stats) : render_opencl(scene, o, &stats);
   if (!to_terminal) write_image_and_aovs(a.out, img, gbuffer, aovs);

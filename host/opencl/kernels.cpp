@@ -77,6 +77,7 @@ std::string kernel_build_options(const KernelVariant& v) {
   if (v.naive_intersection) o += " -DRT_NAIVE_INTERSECT";
   if (!v.packets && !v.double_precision && !v.naive_intersection) o += " -DRT_NO_PACKETS";
   if (v.no_auto_vectorize) o += " -DRT_NO_AUTO_VECTORIZE";
+  if (v.count_rays) o += " -DRT_COUNT_RAYS";
   if (!v.extra.empty()) o += " " + v.extra;
   return o;
 }

@@ -65,6 +65,7 @@ struct KernelVariant {
   bool naive_intersection = false;  // -DRT_NAIVE_INTERSECT: Moeller-Trumbore and plain slabs (comparisons only)
   bool packets = true;              // build the packet kernels; false: -DRT_NO_PACKETS (single-ray devices)
   bool no_auto_vectorize = false;   // -DRT_NO_AUTO_VECTORIZE (kernels/stages.h: TRAVERSAL_KERNEL; Intel's CPU runtime)
+  bool count_rays = false;          // -DRT_COUNT_RAYS: the stages keep the --stats counters (kernels/compat.h: COUNT)
   std::string extra;                // appended (benchmarks: a nonce that misses every cache)
   // Packet kernels exist only in float32 programs with the robust intersection (kernels/bvh4_packet.h).
   bool has_packets() const { return packets && !double_precision && !naive_intersection; }

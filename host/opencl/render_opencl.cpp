@@ -184,6 +184,7 @@ class Wavefront {
     v.double_precision = options_.double_precision;
     v.naive_intersection = options_.naive_intersection;
     v.extra = options_.extra_build_options;
+    v.count_rays = options_.count_rays;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
     profile_ = device_profile(cl_, options_.choices);
     stats_.profile = profile_.describe();
@@ -353,6 +354,7 @@ class Wavefront {
 
   // Read per chunk, so the 32-bit device counters cannot overflow over a long render.
   void read_sdf_counters() {
+    if (!options_.count_rays) return;
     uint c[NUM_SDF_COUNTERS];
     read_and_reset_sdf_counters(cl_, geometry_, c);
     stats_.add_sdf_counters(c);
@@ -368,6 +370,7 @@ class Wavefront {
   }
 
   void read_counters() {
+    if (!options_.count_rays) return;  // the kernels kept none (kernels/compat.h: COUNT)
     cl_.doing = "reading the ray counters";
     uint c[NUM_COUNTERS];
     cl_.queue.enqueueReadBuffer(counters_, CL_TRUE, 0, sizeof c, c);

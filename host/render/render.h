@@ -39,6 +39,10 @@ struct RenderOptions {
   bool double_precision = false;  // OpenCL only: intersection and traversal in double (-DRT_DOUBLE; needs cl_khr_fp64)
   bool naive_intersection =
       false;  // OpenCL only: Moeller-Trumbore and plain slabs (-DRT_NAIVE_INTERSECT; comparisons only)
+  // RenderStats' ray counters (rays by kind, depth and light, cuts, SDF marches). The kernels keep them with global
+  // atomics that cost a quarter of shade_surface's time, so OpenCL counts only when asked (--stats, raytree bench,
+  // the viewer's Mrays/s); the Embree path always counts (per-thread arrays). Unasked, OpenCL's counters are 0.
+  bool count_rays = false;
   std::string extra_build_options;  // appended to the kernels' build options (benchmarks: a nonce for cold builds)
   bool progress = false;            // a progress line on stderr for renders longer than about a second
   BuildQuality bvh_quality = BuildQuality::medium;

@@ -17,6 +17,7 @@ ViewerCore::ViewerCore(Scene scene, ViewOptions options) : scene_(std::move(scen
   std::tie(width_, height_) = render_size(scene_, o);
   o.width = width_, o.height = height_;
   o.progress = false;
+  o.count_rays = true;  // the title and --timings show each pass's rays per second
   // Batches of kViewBatchPixels: a cancelled pass stops within one wave of one batch (about a fifth of a
   // 320x240 pass), and on PoCL such batches trace as fast as whole images (README.md, "Looking at it live").
   // $RAYTREE_VIEW_BATCH overrides it (0: as large as the device allows, as render does).

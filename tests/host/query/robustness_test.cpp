@@ -116,6 +116,7 @@ unsigned long long total_internal_reflections(const char* backend, float ior, do
   s.camera.up = {0, 0, 1};
   s.ray_tree.max_depth = 1;
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = o.height = 1;
   RenderStats st;
   if (std::string(backend) == "embree")
@@ -147,6 +148,7 @@ TEST(Robustness, NoTotalInternalReflectionOnTheFirstExitOfASphere) {
   s.camera.fov_deg = 40;
   s.ray_tree.max_depth = 1;
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = o.height = 96;
   for (int backend = 0; backend < 2; ++backend) {
     RenderStats st;

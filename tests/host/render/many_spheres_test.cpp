@@ -75,6 +75,7 @@ TEST(ManySpheres, TheBvhHoldsEverySphereOnceWithinTheTraversalStack) {
 TEST(ManySpheres, OpenClMatchesEmbree) {
   Scene s = many_spheres_scene();
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   RenderStats sc, se;
   Image cl = render_opencl(s, o, &sc), em = render_embree(s, o, &se);
   double share = test::share_of_pixels_differing(cl, em);

@@ -119,6 +119,7 @@ TEST(Parity, OpenClMatchesEmbreeOnEveryScene) {
 TEST(Determinism, SameImageRunAfterRunAndAcrossBatchSizes) {
   Scene s = load_scene(std::string(RAYTREE_SCENES) + "/showcase.json");
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = 96;
   o.height = 72;
   RenderStats sa;
@@ -153,6 +154,7 @@ TEST(Robustness, NoNanOrInfinityInAnyScene) {
 TEST(Stats, CountsPrimaryAndShadowRaysAlikeOnBothBackends) {
   AnalyticScene a;
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   RenderStats sc, se;
   render_opencl(a.scene, o, &sc);
   render_embree(a.scene, o, &se);
@@ -161,6 +163,23 @@ TEST(Stats, CountsPrimaryAndShadowRaysAlikeOnBothBackends) {
   EXPECT_GT(sc.shadow_rays, 65u * 65u / 2);
   EXPECT_NEAR(double(sc.shadow_rays), double(se.shadow_rays), 0.001 * double(se.shadow_rays));
   EXPECT_EQ(sc.stage_ms.size(), 5u);
+}
+
+// The counters are compiled into the kernels only when asked (kernels/compat.h: COUNT); counting or not, the image
+// is the same bit for bit, and unasked the OpenCL counters stay 0.
+TEST(Stats, CountingRaysDoesNotChangeTheImage) {
+  Scene s = load_scene(std::string(RAYTREE_SCENES) + "/whitted.json");
+  RenderOptions o;
+  o.width = 48, o.height = 36;
+  RenderStats counted, uncounted;
+  o.count_rays = true;
+  Image a = render_opencl(s, o, &counted);
+  o.count_rays = false;
+  Image b = render_opencl(s, o, &uncounted);
+  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_GT(counted.reflection_rays, 0u);
+  EXPECT_GT(counted.refraction_rays, 0u);
+  EXPECT_EQ(uncounted.shadow_rays + uncounted.reflection_rays + uncounted.refraction_rays, 0u);
 }
 
 }  // namespace

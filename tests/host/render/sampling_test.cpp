@@ -310,6 +310,7 @@ TEST(SamplingDeterminism, JitteredAreaLightRendersAreIdenticalAndAgreeAcrossBack
   ASSERT_EQ(s.sampling.spp, 4);
   ASSERT_EQ(s.sampling.mode, SAMPLING_JITTERED);
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = 96;
   o.height = 72;
   RenderStats st;
@@ -334,6 +335,7 @@ TEST(SamplingDeterminism, JitteredAreaLightRendersAreIdenticalAndAgreeAcrossBack
 TEST(SamplingStats, ShadowRaysPerLightAddUpOnBothBackends) {
   Scene s = load_scene(std::string(RAYTREE_SCENES) + "/soft_shadows.json");
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = 48;
   o.height = 36;
   RenderStats sc, se;

@@ -62,6 +62,7 @@ Scene three_balls(bool sdf) {
 TEST(SdfRender, AnSdfSphereRendersLikeTheAnalyticSphere) {
   Scene analytic = three_balls(false), sdf = three_balls(true);
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = 64;
   o.height = 64;
   for (const char* backend : {"opencl", "embree"}) {
@@ -83,6 +84,7 @@ TEST(SdfRender, ShowcaseMatchesBetweenBackendsAndCountsMarchesAlike) {
   Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/sdf_csg.json");
   EXPECT_TRUE(scene_features(s, render_constants(s, RenderOptions{})) & FEATURE_SDF);
   RenderOptions o;
+  o.count_rays = true;  // the test reads the ray counters
   o.width = 64;
   o.height = 48;
   RenderStats sc, se;
