@@ -4,7 +4,12 @@
  * three children, and the host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot
  * overflow. The four child boxes of a node are tested at once with the slab test of intersect.h's ray_box
  * in real4 lanes (the same operations in the same order, so the same answers).
- * Rays with non-finite or zero directions are answered as misses before any node is touched. */
+ * Rays with non-finite or zero directions are answered as misses before any node is touched.
+ *
+ * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
+ * primitives are hit at exactly the same distance (a shared edge, coplanar faces), the smaller reference wins,
+ * whatever order the tree is walked in, so one ray gets the same hit alone, in any packet (bvh4_packet.h), in a render
+ * of the whole image or of a region of it. */
 #ifndef RAYTREE_BVH4_H
 #define RAYTREE_BVH4_H
 
@@ -54,7 +59,12 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
   return isfinite3(o) && isfinite3(d) && dot(d, d) > 0.0f && tmin <= tmax && tmin == tmin;
 }
 
-/* Tests one primitive; on a hit inside (tmin, *tmax) updates *tmax and *hit. s: the ray's triangle_ray(d). */
+/* Whether a hit at t on primitive ref replaces the closest so far, at *tmax on hit->prim (t <= *tmax: the tests
+ * report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the largest). */
+INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tmax || ref < prim; }
+
+/* Tests one primitive; on a hit inside [tmin, *tmax] that is closer (hit_is_closer) updates *tmax and *hit. s: the
+ * ray's triangle_ray(d). */
 INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
   uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
   real t = 0, u = 0, v = 0;
@@ -73,6 +83,7 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
     found = m.hit;
     t = (real)m.t;
   }
+  found = found && hit_is_closer(t, ref, *tmax, hit->prim);
   if (found) {
     *tmax = t;
     hit->t = (float)t;
@@ -83,15 +94,17 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
   return found;
 }
 
-/* Tests the planes; on a hit inside (tmin, *tmax) updates *tmax and *hit. Returns whether any plane was hit. */
+/* Tests the planes; on a closer hit inside [tmin, *tmax] (hit_is_closer) updates *tmax and *hit. Returns whether any
+ * plane was hit. */
 INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* tmax, Hit* hit, int any_hit) {
   int found = 0;
   for (uint i = 0; FEATURE(FEATURE_PLANES) && i < g.num_planes; ++i) {
     real t;
-    if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t)) {
+    uint ref = (PRIM_PLANE << PRIM_KIND_SHIFT) | i;
+    if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t) && hit_is_closer(t, ref, *tmax, hit->prim)) {
       *tmax = t;
       hit->t = (float)t;
-      hit->prim = (PRIM_PLANE << PRIM_KIND_SHIFT) | i;
+      hit->prim = ref;
       hit->u = hit->v = 0.0f;
       found = 1;
       if (any_hit) return 1;

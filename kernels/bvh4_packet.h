@@ -6,9 +6,9 @@
  * fewer than PACKET_MIN_LANES lanes reach is traced by each of them alone (bvh4.h: bvh4_traverse), as
  * Embree's hybrid traversal does: packets pay only while their rays stay together.
  *
- * Every lane finds the closest hit distance intersect_bvh4 finds for its ray alone (on an exact tie the
- * primitive may differ, as the visiting order does): the slab test is ray_box's and the triangle test is
- * ray_triangle's (watertight), operation for operation, in lanes. The watertight test permutes the
+ * Every lane finds the closest hit intersect_bvh4 finds for its ray alone, distance and primitive (an exact tie goes to
+ * the smaller reference, bvh4.h: hit_is_closer, whatever the visiting order): the slab test is ray_box's and the
+ * triangle test is ray_triangle's (watertight), operation for operation, in lanes. The watertight test permutes the
  * axes by each ray's dominant direction; the packet runs it once per permutation present among its live
  * lanes (almost always one), each lane taking the run of its own permutation. Other primitive kinds go lane
  * by lane through intersect_prim, the one per-primitive dispatch. Rays that ray_is_valid refuses are misses. */
@@ -171,6 +171,7 @@ INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Tria
     int key = (int)(31 - clz(keys & (0u - keys))); /* the lowest set bit */
     float16 u, v, t;
     int16 m = packet_triangle_axes(p, lanes & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
+    m &= (t < p->tmax) | ((uint16)(ref) < p->prim); /* bvh4.h: hit_is_closer */
     if (!any(m)) continue;
     p->tmax = select(p->tmax, t, m);
     p->t = select(p->t, t, m);
