@@ -42,6 +42,7 @@ endif()
 find_package(OpenCL REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
 # Debian 12's OpenImageIO CMake package refers to tools that libopenimageio-dev does not install, so use
 # its pkg-config file instead.
 find_package(PkgConfig REQUIRED)

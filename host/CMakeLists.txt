@@ -3,7 +3,7 @@
 # include view (build/include/TARGET/) holding links to exactly those folders, so an upward #include does not
 # compile, and it links only the libraries it depends on. host/README.md draws the same graph.
 #
-#   util  <-  scene  <-  bvh  <-  render  <-  opencl, embree  <-  query  <-  app
+#   util  <-  scene  <-  bvh  <-  render  <-  opencl, embree  <-  query, farm  <-  app
 #
 # raytree_module(NAME [SOURCES...] DEPS folder... LIBS target...): the library raytree_NAME of host/NAME/.
 function(raytree_module name)
@@ -52,7 +52,8 @@ endif()
 
 raytree_module(bvh SOURCES bvh/bvh4_build.cpp bvh/embree_device.cpp DEPS scene LIBS embree TBB::tbb)
 raytree_module(render
-  SOURCES render/adaptive.cpp render/gbuffer.cpp render/image_io.cpp render/ray_query.cpp render/render_common.cpp
+  SOURCES render/adaptive.cpp render/gbuffer.cpp render/image_io.cpp render/part.cpp render/ray_query.cpp
+          render/region.cpp render/render_common.cpp
   DEPS bvh
   LIBS PkgConfig::OIIO)
 
@@ -73,7 +74,8 @@ raytree_module(opencl
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
 raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
-raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp DEPS query LIBS CLI11::CLI11)
+raytree_module(farm SOURCES farm/render_devices.cpp DEPS opencl embree LIBS Threads::Threads)
+raytree_module(app SOURCES app/bench.cpp app/bench_variants.cpp DEPS query farm LIBS CLI11::CLI11)
 
 # `raytree bench` finds ../shared/scenes beside the source tree too, and names the commit it measured (the
 # source tree's HEAD at run time; this configure-time one if git cannot tell then).

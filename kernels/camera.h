@@ -70,10 +70,16 @@ INLINE PathState camera_sample_path(Camera cam, uint pixel, uint s, float spread
   return p;
 }
 
+/* The random-number key of the rays through image point p (adaptive supersampling): a hash of its position on the
+ * lattice of 1/256 pixel (adaptive points lie on it: host/render/adaptive.h), so a point draws the same numbers in
+ * every pass and every render that traces it, whatever its place in the pass. */
+INLINE uint camera_point_key(float4 p) { return pcg_hash((uint)(p.x * 256.0f) + pcg_hash((uint)(p.y * 256.0f))); }
+
 /* The path state of the camera ray through image point p (xy; z the side in pixels of the square it stands for),
- * the index-th of a point list (adaptive supersampling): `pixel` is that index. */
+ * the index-th of a point list (adaptive supersampling): its frame slot is that index (POINT_SAMPLE | index), its
+ * random numbers are keyed on the point (camera_point_key). */
 INLINE PathState camera_point_path(Camera cam, uint index, float4 p) {
-  return camera_sample_path(cam, index, 0u, camera_cone_spread(cam, p.x, p.y, p.z));
+  return camera_sample_path(cam, camera_point_key(p), POINT_SAMPLE | index, camera_cone_spread(cam, p.x, p.y, p.z));
 }
 
 /* The path state of camera sample s of pixel (x, y), whose ray is camera_sample_ray's. */
@@ -95,5 +101,17 @@ INLINE uint tile_order_pixel(uint i, uint width, uint height) {
   uint tw = min(CAMERA_TILE, width - tx * CAMERA_TILE);
   return (band * CAMERA_TILE + k / tw) * width + tx * CAMERA_TILE + k % tw;
 }
+
+/* The frame slot a path adds to: its pixel's index in the frame window (FrameWindow, types.h), times sample_slots plus
+ * its camera sample when the filter keeps one slot per sample; a point's slot in its pass (POINT_SAMPLE). */
+INLINE uint path_frame_slot(PathState p, FrameWindow w, uint sample_slots) {
+  if (p.sample & POINT_SAMPLE) return p.sample & ~POINT_SAMPLE;
+  uint slot = (p.pixel / w.image_width - w.y0) * w.width + p.pixel % w.image_width - w.x0;
+  return sample_slots > 1u ? slot * sample_slots + p.sample : slot;
+}
+
+/* The camera sample that keys a path's random numbers with its pixel (shade.h's light samples): a point's rays have
+ * one, sample 0, whatever their slot. */
+INLINE uint path_random_sample(PathState p) { return (p.sample & POINT_SAMPLE) ? 0u : p.sample; }
 
 #endif /* RAYTREE_CAMERA_H */

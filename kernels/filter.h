@@ -20,9 +20,11 @@ INLINE float filter_1d(Filter f, float d) {
 
 INLINE float filter_weight(Filter f, float dx, float dy) { return filter_1d(f, dx) * filter_1d(f, dy); }
 
-/* Pixel (x, y) of the image whose camera samples are samples[(py * width + px) * spp + s], each already scaled by
- * its path weight 1 / spp (kernels/camera.h). */
-INLINE float4 reconstruct_pixel(Camera cam, Filter f, GLOBAL const float4* samples, int x, int y) {
+/* Pixel (x, y) of the image whose camera samples are samples[slot * spp + s], slot being the pixel's index in the
+ * frame window `win` (which must hold every pixel within the filter's radius that lies in the image), each already
+ * scaled by its path weight 1 / spp (kernels/camera.h). The borders are the image's, not the window's: a region
+ * gets the pixels of the whole render. */
+INLINE float4 reconstruct_pixel(Camera cam, Filter f, GLOBAL const float4* samples, FrameWindow win, int x, int y) {
   int w = (int)cam.width, h = (int)cam.height;
   uint spp = camera_spp(cam);
   float cx = (float)x + 0.5f, cy = (float)y + 0.5f;
@@ -36,7 +38,7 @@ INLINE float4 reconstruct_pixel(Camera cam, Filter f, GLOBAL const float4* sampl
         float4 o = camera_sample_offset(cam, (uint)px, (uint)py, s);
         float k = filter_weight(f, (float)px + o.x - cx, (float)py + o.y - cy);
         if (k == 0.0f) continue;
-        sum = sum + samples[((uint)py * cam.width + (uint)px) * spp + s] * k;
+        sum = sum + samples[(((uint)py - win.y0) * win.width + (uint)px - win.x0) * spp + s] * k;
         weights += k;
       }
   return weights > 0.0f ? sum * ((float)spp / weights) : sum;

@@ -1,5 +1,6 @@
-/* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count) of the image in row
- * order, or with `tiled` in tile order (camera.h: tile_order_pixel; for packets): cam.spp per pixel,
+/* generate_camera_rays: the camera rays of the pixels [first_pixel, first_pixel + count) of the frame window (the
+ * whole image, or the part of it a region render covers) in row order, or with `tiled` in tile order (camera.h:
+ * tile_order_pixel; for packets): cam.spp per pixel,
  * consecutive in the depth-0 ray queue (so a pixel's items stay contiguous, as accumulate needs), each with
  * weight 1 / spp, in air (media: with FEATURE_REFRACTION only). */
 #include "camera.h"
@@ -10,9 +11,9 @@ __kernel void generate_camera_rays(KERNEL_PARAMS(generate_camera_rays)) {
   uint i = get_global_id(0);
   uint spp = camera_spp(cam);
   if (i >= count * spp) return;
-  uint pixel = first_pixel + i / spp, s = i % spp;
-  if (tiled) pixel = tile_order_pixel(pixel, cam.width, cam.height);
-  uint x = pixel % cam.width, y = pixel / cam.width;
+  uint in_window = first_pixel + i / spp, s = i % spp;
+  if (tiled) in_window = tile_order_pixel(in_window, window.width, window.height);
+  uint x = window.x0 + in_window % window.width, y = window.y0 + in_window / window.width;
   rays[i] = camera_sample_ray(cam, x, y, s);
   paths[i] = camera_grid_path(cam, x, y, s);
   if (FEATURE(FEATURE_REFRACTION)) media[i] = air_medium();

@@ -22,6 +22,7 @@
 #ifndef RAYTREE_SHADE_H
 #define RAYTREE_SHADE_H
 
+#include "camera.h"
 #include "random.h"
 #include "ray_tree.h"
 #include "surface.h"
@@ -215,7 +216,7 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
                               GLOBAL ShadowRay* shadow_out, GLOBAL uint* counters) {
   uint slot = 0;
   uint key =
-      path.sample + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one key per ray of the tree */
+      path_random_sample(path) + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one per tree ray */
   for (uint j = 0; j < sc.num_lights; ++j) {
     GLOBAL const Light* L = &sd.lights[j];
     uint n = FEATURE(FEATURE_AREA_LIGHTS) ? light_samples(L) : 1u;

@@ -4,7 +4,8 @@
  * slots child_rays/child_paths[2 i], [2 i + 1] (reflection, refraction), dead (tmax < 0) where no child is traced. The
  * medium stacks (media, child_media) exist only in variants with FEATURE_REFRACTION: the host passes null buffers
  * otherwise. When gbuffer is not null (AOVs asked for), the camera ray of each pixel's G-buffer sample
- * (gbuffer_sample_index, camera.h's camera_gbuffer_sample) also writes its primary hit to gbuffer[pixel] (gbuffer.h).
+ * (gbuffer_sample_index, camera.h's camera_gbuffer_sample) also writes its primary hit to its pixel's slot of
+ * gbuffer, counted in the frame window (gbuffer.h).
  */
 #include "gbuffer.h"
 #include "shade.h"
@@ -20,7 +21,7 @@ __kernel void shade_surface(KERNEL_PARAMS(shade_surface)) {
   Ray ray = rays[first + i];
   Hit hit = hits[i];
   if (gbuffer && writes_gbuffer(path, medium, gbuffer_sample_index))
-    gbuffer[path.pixel] = gbuffer_sample(g, sd, ray, hit);
+    gbuffer[path_frame_slot(path, window, 1u)] = gbuffer_sample(g, sd, ray, hit);
   float3 c = shade_surface_point(g, sd, sc, ray, hit, path, medium, &shadow_rays[i * sc.shadow_slots],
                                  &child_rays[2 * i], &child_paths[2 * i], &child_media[2 * i], counters);
   local_radiance[i] = (float4)(c, 0.0f);

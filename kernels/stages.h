@@ -52,10 +52,11 @@
   KERNEL(cast_rays, cast_rays, LAUNCH_ITEMS)                          \
   KERNEL(cast_rays_packet, cast_rays, LAUNCH_PACKETS)
 
-/* Camera samples of pixels first_pixel .. + count (spp each, consecutive; tiled: in 4x4 pixel tiles) into the
- * depth-0 queue. media: only in variants with FEATURE_REFRACTION (else null). */
+/* Camera samples of pixels first_pixel .. + count of the frame window (spp each, consecutive; tiled: in 4x4 pixel
+ * tiles) into the depth-0 queue. media: only in variants with FEATURE_REFRACTION (else null). */
 #define generate_camera_rays_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(Camera, cam)                                      \
+  VALUE(FrameWindow, window)                              \
   VALUE(uint, first_pixel)                                \
   VALUE(uint, count)                                      \
   VALUE(uint, tiled)                                      \
@@ -97,7 +98,8 @@
   GROUP(SHADING_DATA, shading)                     \
   GROUP(SCENE_GEOMETRY, geometry)                  \
   BUFFER(GBufferSample, gbuffer)                   \
-  VALUE(uint, gbuffer_sample_index)
+  VALUE(uint, gbuffer_sample_index)                \
+  VALUE(FrameWindow, window)
 /* Whether each shadow ray reaches its light (transmissive: through transparent surfaces, scaled by their kt). */
 #define intersect_shadow_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, count)                                  \
@@ -122,7 +124,8 @@
   BUFFER(const PathState, paths)                \
   BUFFER(const float4, local_radiance)          \
   BUFFER(const ShadowRay, shadow_rays)          \
-  BUFFER(float4, frame)
+  BUFFER(float4, frame)                         \
+  VALUE(FrameWindow, window)
 /* compact_rays.cl: the live child slots (of n) counted per tile, the counts scanned, the slots scattered. */
 #define count_tiles_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, n)                                 \
@@ -141,12 +144,15 @@
   BUFFER(Ray, out_rays)                           \
   BUFFER(PathState, out_paths)                    \
   BUFFER(MediumStack, out_media)
-/* Each pixel the filtered mean of the camera samples around it (kernels/filter.h). */
+/* Each pixel of `out` the filtered mean of the camera samples around it (kernels/filter.h), from the samples of the
+ * pixels of `window`. */
 #define reconstruct_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(Camera, cam)                             \
   VALUE(Filter, filter)                          \
   BUFFER(const float4, samples)                  \
-  BUFFER(float4, image)
+  VALUE(FrameWindow, window)                     \
+  BUFFER(float4, image)                          \
+  VALUE(FrameWindow, out)
 /* Closest or any hit of arbitrary rays (`raytree cast`). */
 #define cast_rays_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, count)                           \

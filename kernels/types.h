@@ -61,12 +61,16 @@ typedef struct Hit {
  * its depth, its kind, its ray cone (kernels/cone.h) and the camera sample it descends from. */
 typedef struct PathState {
   float4 weight;    /* rgb throughput; w the ray cone's spread angle (radians; the width grows by it per unit length) */
-  uint pixel;       /* index into the frame buffer: y * width + x */
+  uint pixel;       /* the pixel's index in the whole image, y * width + x (camera.h: path_frame_slot) */
   ushort depth;     /* 0 for camera rays; children of a depth-d ray have depth d + 1 */
   ushort kind;      /* RAY_CAMERA, RAY_REFLECTION or RAY_REFRACTION */
   float cone_width; /* the ray cone's width at the ray's origin (world units) */
   uint sample;      /* the camera sample of its pixel it descends from (the random-number key, kernels/random.h) */
 } PathState;
+
+/* PathState.sample of the rays through one image point (adaptive supersampling): POINT_SAMPLE | the point's slot in
+ * its pass; their pixel field is then the point's random-number key (camera.h: camera_point_path). */
+#define POINT_SAMPLE 0x80000000u
 
 /* The dielectrics a ray is inside (material indices, innermost last; see ray_tree.h) and the surfaces it has
  * crossed without interaction (nested dielectrics) since its last real hit. Only kernel variants with
@@ -274,6 +278,15 @@ typedef struct Camera {
   uint pad0, pad1, pad2;
 } Camera;
 
+/* The pixels a render's frame holds: [x0, x0 + width) x [y0, y0 + height) of the camera's image, which is image_width
+ * wide. A render of part of an image (host/render/region.h) keeps every path's pixel index in the whole image, so its
+ * random numbers are those of the whole render; only the frame slot it writes is counted in the window. */
+typedef struct FrameWindow {
+  uint x0, y0, width, height;
+  uint image_width;
+  uint pad0, pad1, pad2;
+} FrameWindow;
+
 #define SAMPLING_REGULAR 0u  /* the centres of an n x n grid of cells over the pixel */
 #define SAMPLING_JITTERED 1u /* one uniformly random point in each cell of that grid (stratified) */
 
@@ -323,6 +336,7 @@ typedef struct SceneConstants {
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
   SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
+  SIZE(FrameWindow)                                                                                         \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
   OFFSET(Ray, dir)                                                                                          \
   OFFSET(Hit, prim)                                                                                         \
@@ -366,6 +380,7 @@ RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
 RT_CHECK_LAYOUT(Camera, 96);
 RT_CHECK_LAYOUT(Filter, 16);
+RT_CHECK_LAYOUT(FrameWindow, 32);
 RT_CHECK_LAYOUT(SceneConstants, 64);
 RT_CHECK_LAYOUT(SdfNode, 80);
 RT_CHECK_LAYOUT(SdfObject, 48);

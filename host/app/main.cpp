@@ -6,15 +6,19 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "app/bench.h"
 #include "embree/render_embree.h"
+#include "farm/render_devices.h"
 #include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
 #include "query/cast.h"
 #include "query/pick.h"
 #include "render/gbuffer.h"
 #include "render/image_io.h"
+#include "render/part.h"
+#include "render/region.h"
 #include "render/render.h"
 #include "scene/floating_origin.h"
 #include "scene/ray_file.h"
@@ -133,6 +137,16 @@ void print_stats(const RenderStats& s, int w, int h) {
               s.render_ms > 0 ? double(s.total_rays()) / (s.render_ms * 1e3) : 0.0);
 }
 
+// --device all (or a list): each worker's share of the tiles and pixels, and its start and render times.
+void print_shares(const std::vector<WorkerShare>& shares) {
+  size_t pixels = 0;
+  for (const WorkerShare& w : shares) pixels += w.pixels;
+  for (const WorkerShare& w : shares)
+    std::printf("worker %s (%s): %zu tiles, %.1f%% of the pixels, start %.1f ms, rendering %.1f ms\n", w.worker.c_str(),
+                w.device.c_str(), w.tiles, pixels ? 100.0 * double(w.pixels) / double(pixels) : 0.0, w.start_ms,
+                w.render_ms);
+}
+
 struct RenderArgs {
   std::string scene, out, backend = "opencl", device, quality = "medium", max_size;
   int width = 0, height = 0, depth = -1;
@@ -140,6 +154,8 @@ struct RenderArgs {
   std::string kernel = "specialized", aa, aov, aa_contrast = "linear", filter, precision = "float",
               intersect = "robust";
   std::string traversal = "packets", texture_filter = "cone";
+  std::string region, tile;
+  bool skip_existing = false;
   int spp = 0, light_samples = 0, aa_depth = 2;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
@@ -202,21 +218,68 @@ int cmd_render(const RenderArgs& a) {
   o.bvh_quality = a.quality == "low"    ? BuildQuality::low
                   : a.quality == "high" ? BuildQuality::high
                                         : BuildQuality::medium;
+  TileIndex tile;
+  if (!a.region.empty() && !a.tile.empty()) throw InputError("--region and --tile: give one of them");
+  if (!a.region.empty()) o.region = parse_region(a.region);
+  if (!a.tile.empty()) {
+    tile = parse_tile(a.tile);
+    o.region = tile_plan(scene, o, tile.count)[size_t(tile.index)];
+  }
+  bool part = !o.region.empty();
+  PixelRect region = render_region(scene, o);
+  ImageAttributes attributes;
+  if (part) {
+    attributes = part_attributes(scene, o, tile, a.backend, "");
+    std::string why;
+    if (a.skip_existing && part_matches(a.out, attributes, &why)) {
+      if (!a.quiet)
+        std::fprintf(stderr, "kept %s (already region %s of this render)\n", a.out.c_str(),
+                     format_rect(region).c_str());
+      return 0;
+    }
+  }
   GBuffer gbuffer;
   gbuffer.origin = scene.origin;
   if (aovs) o.gbuffer = &gbuffer;
   RenderStats stats;
-  Image img = a.backend == "embree" ? render_embree(scene, o, &stats) : render_opencl(scene, o, &stats);
-  write_image_and_aovs(a.out, img, gbuffer, aovs);
+  std::vector<WorkerShare> shares;
+  std::string selector = a.device;
+  if (selector.empty() && std::getenv("RAYTREE_DEVICE")) selector = std::getenv("RAYTREE_DEVICE");
+  bool several = names_several_devices(selector);
+  if (several && a.backend == "embree")
+    throw InputError("--device '" + selector +
+                     "' names several workers, which render with OpenCL (add embree to the list for the Embree path)");
+  Image img = several                 ? render_on_devices(scene, o, device_workers(selector), &stats, &shares)
+              : a.backend == "embree" ? render_embree(scene, o, &stats)
+                                      : render_opencl(scene, o, &stats);
+  if (part) {
+    auto [w, h] = render_size(scene, o);
+    img.x0 = region.x0, img.y0 = region.y0, img.full_width = w, img.full_height = h;
+    for (auto& [name, value] : attributes)
+      if (name == "raytree:device") value = stats.device;
+  }
+  write_image_and_aovs(a.out, img, gbuffer, aovs, attributes);
   if (a.stats) {
     print_scene_stats(scene, load_ms);
     print_stats(stats, img.width, img.height);
     print_sampling_stats(stats, render_lights(scene, o));
     print_device_memory(stats, scene);
+    print_shares(shares);
   }
   if (!a.quiet)
-    std::fprintf(stderr, "wrote %s (%dx%d, %s, %.1f ms)\n", a.out.c_str(), img.width, img.height, a.backend.c_str(),
-                 stats.render_ms);
+    std::fprintf(stderr, "wrote %s (%dx%d%s, %s, %.1f ms)\n", a.out.c_str(), img.width, img.height,
+                 part ? (" at " + std::to_string(region.x0) + "," + std::to_string(region.y0) + " of " +
+                         std::to_string(img.full_width) + "x" + std::to_string(img.full_height))
+                            .c_str()
+                      : "",
+                 a.backend.c_str(), stats.render_ms);
+  return 0;
+}
+
+int cmd_merge(const std::vector<std::string>& parts, const std::string& out, bool quiet) {
+  std::ostringstream log;
+  merge_parts(parts, out, log);
+  if (!quiet) std::cerr << log.str();
   return 0;
 }
 
@@ -341,7 +404,8 @@ int main(int argc, char** argv) {
   render->add_option("--backend", ra.backend, "opencl (default) or embree")->check(CLI::IsMember({"opencl", "embree"}));
   render->add_option(
       "--device", ra.device,
-      "OpenCL device: P:D or a name substring (default $RAYTREE_DEVICE, else first GPU, else first CPU)");
+      "OpenCL device: P:D or a name substring (default $RAYTREE_DEVICE, else first GPU, else first CPU); all, or a "
+      "comma-separated list (with embree for the Embree path), renders on several devices at once");
   render->add_option("--width", ra.width, "image width (default: the scene's)")->check(CLI::Range(1, 65536));
   render->add_option("--height", ra.height, "image height (default: the scene's)")->check(CLI::Range(1, 65536));
   render->add_option("--max-size", ra.max_size, "WxH: scale the image size down to fit, keeping its aspect ratio")
@@ -424,9 +488,24 @@ int main(int argc, char** argv) {
   render->add_option("--aov", ra.aov,
                      "primary-hit AOVs, comma-separated: depth, position, normal, albedo, object, material "
                      "(EXR channels of OUT, else OUT-stem.NAME.exr files)");
+  render->add_option("--region", ra.region,
+                     "X0,Y0,X1,Y1: render only these pixels of the image, [X0, X1) x [Y0, Y1), each as in the whole "
+                     "render (an EXR part for raytree merge)");
+  render->add_option("--tile", ra.tile,
+                     "I/N: render tile I of N, the image cut into N tiles of about the same estimated cost (an EXR "
+                     "part for raytree merge)");
+  render->add_flag("--skip-existing", ra.skip_existing,
+                   "with --region or --tile: keep OUT and render nothing if it already is this part");
   render->add_flag("--stats", ra.stats, "print rays traced by kind and the time of each stage");
   render->add_flag("--quiet", ra.quiet, "no progress or summary on stderr");
   render->add_flag("--no-kernel-cache", ra.no_kernel_cache, "do not read or write the program-binary cache");
+  CLI::App* merge = app.add_subcommand("merge", "merge the parts of a render (--region or --tile EXRs) into one image");
+  std::vector<std::string> merge_parts_in;
+  std::string merge_out;
+  bool merge_quiet = false;
+  merge->add_option("parts", merge_parts_in, "the parts (EXR files)")->required();
+  merge->add_option("-o,--output", merge_out, "output image (.png, .exr or .hdr)")->required();
+  merge->add_flag("--quiet", merge_quiet, "no summary on stderr");
   CLI::App* info = app.add_subcommand("info", "print a scene's counts, the features it uses and its kernel variant");
   std::string info_scene;
   int info_depth = -1;
@@ -487,6 +566,7 @@ int main(int argc, char** argv) {
   try {
     if (*devices) return cmd_devices();
     if (*render) return cmd_render(ra);
+    if (*merge) return cmd_merge(merge_parts_in, merge_out, merge_quiet);
     if (*cast) return cmd_cast(ca);
     if (*pick) return cmd_pick(pa);
     if (*info) return cmd_info(info_scene, info_depth);

@@ -17,6 +17,7 @@
 #include "render/adaptive.h"
 #include "render/gbuffer.h"
 #include "render/host_shading.h"
+#include "render/region.h"
 #include "render/render.h"
 #include "util/errors.h"
 #include "util/progress.h"
@@ -98,44 +99,63 @@ struct PixelTracer {
 
 }  // namespace
 
-Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
-  RenderStats local;
-  RenderStats& st = stats ? *stats : local;
-  st.backend = "embree";
+struct EmbreeRenderer::Setup {
+  Setup(const Scene& s, const RenderOptions& o) : rtc(device, s), host(s, o) {}
+  EmbreeDevice device;
+  EmbreeScene rtc;
+  HostShading host;
+};
+
+EmbreeRenderer::EmbreeRenderer(const Scene& scene, const RenderOptions& options, RenderStats& stats)
+    : scene_(scene), options_(options), stats_(stats) {
+  stats_.backend = "embree";
   if (options.double_precision || options.naive_intersection)
     throw InputError("--precision and --intersect apply to the OpenCL backend only");
-  st.device = "Embree " RTC_VERSION_STRING " on the host CPU (TBB)";
+  stats_.device = "Embree " RTC_VERSION_STRING " on the host CPU (TBB)";
   check_gbuffer_options(options);
-  EmbreeDevice device;
-  auto t0 = std::chrono::steady_clock::now();
-  EmbreeScene rtc(device, scene);
-  st.bvh_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
   auto [w, h] = render_size(scene, options);
   check_image_size(w, h);
+  auto t0 = std::chrono::steady_clock::now();
+  setup_ = std::make_unique<Setup>(scene, options);
+  stats_.bvh_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+EmbreeRenderer::~EmbreeRenderer() = default;
+
+// The pixels of the region's window (the region and its margin, render/region.h) are traced, and the region's kept:
+// every pixel is a pure function of its own samples (and, for filters and adaptive sampling, of those in the margin).
+Image EmbreeRenderer::render(const PixelRect& region) {
+  const Scene& scene = scene_;
+  const RenderOptions& options = options_;
+  RenderStats& st = stats_;
+  const EmbreeScene& rtc = setup_->rtc;
+  auto [w, h] = render_size(scene, options);
+  int margin = render_margin(scene, options);
+  PixelRect win{std::max(0, region.x0 - margin), std::max(0, region.y0 - margin), std::min(w, region.x1 + margin),
+                std::min(h, region.y1 + margin)};
+  FrameWindow fw{uint(win.x0), uint(win.y0), uint(win.width()), uint(win.height()), uint(w), 0, 0, 0};
   Camera cam = render_camera(scene, options, w, h);
   uint spp = cam.spp;
   Filter filter = render_filter(scene, options);
   bool gather = filter_gathers(filter);  // as render_opencl: one slot per sample, then reconstruct_pixel
-  std::vector<float4> samples(gather ? size_t(w) * size_t(h) * spp : 0);
+  std::vector<float4> samples(gather ? win.pixels() * spp : 0);
   SceneConstants sc = render_constants(scene, options);
-  HostShading host(scene, options);
-  const SceneGeometry& g = host.g;
-  const ShadingData& sd = host.sd;
-  if (options.gbuffer) options.gbuffer->reset(w, h);
+  const SceneGeometry& g = setup_->host.g;
+  const ShadingData& sd = setup_->host.sd;
+  if (options.gbuffer) options.gbuffer->reset(region.width(), region.height());
   uint aov_sample = camera_gbuffer_sample(cam);
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(3 * size_t(w) * size_t(h), 0.0f);
+  Image img;  // the window's pixels, then the region's
+  img.width = win.width();
+  img.height = win.height();
+  img.rgb.assign(3 * win.pixels(), 0.0f);
   std::mutex mutex;
   uint counters[NUM_COUNTERS] = {};
   std::atomic<int> rows_done{0};
   Progress progress(options.progress);
-  std::vector<RayRecorder> rows(options.recorder ? size_t(h) : 0);  // one per row: no locks, rows kept in order
+  std::vector<RayRecorder> rows(options.recorder ? size_t(win.height()) : 0);  // one per row, kept in order
 
   auto t1 = std::chrono::steady_clock::now();
-  if (options.adaptive.on) {  // as render_opencl: each point's "pixel" is its index in the pass
+  if (options.adaptive.on) {  // as render_opencl: each point's random numbers are keyed on the point
     auto trace_points = [&](const std::vector<float4>& points) {
       std::vector<float3> out(points.size());
       tbb::parallel_for(size_t(0), points.size(), size_t(256), [&](size_t begin) {
@@ -147,23 +167,26 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
       });
       return out;
     };
-    img = adaptive_supersample(w, h, options.adaptive, trace_points, st);
+    img = adaptive_supersample(win, options.adaptive, trace_points, st);
   } else {
-    tbb::parallel_for(0, h, [&](int y) {
+    tbb::parallel_for(win.y0, win.y1, [&](int y) {
       PixelTracer tracer{rtc, scene, g, sd, sc, std::vector<ShadowRay>(std::max<size_t>(1, sc.shadow_slots)), {}};
-      if (options.recorder) tracer.record = &rows[size_t(y)];
+      if (options.recorder) tracer.record = &rows[size_t(y - win.y0)];
       tracer.one_sample = spp == 1;
-      for (int x = 0; x < w; ++x) {
-        uint pixel = uint(y) * uint(w) + uint(x);
+      for (int x = win.x0; x < win.x1; ++x) {
+        size_t slot = size_t(y - win.y0) * size_t(win.width()) + size_t(x - win.x0);
         float3 c = make_float3(0, 0, 0);
-        GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
+        GBufferSample* aov =
+            options.gbuffer && region.contains(x, y)
+                ? &options.gbuffer->samples[size_t(y - region.y0) * size_t(region.width()) + size_t(x - region.x0)]
+                : nullptr;
         for (uint s = 0; s < spp; ++s) {  // the same samples as generate_camera_rays, summed in sample order
           float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s),
                                   camera_grid_path(cam, uint(x), uint(y), s), s == aov_sample ? aov : nullptr);
-          if (gather) samples[size_t(pixel) * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
+          if (gather) samples[slot * spp + s] = make_float4(v.x, v.y, v.z, 0.0f);
           c += v;
         }
-        float* px = img.at(x, y);
+        float* px = &img.rgb[3 * slot];
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
       }
       {
@@ -171,36 +194,54 @@ Image render_embree(const Scene& scene, const RenderOptions& options, RenderStat
         for (int k = 0; k < NUM_COUNTERS; ++k) counters[k] += tracer.counters[k];
       }
       int done = ++rows_done;
-      if (y % 16 == 0) progress.update(double(done) / double(h));
+      if (y % 16 == 0) progress.update(double(done) / double(win.height()));
     });
   }
-  if (gather)
-    tbb::parallel_for(0, h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        float4 c = reconstruct_pixel(cam, filter, samples.data(), x, y);
-        float* px = img.at(x, y);
+  Image out;
+  out.width = region.width();
+  out.height = region.height();
+  out.rgb.resize(3 * region.pixels());
+  tbb::parallel_for(region.y0, region.y1, [&](int y) {
+    for (int x = region.x0; x < region.x1; ++x) {
+      float* px = &out.rgb[3 * (size_t(y - region.y0) * size_t(region.width()) + size_t(x - region.x0))];
+      if (gather) {
+        float4 c = reconstruct_pixel(cam, filter, samples.data(), fw, x, y);
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
+      } else {
+        const float* c = &img.rgb[3 * (size_t(y - win.y0) * size_t(win.width()) + size_t(x - win.x0))];
+        px[0] = c[0], px[1] = c[1], px[2] = c[2];
       }
-    });
-  st.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+    }
+  });
+  st.render_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   if (options.recorder) {
     *options.recorder = RayRecorder{};
     for (const RayRecorder& row : rows) options.recorder->append(row);
   }
   if (!options.adaptive.on) {
-    st.primary_rays = (unsigned long long)w * (unsigned long long)h * spp;
+    st.primary_rays += (unsigned long long)win.pixels() * spp;
     st.samples_per_pixel_mean = double(spp);
     st.samples_per_pixel_max = int(spp);
   }
   st.add_counters(counters);
-  unsigned long long sdf[NUM_SDF_COUNTERS];
-  rtc.sdf_counters(sdf);
-  st.add_sdf_counters(sdf);
+  unsigned long long sdf[NUM_SDF_COUNTERS], since[NUM_SDF_COUNTERS];
+  rtc.sdf_counters(sdf);  // counted since the scene was made: this render's are the difference
+  for (int k = 0; k < NUM_SDF_COUNTERS; ++k)
+    since[k] = k == COUNTER_SDF_MAX_STEPS ? sdf[k] : sdf[k] - sdf_seen_[k], sdf_seen_[k] = sdf[k];
+  st.add_sdf_counters(since);
   st.max_depth = int(sc.max_depth);
   st.min_weight = render_min_weight(scene, options);
+  st.stage_ms.clear();
   st.add_stage("trace_and_shade", st.render_ms);
-  device.check("rendering");
-  return img;
+  setup_->device.check("rendering");
+  return out;
+}
+
+Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  RenderStats local;
+  RenderStats& st = stats ? *stats : local;
+  EmbreeRenderer r(scene, options, st);
+  return r.render(render_region(scene, options));
 }
 
 }  // namespace raytree

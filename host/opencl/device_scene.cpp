@@ -88,12 +88,16 @@ void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uin
   cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
 }
 
-DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality) {
-  EmbreeDevice embree;
-  Bvh4 bvh = build_bvh4(embree, scene, quality);
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh4* built) {
+  Bvh4 own;
+  if (!built) {
+    EmbreeDevice embree;
+    own = build_bvh4(embree, scene, quality);
+  }
+  const Bvh4& bvh = built ? *built : own;
   DeviceGeometry g;
-  g.build_ms = bvh.build_ms;
-  g.flatten_ms = bvh.flatten_ms;
+  g.build_ms = built ? 0.0 : bvh.build_ms;
+  g.flatten_ms = built ? 0.0 : bvh.flatten_ms;
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());

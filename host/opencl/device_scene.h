@@ -64,9 +64,11 @@ struct DeviceShadingData {
 // lights, render_lights), which must stay alive until the queue has finished the upload.
 DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, const std::vector<Light>& lights);
 
-// Builds the BVH and uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size
-// if they exceed the device's global memory or one of them its largest allocation.
-DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality);
+// Builds the BVH (unless `built` gives one already built for the scene: several devices of one render share it) and
+// uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size if they exceed the
+// device's global memory or one of them its largest allocation.
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality,
+                               const Bvh4* built = nullptr);
 
 // Reads the geometry's sphere-tracing counters into c[NUM_SDF_COUNTERS] and zeroes them on the device.
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c);

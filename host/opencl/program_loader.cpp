@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "util/atomic_file.h"
 #include "util/errors.h"
 
 namespace fs = std::filesystem;
@@ -101,7 +102,7 @@ static bool read_file(const std::string& path, std::vector<unsigned char>& data)
 static void write_file_atomically(const std::string& path, const std::vector<unsigned char>& data) {
   std::error_code ec;
   fs::create_directories(fs::path(path).parent_path(), ec);
-  std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  std::string tmp = path + unique_temp_suffix();
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) return;  // an unwritable cache only costs a rebuild next time

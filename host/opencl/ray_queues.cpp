@@ -34,6 +34,10 @@ RayQueue& RayQueues::wave(size_t w) {
   return waves_[w];
 }
 
+void RayQueues::read_paths(size_t w, size_t first, size_t count, PathState* out) {
+  cl_.queue.enqueueReadBuffer(wave(w).paths, CL_TRUE, first * sizeof(PathState), count * sizeof(PathState), out);
+}
+
 // Device bytes of one ray's state in a queue: its ray, path state and, in variants that keep one, medium stack.
 size_t RayQueues::ray_state_bytes() const {
   return sizeof(Ray) + sizeof(PathState) + (plan_.media ? sizeof(MediumStack) : 0);

@@ -36,6 +36,8 @@ class RayQueues {
   size_t chunk() const { return chunk_; }
   // The queue of wave `w`, allocated when first reached (most scenes never reach deep waves).
   RayQueue& wave(size_t w);
+  // Reads the path states [first, first + count) of wave w's queue (blocking).
+  void read_paths(size_t w, size_t first, size_t count, PathState* out);
 
   // A chunk's scratch: each ray's hit and local radiance, its shadow rays (shadow_slots each), its two child
   // slots, and the compaction's tile counts and total.

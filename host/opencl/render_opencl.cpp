@@ -6,6 +6,12 @@
 // stage, reconstruct, gathers each pixel from the samples around it (kernels/filter.h). The memory is sized by
 // RayQueues (opencl/ray_queues.h: chunks, depth first); kernels are bound and launched by Kernels
 // (opencl/kernels.h). Only counts are read back between waves.
+//
+// A render covers a region of the image (render/region.h): the camera rays of its window (the region and the
+// margin its filter reads) are generated with their pixels' indices in the whole image, the frame holds the window,
+// and a wave's chunks end between frame slots, never inside one (chunk_end), so the sums a slot gets, and their
+// order, do not depend on which other pixels share the render: each pixel is the same, bit for bit, as in a render
+// of the whole image on the same device. An OpenClRenderer keeps one device's programs and scene for many regions.
 #include "opencl/render_opencl.h"
 
 #include <algorithm>
@@ -18,6 +24,7 @@
 #include "opencl/ray_queues.h"
 #include "render/adaptive.h"
 #include "render/gbuffer.h"
+#include "render/region.h"
 #include "scene/scene_features.h"
 #include "util/errors.h"
 #include "util/progress.h"
@@ -30,45 +37,72 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
+FrameWindow frame_window(const PixelRect& r, int image_width) {
+  FrameWindow w{};
+  w.x0 = uint(r.x0), w.y0 = uint(r.y0), w.width = uint(r.width()), w.height = uint(r.height());
+  w.image_width = uint(image_width);
+  return w;
+}
+
+}  // namespace
+
 class Wavefront {
  public:
-  Wavefront(const Scene& scene, const RenderOptions& options, RenderStats& stats)
-      : scene_(scene), options_(options), stats_(stats), sc_(render_constants(scene, options)), cl_(options.device) {}
+  Wavefront(const Scene& scene, const RenderOptions& options, RenderStats& stats, const std::string& device)
+      : scene_(scene), options_(options), stats_(stats), sc_(render_constants(scene, options)), cl_(device) {}
 
-  Image render() {
+  // Builds (or loads) the kernels and uploads the scene, once for every region rendered after.
+  void prepare() {
     try {
-      return render_all();
+      stats_.device = cl_.describe() + (options_.double_precision ? ", float64" : "") +
+                      (options_.naive_intersection ? ", naive intersection" : "");
+      check_gbuffer_options(options_);
+      features_ = scene_features(scene_, sc_);
+      secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
+      if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
+      build_kernels();
+      upload_scene();
+      auto [w, h] = render_size(scene_, options_);
+      camera_ = render_camera(scene_, options_, w, h);
+      filter_ = render_filter(scene_, options_);
+      spp_ = camera_.spp;
+      sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
+      // Chunks sized for the whole image, whatever the region: the same chunks as a whole render on this device.
+      allocate(size_t(w) * size_t(h));
     } catch (const cl::Error& e) {
       cl_.fail(e);
     }
   }
 
- private:
-  Image render_all() {
-    stats_.device = cl_.describe() + (options_.double_precision ? ", float64" : "") +
-                    (options_.naive_intersection ? ", naive intersection" : "");
-    check_gbuffer_options(options_);
-    features_ = scene_features(scene_, sc_);
-    secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
-    if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
-    build_kernels();
-    upload_scene();
-    auto [w, h] = render_size(scene_, options_);
-    camera_ = render_camera(scene_, options_, w, h);
-    filter_ = render_filter(scene_, options_);
-    spp_ = camera_.spp;
-    sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
-    size_t pixels = size_t(w) * size_t(h);
-    allocate(pixels);
+  // The pixels of `region` (inside the image), and its G-buffer into options.gbuffer if asked for.
+  Image render(const PixelRect& region) {
+    try {
+      return render_region(region);
+    } catch (const cl::Error& e) {
+      cl_.fail(e);
+    }
+  }
 
+  std::string device_name() const { return cl_.device.name; }
+  size_t chunk() const { return queues_->chunk(); }
+
+ private:
+  Image render_region(const PixelRect& region) {
+    auto [w, h] = render_size(scene_, options_);
+    int m = render_margin(scene_, options_);
+    PixelRect win{std::max(0, region.x0 - m), std::max(0, region.y0 - m), std::min(w, region.x1 + m),
+                  std::min(h, region.y1 + m)};
+    window_ = frame_window(win, w);
+    size_t pixels = win.pixels();
     auto t0 = std::chrono::steady_clock::now();
     if (options_.adaptive.on) {
       Image img = adaptive_supersample(
-          w, h, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
-      stats_.render_ms = ms_since(t0);
+          win, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
+      stats_.render_ms += ms_since(t0);
       read_counters();
-      return img;
+      return crop(img, win, region);
     }
+    allocate_frame(pixels);
     Progress progress(options_.progress);
     size_t batch = queues_->chunk() / spp_;  // whole pixels: a pixel's samples never straddle two batches
     for (size_t first = 0; first < pixels; first += batch) {
@@ -78,15 +112,33 @@ class Wavefront {
       stats_.batches++;
       progress.update(double(first + count) / double(pixels));
     }
-    if (sample_slots_ > 1) reconstruct(pixels);
-    Image img = read_frame(w, h, sample_slots_ > 1 ? image_ : frame_);
-    read_gbuffer(w, h);
-    stats_.render_ms = ms_since(t0);
-    stats_.primary_rays = pixels * spp_;
+    Image img;
+    if (sample_slots_ > 1) {
+      reconstruct(region);
+      img = read_frame(region.width(), region.height(), image_);
+    } else {
+      img = crop(read_frame(win.width(), win.height(), frame_), win, region);
+    }
+    read_gbuffer(win, region);
+    stats_.render_ms += ms_since(t0);
+    stats_.primary_rays += pixels * spp_;
     stats_.samples_per_pixel_mean = double(spp_);
     stats_.samples_per_pixel_max = int(spp_);
     read_counters();
     return img;
+  }
+
+  // The pixels of `region` out of an image of the window `win`.
+  static Image crop(const Image& img, const PixelRect& win, const PixelRect& region) {
+    if (win == region) return img;
+    Image out;
+    out.width = region.width(), out.height = region.height();
+    out.rgb.resize(3 * region.pixels());
+    for (int y = 0; y < out.height; ++y) {
+      const float* src = img.at(region.x0 - win.x0, y + region.y0 - win.y0);
+      std::copy(src, src + 3 * size_t(out.width), &out.rgb[3 * size_t(y) * size_t(out.width)]);
+    }
+    return out;
   }
 
   uint shadow_slots() const { return sc_.shadow_slots; }
@@ -116,11 +168,33 @@ class Wavefront {
     return out;
   }
 
-  // Traces the `count` rays of wave `wave`'s queue, chunk by chunk, each chunk's children depth-first.
-  void trace_wave(size_t wave, uint count) {
+  // Where the chunk of wave `wave`'s queue that starts at `off` ends: at most chunk() rays on, moved back to the start
+  // of the frame slot whose items it would split (queues are in slot order), unless that slot began at `off` (a slot
+  // with more items than a chunk is then split every chunk() items from its start, as in any render on the device).
+  uint chunk_end(size_t wave, uint off, uint count) {
     uint chunk = uint(queues_->chunk());
-    for (uint off = 0; off < count; off += chunk) {
-      uint n = std::min(chunk, count - off);
+    if (count - off <= chunk) return count;
+    uint end = off + chunk;
+    cl_.doing = "reading the path states at a chunk's end";
+    const uint block = 1024;
+    std::vector<PathState> paths(block + 1);
+    uint slot = 0;
+    for (uint hi = end; hi > off;) {  // items [lo, hi] read, hi the first item of the next block scanned
+      uint lo = hi - std::min(block, hi - off);
+      queues_->read_paths(wave, lo, hi - lo + 1, paths.data());
+      if (hi == end) slot = path_frame_slot(paths[hi - lo], window_, sample_slots_);
+      for (uint i = hi; i > lo; --i)
+        if (path_frame_slot(paths[i - 1 - lo], window_, sample_slots_) != slot) return i;
+      hi = lo;
+    }
+    return end;
+  }
+
+  // Traces the `count` rays of wave `wave`'s queue, chunk by chunk (chunk_end), each chunk's children depth-first.
+  void trace_wave(size_t wave, uint count) {
+    for (uint off = 0, next = 0; off < count; off = next) {
+      next = chunk_end(wave, off, count);
+      uint n = next - off;
       RayQueue& q = queues_->wave(wave);
       bool coherent = wave == 0 && packets_;  // camera rays, and their shadow rays
       intersect_closest(q, off, n, coherent);
@@ -151,7 +225,7 @@ class Wavefront {
   }
 
   void upload_scene() {
-    geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality);
+    geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality, options_.bvh);
     stats_.bvh_build_ms = geometry_.build_ms;
     stats_.bvh_flatten_ms = geometry_.flatten_ms;
     stats_.bvh_depth = geometry_.bvh_depth;
@@ -171,19 +245,24 @@ class Wavefront {
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
     queues_.emplace(cl_, plan);
-    cl_.doing = "allocating the frame buffer";
+    cl_.doing = "allocating the ray counters";
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
+    cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
+  }
+
+  // The frame of a region's window (its pixels), and its G-buffer.
+  void allocate_frame(size_t pixels) {
+    cl_.doing = "allocating the frame buffer";
     size_t slots_bytes = pixels * sample_slots_ * sizeof(float4);  // one slot per pixel, or per camera sample
     frame_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots_bytes);
     if (options_.gbuffer) gbuffer_ = cl::Buffer(cl_.context, CL_MEM_WRITE_ONLY, pixels * sizeof(GBufferSample));
-    cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
     cl_.queue.enqueueFillBuffer(frame_, make_float4(0, 0, 0, 0), 0, slots_bytes);
   }
 
   void generate_camera_rays(uint first, uint count) {
     RayQueue& q = queues_->wave(0);
     KernelArgs<Kernel::generate_camera_rays> a;
-    a.cam = camera_, a.first_pixel = first, a.count = count, a.tiled = uint(packets_);
+    a.cam = camera_, a.window = window_, a.first_pixel = first, a.count = count, a.tiled = uint(packets_);
     a.rays = q.rays, a.paths = q.paths, a.media = q.media;
     kernels_->launch(a, size_t(count) * spp_);
   }
@@ -209,6 +288,7 @@ class Wavefront {
     a.child_media = queues_->child_media, a.counters = counters_, a.shading = &shading_, a.geometry = &geometry_;
     a.gbuffer = gbuffer_;  // a null buffer without AOVs: no G-buffer writes
     a.gbuffer_sample_index = camera_gbuffer_sample(camera_);
+    a.window = window_;
     kernels_->launch(a, count);
   }
 
@@ -234,17 +314,18 @@ class Wavefront {
     KernelArgs<Kernel::accumulate> a;
     a.first = first, a.count = count, a.shadow_slots = shadow_slots(), a.sample_slots = sample_slots_;
     a.paths = q.paths, a.local_radiance = queues_->local_radiance, a.shadow_rays = queues_->shadow_rays;
-    a.frame = frame_;
+    a.frame = frame_, a.window = window_;
     kernels_->launch(a, count);
   }
 
-  // The filtered image of the per-sample frame, into image_.
-  void reconstruct(size_t pixels) {
+  // The filtered pixels of `region` from the per-sample frame of the window, into image_.
+  void reconstruct(const PixelRect& region) {
     cl_.doing = "allocating the reconstructed image";
-    image_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, pixels * sizeof(float4));
+    image_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, region.pixels() * sizeof(float4));
     KernelArgs<Kernel::reconstruct> a;
-    a.cam = camera_, a.filter = filter_, a.samples = frame_, a.image = image_;
-    kernels_->launch(a, pixels);
+    a.cam = camera_, a.filter = filter_, a.samples = frame_, a.window = window_, a.image = image_;
+    a.out = frame_window(region, int(camera_.width));
+    kernels_->launch(a, region.pixels());
     kernels_->collect_times(stats_);
   }
 
@@ -294,19 +375,27 @@ class Wavefront {
     stats_.add_sdf_counters(wide);
   }
 
-  // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing.
-  void read_gbuffer(int w, int h) {
+  // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing. The window's
+  // samples are read and the region's kept.
+  void read_gbuffer(const PixelRect& win, const PixelRect& region) {
     if (!options_.gbuffer) return;
     cl_.doing = "reading back the G-buffer";
-    options_.gbuffer->reset(w, h);
-    cl_.queue.enqueueReadBuffer(gbuffer_, CL_TRUE, 0, options_.gbuffer->samples.size() * sizeof(GBufferSample),
-                                options_.gbuffer->samples.data());
+    std::vector<GBufferSample> all(win.pixels());
+    cl_.queue.enqueueReadBuffer(gbuffer_, CL_TRUE, 0, all.size() * sizeof(GBufferSample), all.data());
+    GBuffer& g = *options_.gbuffer;
+    g.reset(region.width(), region.height());
+    for (int y = region.y0; y < region.y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x)
+        g.samples[size_t(y - region.y0) * size_t(g.width) + size_t(x - region.x0)] =
+            all[size_t(y - win.y0) * size_t(win.width()) + size_t(x - win.x0)];
   }
 
+  // Adds the counters to the stats and zeroes them (for the next region).
   void read_counters() {
     cl_.doing = "reading the ray counters";
     uint c[NUM_COUNTERS];
     cl_.queue.enqueueReadBuffer(counters_, CL_TRUE, 0, sizeof c, c);
+    cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
     stats_.add_counters(c);
   }
 
@@ -322,6 +411,7 @@ class Wavefront {
   std::optional<RayQueues> queues_;
   Camera camera_{};
   Filter filter_{};
+  FrameWindow window_{};   // the pixels of the frame: the region being rendered and its margin
   uint sample_slots_ = 1;  // frame slots per pixel: 1 (box, summed in place) or spp (reconstruct gathers)
   uint features_ = 0;      // what the scene needs (scene_features.h)
   bool secondary_ = false;
@@ -332,15 +422,26 @@ class Wavefront {
   cl::Buffer gbuffer_;  // only when options_.gbuffer
 };
 
-}  // namespace
+OpenClRenderer::OpenClRenderer(const Scene& scene, const RenderOptions& options, const std::string& device,
+                               RenderStats& stats) {
+  stats.backend = "opencl";
+  auto [w, h] = render_size(scene, options);
+  check_image_size(w, h);
+  wavefront_ = std::make_unique<Wavefront>(scene, options, stats, device);
+  wavefront_->prepare();
+}
+
+OpenClRenderer::~OpenClRenderer() = default;
+
+Image OpenClRenderer::render(const PixelRect& region) { return wavefront_->render(region); }
+
+std::string OpenClRenderer::device_name() const { return wavefront_->device_name(); }
 
 Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
   RenderStats local;
   RenderStats& s = stats ? *stats : local;
-  s.backend = "opencl";
-  auto [w, h] = render_size(scene, options);
-  check_image_size(w, h);
-  return Wavefront(scene, options, s).render();
+  PixelRect region = render_region(scene, options);
+  return OpenClRenderer(scene, options, options.device, s).render(region);
 }
 
 }  // namespace raytree

@@ -23,9 +23,12 @@ struct Square {
 class Lattice {
  public:
   // footprint: the side, in pixels, of the square every point's ray cone stands for (kernels/cone.h).
-  Lattice(int width, int depth, float footprint, const TracePoints& trace, RenderStats& stats)
+  // (x0, y0): where the lattice's pixel (0, 0) lies in the whole image.
+  Lattice(int width, int x0, int y0, int depth, float footprint, const TracePoints& trace, RenderStats& stats)
       : step(uint64_t(1) << depth),
         columns_(uint64_t(width) * step + 1),
+        x0_(uint64_t(x0) * step),
+        y0_(uint64_t(y0) * step),
         footprint_(footprint),
         trace_(trace),
         stats_(stats) {}
@@ -37,7 +40,7 @@ class Lattice {
   bool want(uint64_t x, uint64_t y) {
     if (!value_.emplace(key(x, y), make_float3(0, 0, 0)).second) return false;
     keys_.push_back(key(x, y));
-    points_.push_back(make_float4(float(x) / float(step), float(y) / float(step), footprint_, 0));
+    points_.push_back(make_float4(float(x + x0_) / float(step), float(y + y0_) / float(step), footprint_, 0));
     return true;
   }
 
@@ -54,7 +57,7 @@ class Lattice {
 
  private:
   uint64_t key(uint64_t x, uint64_t y) const { return y * columns_ + x; }
-  uint64_t columns_;
+  uint64_t columns_, x0_, y0_;
   float footprint_;
   const TracePoints& trace_;
   RenderStats& stats_;
@@ -156,10 +159,11 @@ float adaptive_footprint(const AdaptiveSampling& a) {
   return 1.0f / float(1 << std::clamp(a.depth, 0, 8));
 }
 
-Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace,
+Image adaptive_supersample(const PixelRect& window, const AdaptiveSampling& a, const TracePoints& trace,
                            RenderStats& stats) {
   if (a.depth < 0 || a.depth > 8) throw InputError("the adaptive depth must be from 0 to 8");
-  Lattice lat(width, a.depth, adaptive_footprint(a), trace, stats);
+  const int width = window.width(), height = window.height();
+  Lattice lat(width, window.x0, window.y0, a.depth, adaptive_footprint(a), trace, stats);
   const uint64_t step = lat.step, columns = uint64_t(width) * step + 1;
   const int cap = a.max_samples > 0 ? a.max_samples : 1 << 28;
   Charges charges(width, height, step);

@@ -23,8 +23,9 @@
 
 namespace raytree {
 
-// The radiance of camera rays through image points (x, y) (xy of each float4; zw unused), in that order. The
-// backend keys its random numbers on the point's index within the call.
+// The radiance of camera rays through image points (x, y) (xy of each float4; z the point's footprint), in that
+// order. The backend keys their random numbers on the point (kernels/camera.h: camera_point_key), so a point's
+// radiance does not depend on the call it comes in.
 using TracePoints = std::function<std::vector<float3>(const std::vector<float4>& points)>;
 
 // Every point's ray cone (kernels/cone.h) is that of a sample of the densest uniform grid the cap allows: it stands for
@@ -34,9 +35,13 @@ using TracePoints = std::function<std::vector<float3>(const std::vector<float4>&
 // would make it split. Larger cones (the spacing of the level a point is made at) blur what finer leaves resolve.
 float adaptive_footprint(const AdaptiveSampling& a);
 
-// The adaptively supersampled image of width x height pixels; fills stats' samples per pixel (mean: camera rays
-// per pixel; max: the largest share of one pixel, rounded up) and counts the points traced as primary rays.
-Image adaptive_supersample(int width, int height, const AdaptiveSampling& a, const TracePoints& trace,
+// The adaptively supersampled pixels of `window` (of the whole image, whose lattice it shares: points lie at the
+// same image positions as in a render of the whole image); fills stats' samples per pixel (mean: camera rays per
+// pixel; max: the largest share of one pixel, rounded up) and counts the points traced as primary rays. A pixel's
+// value depends only on the points inside it and, with `neighbours`, on whether its 8 neighbours exceed the
+// threshold, as long as the cap does not bind (render/region.h): pixels at least one pixel inside the window
+// (with neighbours; all of them without) are then those of the whole image.
+Image adaptive_supersample(const PixelRect& window, const AdaptiveSampling& a, const TracePoints& trace,
                            RenderStats& stats);
 
 }  // namespace raytree

@@ -104,17 +104,25 @@ Channels aov_channels(const GBuffer& g, uint aovs) {
   return ch;
 }
 
+std::string aov_name_of_channel(const std::string& channel) {
+  for (const AovInfo& a : aov_table())
+    for (const std::string& c : a.channels)
+      if (c == channel) return a.name;
+  return "";
+}
+
 std::string aov_path(const std::string& out, const std::string& aov_name) {
   std::filesystem::path p(out);
   return (p.parent_path() / (p.stem().string() + "." + aov_name + ".exr")).string();
 }
 
-void write_image_and_aovs(const std::string& out, const Image& img, const GBuffer& g, uint aovs) {
-  if (!aovs) return write_image(out, img);
-  if (lower_ext(out) == ".exr") return write_exr_channels(out, img.width, img.height, &img, aov_channels(g, aovs));
+void write_image_and_aovs(const std::string& out, const Image& img, const GBuffer& g, uint aovs,
+                          const ImageAttributes& attributes) {
+  if (!aovs) return write_image(out, img, attributes);
+  if (lower_ext(out) == ".exr") return write_exr_channels(out, img, true, aov_channels(g, aovs), attributes);
   write_image(out, img);
   for (const AovInfo& a : aov_table())
-    if (aovs & a.bit) write_exr_channels(aov_path(out, a.name), g.width, g.height, nullptr, aov_channels(g, a.bit));
+    if (aovs & a.bit) write_exr_channels(aov_path(out, a.name), img, false, aov_channels(g, a.bit), attributes);
 }
 
 }  // namespace raytree

@@ -42,12 +42,17 @@ struct GBuffer {
 // float of the EXR channel); misses keep 0.
 Channels aov_channels(const GBuffer& g, uint aovs);
 
+// The AOV whose channels include `channel` ("Z" -> "depth", "P.X" -> "position", ...), or "" for none.
+std::string aov_name_of_channel(const std::string& channel);
+
 // The file each AOV goes to beside a non-EXR output: OUT without its extension, then ".NAME.exr"
 // (out.png -> out.depth.exr).
 std::string aov_path(const std::string& out, const std::string& aov_name);
 
 // Writes the image and its AOVs: into the one EXR when `out` is .exr, else `out` as usual plus one EXR per AOV
-// (aov_path). Each file is written whole or not at all.
-void write_image_and_aovs(const std::string& out, const Image& img, const GBuffer& g, uint aovs);
+// (aov_path), each EXR with img's data window and the attributes. Each file is written whole or not at all. g holds
+// img's pixels.
+void write_image_and_aovs(const std::string& out, const Image& img, const GBuffer& g, uint aovs,
+                          const ImageAttributes& attributes = {});
 
 }  // namespace raytree

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "util/atomic_file.h"
 #include "util/errors.h"
 
 namespace fs = std::filesystem;
@@ -30,8 +31,8 @@ void check_output_path(const std::string& path) {
 static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
                              const void* data) {
   fs::path target(path);
-  fs::path tmp = target.parent_path() /
-                 ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string());
+  fs::path tmp =
+      target.parent_path() / ("." + target.stem().string() + unique_temp_suffix() + target.extension().string());
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) throw RuntimeError(path + ": cannot write image: " + OIIO::geterror());
   bool ok = out->open(tmp.string(), spec) && out->write_image(type, data) && out->close();
@@ -48,19 +49,33 @@ static void write_atomically(const std::string& path, const OIIO::ImageSpec& spe
   }
 }
 
-void write_image(const std::string& path, const Image& img) {
+// An EXR's data window inside its display window, and its string attributes.
+static void set_frame(OIIO::ImageSpec& spec, const Image& frame, const ImageAttributes& attributes) {
+  if (frame.is_region()) {
+    spec.x = frame.x0, spec.y = frame.y0;
+    spec.full_x = 0, spec.full_y = 0, spec.full_width = frame.full_width, spec.full_height = frame.full_height;
+  }
+  for (const auto& [name, value] : attributes) spec.attribute(name, value);
+}
+
+void write_image(const std::string& path, const Image& img, const ImageAttributes& attributes) {
   check_output_path(path);
-  bool png = lower_ext(path) == ".png";
+  std::string ext = lower_ext(path);
+  bool png = ext == ".png";
   OIIO::ImageSpec spec(img.width, img.height, 3, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  if (ext == ".exr") set_frame(spec, img, attributes);
   if (!png) return write_atomically(path, spec, OIIO::TypeDesc::FLOAT, img.rgb.data());
   std::vector<unsigned char> bytes(img.rgb.size());
   for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = (unsigned char)std::lround(255.0f * srgb_encode(img.rgb[i]));
   write_atomically(path, spec, OIIO::TypeDesc::UINT8, bytes.data());
 }
 
-void write_exr_channels(const std::string& path, int width, int height, const Image* image, const Channels& extra) {
-  size_t pixels = size_t(width) * size_t(height), base = image ? 3 : 0, n = base + extra.names.size();
-  OIIO::ImageSpec spec(width, height, int(n), OIIO::TypeDesc::FLOAT);
+void write_exr_channels(const std::string& path, const Image& frame, bool rgb, const Channels& extra,
+                        const ImageAttributes& attributes) {
+  const Image* image = rgb ? &frame : nullptr;
+  size_t pixels = size_t(frame.width) * size_t(frame.height), base = image ? 3 : 0, n = base + extra.names.size();
+  OIIO::ImageSpec spec(frame.width, frame.height, int(n), OIIO::TypeDesc::FLOAT);
+  set_frame(spec, frame, attributes);
   spec.channelnames.clear();
   if (image) spec.channelnames = {"R", "G", "B"};
   spec.channelnames.insert(spec.channelnames.end(), extra.names.begin(), extra.names.end());
@@ -86,6 +101,33 @@ Channels read_channels(const std::string& path, int* width, int* height) {
   *width = spec.width;
   *height = spec.height;
   return ch;
+}
+
+const std::string* ImageFile::attribute(const std::string& name) const {
+  for (const auto& [n, v] : attributes)
+    if (n == name) return &v;
+  return nullptr;
+}
+
+ImageFile read_image_file(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ImageFile f;
+  f.channels.names = spec.channelnames;
+  f.channels.data.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, f.channels.data.data()))
+    throw InputError(path + ": cannot read image: " + in->geterror());
+  f.frame.width = spec.width, f.frame.height = spec.height;
+  bool region = spec.x != 0 || spec.y != 0 || spec.full_width != spec.width || spec.full_height != spec.height;
+  if (region) {
+    f.frame.x0 = spec.x - spec.full_x, f.frame.y0 = spec.y - spec.full_y;
+    f.frame.full_width = spec.full_width, f.frame.full_height = spec.full_height;
+  }
+  for (const OIIO::ParamValue& p : spec.extra_attribs)
+    if (p.type() == OIIO::TypeDesc::STRING) f.attributes.emplace_back(p.name().string(), p.get_string());
+  f.eight_bit = spec.format == OIIO::TypeDesc::UINT8;
+  return f;
 }
 
 Image read_image(const std::string& path) {

@@ -25,6 +25,17 @@ struct AdaptiveSampling {
   bool neighbours = false;  // the first split also where one of the 8 neighbouring pixels exceeds the threshold
 };
 
+// A rectangle of pixels, [x0, x1) x [y0, y1), (0, 0) the top-left; empty when x1 <= x0 or y1 <= y0.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int width() const { return x1 > x0 ? x1 - x0 : 0; }
+  int height() const { return y1 > y0 ? y1 - y0 : 0; }
+  bool empty() const { return width() == 0 || height() == 0; }
+  size_t pixels() const { return size_t(width()) * size_t(height()); }
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  bool operator==(const PixelRect& o) const { return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1; }
+};
+
 struct RenderOptions {
   int width = 0, height = 0;      // 0: the scene's camera resolution
   int max_depth = -1;             // the ray tree's depth limit; -1: the scene's
@@ -50,6 +61,11 @@ struct RenderOptions {
   RayRecorder* recorder = nullptr;  // render_embree only, grid sampling only: where to record every ray it traces
   GBuffer* gbuffer =
       nullptr;  // where to write the primary-hit AOVs (host/render/gbuffer.h), if wanted; grid sampling only
+  // The pixels to render (render/region.h): empty for the whole image. Each is the same, bit for bit, as in the
+  // whole image's render; the image (and G-buffer) holds only them.
+  PixelRect region;
+  const Bvh4* bvh =
+      nullptr;  // OpenCL: a BVH already built for the scene at bvh_quality (devices of one render share it)
 };
 
 // The rays of one render_embree by kind, for replay benchmarks (host/app/bench.h). Each list is in pixel order
@@ -66,10 +82,14 @@ struct RayRecorder {
   void append(const RayRecorder& other);
 };
 
-// A linear RGB image; pixel (x, y) is at rgb[3 * (y * width + x)], (0, 0) top-left.
+// A linear RGB image; pixel (x, y) is at rgb[3 * (y * width + x)], (0, 0) top-left. A region of a larger image (a
+// region render, render/region.h) says where it lies: at (x0, y0) of a full_width x full_height image (OpenEXR's data
+// window inside its display window); full_width 0 means the image is whole.
 struct Image {
   int width = 0, height = 0;
   std::vector<float> rgb;
+  int x0 = 0, y0 = 0, full_width = 0, full_height = 0;
+  bool is_region() const { return full_width > 0; }
   float* at(int x, int y) { return &rgb[3 * (size_t(y) * size_t(width) + size_t(x))]; }
   const float* at(int x, int y) const { return &rgb[3 * (size_t(y) * size_t(width) + size_t(x))]; }
 };
@@ -97,6 +117,8 @@ struct RenderStats {
   // Sphere tracing (kernels/sdf.h): marches through SDF bounds, their steps, the most steps of one, capped ones.
   unsigned long long sdf_marches = 0, sdf_steps = 0, sdf_max_steps = 0, sdf_capped = 0;
   void add_sdf_counters(const unsigned long long* c);  // NUM_SDF_COUNTERS (kernels/types.h: COUNTER_SDF_*)
+  // Adds another worker's rays, counters and stage times of the same render (farm/render_devices.h).
+  void add_render(const RenderStats& other);
   unsigned long long total_rays() const { return primary_rays + shadow_rays + reflection_rays + refraction_rays; }
 };
 

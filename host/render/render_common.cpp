@@ -38,6 +38,25 @@ void RenderStats::add_sdf_counters(const unsigned long long* c) {
   sdf_capped += c[COUNTER_SDF_CAPPED];
 }
 
+void RenderStats::add_render(const RenderStats& o) {
+  primary_rays += o.primary_rays, shadow_rays += o.shadow_rays, reflection_rays += o.reflection_rays;
+  refraction_rays += o.refraction_rays, cut_by_weight += o.cut_by_weight, cut_by_depth += o.cut_by_depth;
+  total_internal += o.total_internal;
+  auto add_vector = [](std::vector<unsigned long long>& a, const std::vector<unsigned long long>& b) {
+    a.resize(std::max(a.size(), b.size()), 0);
+    for (size_t i = 0; i < b.size(); ++i) a[i] += b[i];
+  };
+  add_vector(shadow_rays_per_light, o.shadow_rays_per_light);
+  add_vector(rays_per_depth, o.rays_per_depth);
+  samples_per_pixel_mean = o.samples_per_pixel_mean;
+  samples_per_pixel_max = std::max(samples_per_pixel_max, o.samples_per_pixel_max);
+  max_depth = o.max_depth, min_weight = o.min_weight;
+  for (const auto& [name, ms] : o.stage_ms) add_stage(name, ms);
+  batches += o.batches;
+  sdf_marches += o.sdf_marches, sdf_steps += o.sdf_steps, sdf_capped += o.sdf_capped;
+  sdf_max_steps = std::max(sdf_max_steps, o.sdf_max_steps);
+}
+
 void RayRecorder::append(const RayRecorder& other) {
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k)
     kind[k].insert(kind[k].end(), other.kind[k].begin(), other.kind[k].end());

@@ -2,6 +2,7 @@
 #include "util/atomic_file.h"
 
 #include <unistd.h>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 
@@ -11,9 +12,17 @@ namespace fs = std::filesystem;
 
 namespace raytree {
 
+std::string unique_temp_suffix() {
+  static std::atomic<unsigned> counter{0};
+  char host[256] = "host";
+  if (::gethostname(host, sizeof host) != 0) host[0] = 0;
+  host[sizeof host - 1] = 0;
+  return ".tmp-" + std::string(host) + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
 void write_file_atomically(const std::string& path, const std::string& contents, const std::string& what) {
   fs::path target(path);
-  fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  fs::path tmp = target.parent_path() / ("." + target.filename().string() + unique_temp_suffix());
   std::error_code ec;
   {
     std::ofstream out(tmp, std::ios::binary);

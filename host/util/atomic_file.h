@@ -7,6 +7,11 @@
 
 namespace raytree {
 
+// A suffix for a temporary file that no other writer uses at the same time: the host name, the process id and a
+// number counted up in the process (threads of one process, and processes of two hosts sharing a folder, such as the
+// render farm's kernel cache, never write into one temporary file).
+std::string unique_temp_suffix();
+
 // Throws RuntimeError "PATH: cannot write WHAT[: reason]"; nothing is left behind.
 void write_file_atomically(const std::string& path, const std::string& contents, const std::string& what);
 
