@@ -26,7 +26,9 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-std::string device_id(const DeviceInfo& d) { return std::to_string(d.platform_index) + ":" + std::to_string(d.device_index); }
+std::string device_id(const DeviceInfo& d) {
+  return std::to_string(d.platform_index) + ":" + std::to_string(d.device_index);
+}
 
 // The tiles of `region`, side x side pixels (narrower at its right and bottom edges), row by row.
 std::vector<PixelRect> queue_tiles(const PixelRect& region, int side) {
@@ -40,7 +42,8 @@ std::vector<PixelRect> queue_tiles(const PixelRect& region, int side) {
 // Copies `part` (the pixels of tile t) into `out` (the pixels of region).
 void place(const Image& part, const PixelRect& t, const PixelRect& region, Image& out) {
   for (int y = t.y0; y < t.y1; ++y)
-    std::copy(part.at(0, y - t.y0), part.at(0, y - t.y0) + 3 * size_t(t.width()), out.at(t.x0 - region.x0, y - region.y0));
+    std::copy(part.at(0, y - t.y0), part.at(0, y - t.y0) + 3 * size_t(t.width()),
+              out.at(t.x0 - region.x0, y - region.y0));
 }
 
 void place(const GBuffer& part, const PixelRect& t, const PixelRect& region, GBuffer& out) {
@@ -66,7 +69,8 @@ std::vector<std::string> device_workers(const std::string& selector) {
   while (true) {
     size_t comma = selector.find(',', start);
     std::string e = selector.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (e.empty()) throw InputError("--device '" + selector + "': an empty entry (expected all, P:D, a name or embree)");
+    if (e.empty())
+      throw InputError("--device '" + selector + "': an empty entry (expected all, P:D, a name or embree)");
     if (e == "embree") {
       add(e);
     } else if (e == "all") {
@@ -94,8 +98,8 @@ Image render_on_devices(const Scene& scene, const RenderOptions& options, const 
       throw InputError(std::string("--device with several workers renders tiles of the image, and ") + e.what());
     }
   }
-  int side = tile > 0 ? tile
-                      : std::clamp(int(std::sqrt(double(region.pixels()) / (6.0 * double(workers.size())))), 16, 256);
+  int side =
+      tile > 0 ? tile : std::clamp(int(std::sqrt(double(region.pixels()) / (6.0 * double(workers.size())))), 16, 256);
   std::vector<PixelRect> tiles = queue_tiles(region, side);
 
   RenderStats local;
@@ -165,7 +169,8 @@ Image render_on_devices(const Scene& scene, const RenderOptions& options, const 
 
   total.backend = std::all_of(workers.begin(), workers.end(), [](const std::string& w) { return w != "embree"; })
                       ? "opencl"
-                      : opencl ? "opencl+embree" : "embree";
+                  : opencl ? "opencl+embree"
+                           : "embree";
   for (size_t k = 0; k < n; ++k) {
     const RenderStats& s = worker_stats[k];
     total.device += (k ? "; " : "") + s.device;

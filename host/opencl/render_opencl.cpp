@@ -16,9 +16,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <optional>
 
 #include "kernels/camera.h"
+#include "opencl/device_profile.h"
 #include "opencl/device_scene.h"
 #include "opencl/kernels.h"
 #include "opencl/ray_queues.h"
@@ -58,15 +60,16 @@ class Wavefront {
                       (options_.naive_intersection ? ", naive intersection" : "");
       check_gbuffer_options(options_);
       features_ = scene_features(scene_, sc_);
+      refuse_known_faults();
       secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
       if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
-      build_kernels();
-      upload_scene();
       auto [w, h] = render_size(scene_, options_);
       camera_ = render_camera(scene_, options_, w, h);
       filter_ = render_filter(scene_, options_);
       spp_ = camera_.spp;
       sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
+      build_kernels();
+      upload_scene();
       // Chunks sized for the whole image, whatever the region: the same chunks as a whole render on this device.
       allocate(size_t(w) * size_t(h));
     } catch (const cl::Error& e) {
@@ -143,6 +146,12 @@ class Wavefront {
 
   uint shadow_slots() const { return sc_.shadow_slots; }
 
+  void refuse_known_faults() const {
+    bool packets = options_.choices.traversal == Traversal::packets;
+    std::string fault = known_driver_fault(cl_.device, features_, !scene_.textures.empty(), packets);
+    if (!fault.empty() && !known_fault_allowed()) throw RuntimeError(fault);
+  }
+
   // The radiance of the camera rays through image points (adaptive supersampling), in chunks.
   std::vector<float3> trace_points(const std::vector<float4>& points) {
     cl_.doing = "uploading adaptive sample points";
@@ -216,12 +225,20 @@ class Wavefront {
     v.naive_intersection = options_.naive_intersection;
     v.extra = options_.extra_build_options;
     media_ = (stats_.features & FEATURE_REFRACTION) != 0;  // the variant keeps medium stacks
-    packets_ = options_.packets && v.has_packets();
-    kernels_.emplace(cl_, v, options_.kernel_cache,
-                     std::initializer_list<Stage>{Stage::generate_camera_rays, Stage::intersect_closest,
-                                                  Stage::shade_surface, Stage::intersect_shadow, Stage::accumulate,
-                                                  Stage::compact_rays, Stage::reconstruct});
+    profile_ = device_profile(cl_, options_.choices);
+    stats_.profile = profile_.describe();
+    v.packets = profile_.packets;  // a single-ray device builds no packet kernels
+    v.no_auto_vectorize = profile_.no_auto_vectorize;
+    packets_ = v.has_packets();
+    // Only the programs this render launches: compaction with secondary rays, reconstruction for gathering filters.
+    std::vector<Stage> stages{Stage::generate_camera_rays, Stage::intersect_closest, Stage::shade_surface,
+                              Stage::intersect_shadow, Stage::accumulate};
+    if (secondary_) stages.push_back(Stage::compact_rays);
+    if (sample_slots_ > 1 && !options_.adaptive.on) stages.push_back(Stage::reconstruct);
+    kernels_.emplace(cl_, v, options_.kernel_cache, stages);
+    kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     stats_.kernel_build_ms = kernels_->build_ms();
+    for (auto& [stage, ms] : kernels_->program_build_ms()) stats_.program_build_ms.emplace_back(stage_name(stage), ms);
   }
 
   void upload_scene() {
@@ -244,6 +261,7 @@ class Wavefront {
     QueuePlan plan;
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
+    plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);
     cl_.doing = "allocating the ray counters";
     counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
@@ -404,6 +422,7 @@ class Wavefront {
   RenderStats& stats_;
   SceneConstants sc_;
   OpenClSession cl_;
+  DeviceProfile profile_;
   std::optional<Kernels> kernels_;
   DeviceGeometry geometry_;
   std::vector<Light> lights_;  // render_lights

@@ -101,7 +101,8 @@ std::string describe_missing(const std::vector<Part>& parts, const std::vector<i
     const std::string* t = p.file.attribute("raytree:tile");
     TileIndex ti;
     char slash = 0, rest = 0;
-    if (!t || std::sscanf(t->c_str(), "%d%c%d%c", &ti.index, &slash, &ti.count, &rest) != 3 || (n >= 0 && ti.count != n))
+    if (!t || std::sscanf(t->c_str(), "%d%c%d%c", &ti.index, &slash, &ti.count, &rest) != 3 ||
+        (n >= 0 && ti.count != n))
       return msg;
     n = ti.count;
     present.insert(ti.index);
@@ -131,10 +132,21 @@ std::string scene_hash(const Scene& s) {
     f.add_vector(t.texels);
   }
   const CameraSpec& c = s.camera;
-  double camera[] = {c.position.x,          c.position.y,          c.position.z,         c.look_at.x,
-                     c.look_at.y,           c.look_at.z,           c.up.x,               c.up.y,
-                     c.up.z,                c.fov_deg,             double(c.width),      double(c.height),
-                     c.frame_half_extent.x, c.frame_half_extent.y, c.frame_half_extent.z};
+  double camera[] = {c.position.x,
+                     c.position.y,
+                     c.position.z,
+                     c.look_at.x,
+                     c.look_at.y,
+                     c.look_at.z,
+                     c.up.x,
+                     c.up.y,
+                     c.up.z,
+                     c.fov_deg,
+                     double(c.width),
+                     double(c.height),
+                     c.frame_half_extent.x,
+                     c.frame_half_extent.y,
+                     c.frame_half_extent.z};
   f.add_value(camera);
   double rest[] = {s.background.x,
                    s.background.y,
@@ -189,8 +201,7 @@ ImageAttributes part_attributes(const Scene& scene, const RenderOptions& o, cons
                        {"raytree:image", std::to_string(w) + "x" + std::to_string(h)},
                        {"raytree:settings", scene_settings(scene, o)},
                        {"raytree:region", format_rect(render_region(scene, o))}};
-  if (tile.count > 0)
-    a.push_back({"raytree:tile", std::to_string(tile.index) + "/" + std::to_string(tile.count)});
+  if (tile.count > 0) a.push_back({"raytree:tile", std::to_string(tile.index) + "/" + std::to_string(tile.count)});
   a.push_back({"raytree:scene", scene.path});
   a.push_back({"raytree:backend", backend});
   a.push_back({"raytree:device", device});
@@ -252,8 +263,7 @@ void merge_parts(const std::vector<std::string>& paths, const std::string& out, 
         throw InputError(p.path + ": not a part of the same render as " + first.path + ": its " + name + " is '" + a +
                          "', not '" + b + "'");
     }
-    if (p.file.channels.names != names)
-      throw InputError(p.path + ": its channels differ from those of " + first.path);
+    if (p.file.channels.names != names) throw InputError(p.path + ": its channels differ from those of " + first.path);
     int fw = p.file.frame.is_region() ? p.file.frame.full_width : p.file.frame.width;
     int fh = p.file.frame.is_region() ? p.file.frame.full_height : p.file.frame.height;
     if (fw != w || fh != h || p.rect.x0 < 0 || p.rect.y0 < 0 || p.rect.x1 > w || p.rect.y1 > h)

@@ -48,10 +48,12 @@ PixelRect render_region(const Scene& scene, const RenderOptions& o) {
   if (a.on && a.max_samples > 0 && !(r == all)) {
     long long side = (1ll << std::clamp(a.depth, 0, 8)) + 1, full = side * side;
     if (a.max_samples < full)
-      throw InputError("a region render with --aa adaptive needs no cap (--spp) or one of at least (2^depth + 1)^2 "
-                       "samples (--spp " + std::to_string(full) + " at --aa-depth " + std::to_string(a.depth) +
-                       "): under a smaller cap a pixel's splits depend on its neighbours' charges, and theirs on "
-                       "their neighbours', without bound");
+      throw InputError(
+          "a region render with --aa adaptive needs no cap (--spp) or one of at least (2^depth + 1)^2 "
+          "samples (--spp " +
+          std::to_string(full) + " at --aa-depth " + std::to_string(a.depth) +
+          "): under a smaller cap a pixel's splits depend on its neighbours' charges, and theirs on "
+          "their neighbours', without bound");
   }
   return r;
 }
@@ -142,8 +144,7 @@ void cover_points(CoverageGrid& grid, const Projector& proj, const glm::dvec3* p
 
 void cover_box(CoverageGrid& grid, const Projector& proj, float4 lo, float4 hi, double f) {
   glm::dvec3 c[8];
-  for (int k = 0; k < 8; ++k)
-    c[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
+  for (int k = 0; k < 8; ++k) c[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
   cover_points(grid, proj, c, 8, f);
 }
 

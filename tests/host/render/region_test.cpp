@@ -71,9 +71,9 @@ Image expect_regions_match(Regions& r, const Scene& s, int n, const std::string&
   Image whole = r.render(all);
   std::vector<PixelRect> regions = tile_plan(s, r.options(), n);
   int w = all.x1, h = all.y1;
-  regions.push_back({w - 5, 0, w, h});                       // the right border
-  regions.push_back({w / 3, h / 2, w / 3 + 1, h / 2 + 1});   // one pixel
-  regions.push_back({0, h - 1, w, h});                       // the last row
+  regions.push_back({w - 5, 0, w, h});                      // the right border
+  regions.push_back({w / 3, h / 2, w / 3 + 1, h / 2 + 1});  // one pixel
+  regions.push_back({0, h - 1, w, h});                      // the last row
   regions.push_back({w / 4, h / 4, 3 * w / 4, 3 * h / 4});  // the middle
   for (const PixelRect& p : regions)
     EXPECT_EQ(differing_pixels(whole, p, r.render(p)), 0u) << what << ", region " << format_rect(p);
@@ -172,8 +172,9 @@ TEST(Region, PacketsAndSingleRaysGiveTheSameImage) {
     Scene s = test::load_render_ready(std::string(RAYTREE_SCENES) + "/" + name);
     RenderOptions o;
     fit(s, o, 96, 72);
+    o.choices.traversal = Traversal::packets;
     Image packets = render_opencl(s, o);
-    o.packets = false;
+    o.choices.traversal = Traversal::single;
     Image single = render_opencl(s, o);
     EXPECT_EQ(differing_pixels(packets, whole_image(s, o), single), 0u) << name;
   }
