@@ -27,7 +27,9 @@ add_executable(raytree_tests
   host/render/adaptive_test.cpp
   host/render/filter_test.cpp
   host/render/gbuffer_test.cpp
+  host/farm/render_devices_test.cpp
   host/render/many_spheres_test.cpp
+  host/render/part_test.cpp
   host/render/region_test.cpp
   host/render/render_test.cpp
   host/render/sampling_test.cpp
@@ -62,6 +64,11 @@ endif()
 gtest_discover_tests(raytree_tests
   DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT ${RAYTREE_TEST_TIMEOUT} ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
+
+# The render farm on a private single-node Slurm cluster (tests/slurm_farm.sh): exit 77, "skipped: ...", without
+# Slurm or root. Its tasks share the tests' kernel cache.
+add_test(NAME Farm.Slurm COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm_farm.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Farm.Slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
 
 # Formatting: every source as clang-format and .clang-format make it (tests/format.sh --fix repairs it).
 add_test(NAME Format.Clean COMMAND bash ${CMAKE_SOURCE_DIR}/tests/format.sh)
