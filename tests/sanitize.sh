@@ -4,13 +4,14 @@
 # Any ASan, LSan or UBSan report fails the test it happens in. The only suppressions are those of
 # tests/sanitizers/, each for a report proven to be inside PoCL, LLVM or the OpenCL ICD loader, with its reason.
 # --quick (for CI) leaves out the suites that only repeat host code the others run, on more or larger scenes:
-# Parity, Robustness, Determinism, ManySpheres, Bench and SceneFeatures.SpecializedKernels* (about 60% of the
-# suite's time under ASan; their numerical checks run in the normal ctest). Other arguments go to ctest.
+# Parity, Robustness, Determinism, ManySpheres, Bench, SceneFeatures.SpecializedKernels*, the region test over every
+# shipped scene and the Slurm farm (whose tasks run the CLI the others test; about 60% of the suite's time under
+# ASan; their numerical checks run in the normal ctest). Other arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 subset=()
 if [[ "${1:-}" == --quick ]]; then
-  subset=(-E '^(Parity|Robustness|Determinism|ManySpheres|Bench)\.|^SceneFeatures\.SpecializedKernels')
+  subset=(-E '^(Parity|Robustness|Determinism|ManySpheres|Bench)\.|^SceneFeatures\.SpecializedKernels|^Farm\.Slurm$|^Region/RegionOnScene\.EveryPixel')
   shift
 fi
 sup=$PWD/tests/sanitizers

@@ -98,21 +98,26 @@ double hit_factor(const Material& m, double shadow_slots) {
 
 class CoverageGrid {
  public:
-  CoverageGrid(CostMap& map, int w, int h) : map_(map), w_(w), h_(h), hit_(map.cost.size(), 0.0) {}
-  // Marks the cells the image-space box [x0, x1] x [y0, y1] (pixels) overlaps with the factor f.
-  void cover(double x0, double y0, double x1, double y1, double f) {
+  CoverageGrid(CostMap& map, int w, int h)
+      : map_(map), w_(w), h_(h), hit_(map.cost.size(), 0.0), count_(map.cost.size(), 0.0) {}
+  // Marks the cells the image-space box [x0, x1] x [y0, y1] (pixels) overlaps with the factor f; `weight` > 0 counts
+  // it as that many primitives of the BVH there.
+  void cover(double x0, double y0, double x1, double y1, double f, double weight = 0.0) {
     if (!(x1 >= 0 && y1 >= 0 && x0 <= w_ && y0 <= h_)) return;
     int cx0 = cell_of(x0, map_.cells_x), cx1 = cell_of(x1, map_.cells_x);
     int cy0 = cell_of(y0, map_.cells_y), cy1 = cell_of(y1, map_.cells_y);
     for (int cy = cy0; cy <= cy1; ++cy)
       for (int cx = cx0; cx <= cx1; ++cx) {
-        double& v = hit_[size_t(cy) * size_t(map_.cells_x) + size_t(cx)];
-        v = std::max(v, f);
+        size_t i = size_t(cy) * size_t(map_.cells_x) + size_t(cx);
+        hit_[i] = std::max(hit_[i], f);
+        count_[i] += weight;
       }
   }
-  void cover_all(double f) { cover(0, 0, w_, h_, f); }
+  void cover_all(double f, double weight) { cover(0, 0, w_, h_, f, weight); }
+  // A hit costs its factor, and more where many primitives' bounds overlap: the deeper and busier traversal there
+  // (a quarter more per doubling of the primitives).
   void finish() {
-    for (size_t i = 0; i < hit_.size(); ++i) map_.cost[i] = 1.0 + hit_[i];
+    for (size_t i = 0; i < hit_.size(); ++i) map_.cost[i] = 1.0 + hit_[i] * (1.0 + 0.25 * std::log2(1.0 + count_[i]));
   }
 
  private:
@@ -121,12 +126,12 @@ class CoverageGrid {
   }
   CostMap& map_;
   int w_, h_;
-  std::vector<double> hit_;
+  std::vector<double> hit_, count_;
 };
 
 // Covers the projected bounds of the points p[0, n) (the corners of a primitive's bounds): all of the image when
 // some lie behind the eye and some in front, nothing when all are behind.
-void cover_points(CoverageGrid& grid, const Projector& proj, const glm::dvec3* p, int n, double f) {
+void cover_points(CoverageGrid& grid, const Projector& proj, const glm::dvec3* p, int n, double f, double weight) {
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   int behind = 0;
   for (int i = 0; i < n; ++i) {
@@ -138,14 +143,14 @@ void cover_points(CoverageGrid& grid, const Projector& proj, const glm::dvec3* p
     x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
   if (behind == n) return;
-  if (behind > 0) return grid.cover_all(f);
-  grid.cover(x0, y0, x1, y1, f);
+  if (behind > 0) return grid.cover_all(f, weight);
+  grid.cover(x0, y0, x1, y1, f, weight);
 }
 
 void cover_box(CoverageGrid& grid, const Projector& proj, float4 lo, float4 hi, double f) {
   glm::dvec3 c[8];
   for (int k = 0; k < 8; ++k) c[k] = glm::dvec3(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
-  cover_points(grid, proj, c, 8, f);
+  cover_points(grid, proj, c, 8, f, 1.0);
 }
 
 glm::dvec3 dvec(float4 v) { return glm::dvec3(v.x, v.y, v.z); }
@@ -190,7 +195,7 @@ CostMap estimate_cost(const Scene& scene, const RenderOptions& o) {
   for (size_t i = 0; i < scene.triangles.size(); i += stride) {
     const Triangle& t = scene.triangles[i];
     glm::dvec3 p[3] = {dvec(t.v0), dvec(t.v1), dvec(t.v2)};
-    cover_points(grid, proj, p, 3, factor(t.material));
+    cover_points(grid, proj, p, 3, factor(t.material), double(stride));
   }
   for (const Sphere& s : scene.spheres) {
     float r = s.center_radius.w;

@@ -42,7 +42,8 @@ PixelRect render_window(const Scene& scene, const RenderOptions& o);
 
 // The estimated cost of each pixel of the image, on a grid of cells of `cell` x `cell` pixels (cells_x x cells_y,
 // row by row): one for the camera ray, plus, where the projected bounds of some primitive (or a plane) cover the
-// cell, the cost of a hit (its shadow rays and, for mirrors and glass, its children). Deterministic: host arithmetic
+// cell, the cost of a hit (its shadow rays and, for mirrors and glass, its children; more where the bounds of many
+// primitives overlap, for the traversal). Deterministic: host arithmetic
 // on the loaded scene only.
 struct CostMap {
   int cell = 1, cells_x = 0, cells_y = 0;

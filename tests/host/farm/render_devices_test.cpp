@@ -54,10 +54,8 @@ TEST(Devices, TwoPoclDevicesGiveTheOneDeviceImage) {
     test::CliResult one =
         test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("one.exr") + kArgs + extra, kTwoPocl);
     ASSERT_EQ(one.code, 0) << one.out;
-    test::CliResult two =
-        test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("two.exr") + kArgs + extra +
-                              " --device all",
-                          kTwoPocl);
+    test::CliResult two = test::run_raytree(
+        "render " + scene("whitted.json") + " -o " + dir.path("two.exr") + kArgs + extra + " --device all", kTwoPocl);
     ASSERT_EQ(two.code, 0) << two.out;
     EXPECT_GT(worker_tiles(two.out, 2), 1) << two.out;
     std::vector<size_t> c = pixels_from(dir.path("two.exr"), {dir.path("one.exr")});
@@ -99,11 +97,11 @@ TEST(Devices, PoclAndIntelsRuntime) {
     size_t p = list.out.rfind("platform ", at);
     return std::to_string(std::atoi(list.out.c_str() + p + 9)) + ":0";
   };
-  ASSERT_EQ(test::run_raytree("render " + sc + " -o " + dir.path("intel.exr") + kArgs + "--device " +
-                                  device_of("Intel(R) OpenCL"),
-                              env)
-                .code,
-            0);
+  ASSERT_EQ(
+      test::run_raytree(
+          "render " + sc + " -o " + dir.path("intel.exr") + kArgs + "--device " + device_of("Intel(R) OpenCL"), env)
+          .code,
+      0);
   ASSERT_EQ(test::run_raytree("render " + sc + " -o " + dir.path("pocl.exr") + kArgs + "--device " +
                                   device_of("Portable Computing Language"),
                               env)
@@ -113,8 +111,7 @@ TEST(Devices, PoclAndIntelsRuntime) {
   ASSERT_EQ(r.code, 0) << r.out;
   worker_tiles(r.out, 2);
   std::vector<size_t> c = pixels_from(dir.path("mix.exr"), {dir.path("intel.exr"), dir.path("pocl.exr")});
-  std::cout << "pixels as Intel's runtime's: " << c[0] << ", as PoCL's only: " << c[1] << ", neither: " << c[2]
-            << "\n";
+  std::cout << "pixels as Intel's runtime's: " << c[0] << ", as PoCL's only: " << c[1] << ", neither: " << c[2] << "\n";
   EXPECT_EQ(c[2], 0u);
   Image a = read_image(dir.path("intel.exr")), b = read_image(dir.path("pocl.exr"));
   std::cout << "Intel's runtime against PoCL: largest difference " << max_abs_difference(a, b) << ", "
@@ -124,11 +121,12 @@ TEST(Devices, PoclAndIntelsRuntime) {
 TEST(Devices, BadListsExitTwo) {
   test::TempDir dir("devices-bad");
   for (std::string args : {"--device 0:0,0:0", "--device all,", "--device all --backend embree"}) {
-    test::CliResult r = test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("x.exr") + kArgs + args);
+    test::CliResult r =
+        test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("x.exr") + kArgs + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
   }
-  test::CliResult r = test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("x.exr") + kArgs +
-                                        "--device 0:0,9:9");
+  test::CliResult r =
+      test::run_raytree("render " + scene("whitted.json") + " -o " + dir.path("x.exr") + kArgs + "--device 0:0,9:9");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("no OpenCL device 9:9"), std::string::npos) << r.out;
 }

@@ -67,9 +67,9 @@ TEST_F(Parts, TilesMergeIntoTheWholeRender) {
   ASSERT_NE(t.attribute("raytree:settings"), nullptr);
   EXPECT_NE(t.attribute("raytree:settings")->find("spp=4 aa=jittered filter=gaussian"), std::string::npos)
       << *t.attribute("raytree:settings");
-  EXPECT_EQ(*t.attribute("raytree:region"),
-            std::to_string(t.frame.x0) + "," + std::to_string(t.frame.y0) + "," +
-                std::to_string(t.frame.x0 + t.frame.width) + "," + std::to_string(t.frame.y0 + t.frame.height));
+  EXPECT_EQ(*t.attribute("raytree:region"), std::to_string(t.frame.x0) + "," + std::to_string(t.frame.y0) + "," +
+                                                std::to_string(t.frame.x0 + t.frame.width) + "," +
+                                                std::to_string(t.frame.y0 + t.frame.height));
   EXPECT_EQ(t.attribute("raytree:scene_hash")->size(), 16u);
 
   test::CliResult r = merge(parts, "merged.exr");
@@ -94,7 +94,9 @@ TEST_F(Parts, RegionsFromTheEmbreePathMergeToo) {
 }
 
 TEST_F(Parts, MergeRefusesWhatWouldNotBeTheRender) {
-  for (int i : {0, 1, 3}) render("whitted.json", "t" + std::to_string(i) + ".exr", std::string(kSize) + " --tile " + std::to_string(i) + "/4");
+  for (int i : {0, 1, 3})
+    render("whitted.json", "t" + std::to_string(i) + ".exr",
+           std::string(kSize) + " --tile " + std::to_string(i) + "/4");
   // A missing tile: named, exit 2, nothing written.
   test::CliResult r = merge("t0.exr t1.exr t3.exr", "out.exr");
   EXPECT_EQ(r.code, 2) << r.out;
@@ -150,7 +152,8 @@ TEST_F(Parts, SkipExistingKeepsOnlyThisRendersPart) {
   EXPECT_EQ(fs::last_write_time(path("p.exr")), time);
   // Another tile, other settings, or a file that is not a part: rendered again.
   for (std::string other : {std::string(kSize) + " --tile 2/3", std::string(kSize) + " --tile 1/3 --depth 2"}) {
-    r = test::run_raytree("render " + scene("whitted.json") + " -o " + path("p.exr") + " " + other + " --skip-existing");
+    r = test::run_raytree("render " + scene("whitted.json") + " -o " + path("p.exr") + " " + other +
+                          " --skip-existing");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_EQ(r.out.find("kept"), std::string::npos) << other << ": " << r.out;
   }
@@ -163,8 +166,8 @@ TEST_F(Parts, SkipExistingKeepsOnlyThisRendersPart) {
 }
 
 TEST_F(Parts, BadRegionsAndTilesExitTwo) {
-  for (std::string args : {"--region 0,0,62,10", "--region 5,5,5,9", "--tile 3/3", "--tile 1/0", "--tile 0/3 --region 0,0,1,1",
-                           "--tile 5000/5000"}) {
+  for (std::string args : {"--region 0,0,62,10", "--region 5,5,5,9", "--tile 3/3", "--tile 1/0",
+                           "--tile 0/3 --region 0,0,1,1", "--tile 5000/5000"}) {
     test::CliResult r =
         test::run_raytree("render " + scene("whitted.json") + " -o " + path("x.exr") + " " + kSize + " " + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
