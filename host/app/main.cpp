@@ -234,7 +234,8 @@ int cmd_render(const RenderArgs& a) {
   RenderStats stats;
   std::vector<WorkerShare> shares;
   std::string selector = a.device;
-  if (selector.empty() && std::getenv("RAYTREE_DEVICE")) selector = std::getenv("RAYTREE_DEVICE");
+  if (selector.empty() && std::getenv("RAYTREE_DEVICE") && a.backend != "embree")
+    selector = std::getenv("RAYTREE_DEVICE");
   bool several = names_several_devices(selector);
   if (several && a.backend == "embree")
     throw InputError("--device '" + selector +
@@ -246,7 +247,10 @@ int cmd_render(const RenderArgs& a) {
     auto [w, h] = render_size(scene, o);
     img.x0 = region.x0, img.y0 = region.y0, img.full_width = w, img.full_height = h;
     for (auto& [name, value] : attributes)
-      if (name == "raytree:device") value = stats.device;
+      if (name == "raytree:device")
+        value = stats.device;
+      else if (name == "raytree:backend")
+        value = stats.backend;
   }
   write_image_and_aovs(a.out, img, gbuffer, aovs, attributes);
   if (a.stats) {

@@ -31,6 +31,7 @@
 #include "kernels/camera.h"
 #include "opencl/kernels.h"
 #include "opencl/program_loader.h"
+#include "util/atomic_file.h"
 #include "util/errors.h"
 
 namespace fs = std::filesystem;
@@ -162,7 +163,7 @@ void write_cached(const fs::path& path, const Measured& m) {
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
   fs::path tmp = path;
-  tmp += ".tmp" + std::to_string(::getpid());
+  tmp += unique_temp_suffix();  // tasks of a farm share the cache folder across hosts
   {
     std::ofstream out(tmp);
     out << kProfileVersion << '\n' << int(m.packets) << ' ' << m.single_mrays << ' ' << m.packet_mrays << '\n';
