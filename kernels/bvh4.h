@@ -1,10 +1,11 @@
-/* bvh4.h: closest-hit and any-hit traversal of one ray through the "Bvh4" layout (types.h: Bvh4Node), plus
- * the infinite planes that live beside it, and intersect_prim, the one per-primitive test every leaf calls
- * (bvh4_packet.h's packets too). Iterative, with a fixed-size private stack: an inner node pushes at most
- * three children, and the host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot
- * overflow. The four child boxes of a node are tested at once with the slab test of intersect.h's ray_box
- * in real4 lanes (the same operations in the same order, so the same answers).
- * Rays with non-finite or zero directions are answered as misses before any node is touched.
+/* bvh4.h: the scene's geometry as the kernels read it (SceneGeometry), and closest-hit and any-hit traversal of one
+ * ray through the "Bvh4" layout (types.h: Bvh4Node), plus the infinite planes that live beside it, and intersect_prim,
+ * the one per-primitive test every leaf calls (bvh4_packet.h's packets and the Embree path's user geometries too).
+ * Stages trace with scene_intersect, under which the host may put Embree.
+ * Iterative, with a fixed-size private stack: an inner node pushes at most three children, and the host builder
+ * refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot overflow. The four child boxes of a node are tested
+ * at once with the slab test of intersect.h's ray_box in real4 lanes (the same operations in the same order, so the
+ * same answers). Rays with non-finite or zero directions are answered as misses before any node is touched.
  *
  * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
  * primitives are hit at exactly the same distance (a shared edge, coplanar faces), the smaller reference wins,
@@ -13,46 +14,55 @@
 #ifndef RAYTREE_BVH4_H
 #define RAYTREE_BVH4_H
 
+#include "params.h"
 #include "sdf.h"
 #include "stages.h"
 
 #define BVH4_MAX_DEPTH 32
 #define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
 
+/* The members of SceneGeometry, written once, in the order of the kernels' parameters: a parameter list of
+ * kernels/params.h whose KIND(row of RT_PRIM_KINDS) entries stand for the buffer of each primitive kind (types.h),
+ * after prim_refs. The struct, SCENE_GEOMETRY_PARAMS and _ARGS, scene_geometry() and the host's upload and binding
+ * (host/opencl/device_scene.h: DeviceGeometry) are all made from it, so they cannot disagree. */
+/* clang-format off */
+#define SCENE_GEOMETRY_LIST(VALUE, BUFFER, KIND)                                                           \
+  BUFFER(const Bvh4Node, nodes)                                                                            \
+  VALUE(uint, num_nodes)                                                                                   \
+  BUFFER(const uint, prim_refs)                                                                            \
+  RT_PRIM_KINDS(KIND)                                                                                      \
+  VALUE(uint, num_planes)                                                                                  \
+  BUFFER(const SdfNode, sdf_nodes)                                                                         \
+  BUFFER(uint, sdf_counters) /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
+/* clang-format on */
+
+/* The host may put a traversal of its own under scene_intersect (the Embree path: host/embree/embree_scene.h), as
+ * Cycles puts Embree under its scene_intersect; every stage then runs unchanged over it. */
+HOST_ONLY(struct SceneGeometry;
+          typedef Hit(*HostTraversal)(const void* scene, const struct SceneGeometry* g, Ray ray, int any_hit);)
+
+/* SCENE_GEOMETRY_LIST's kind rows as the params.h entries they stand for. */
+#define SCENE_GEOMETRY_KIND_FIELD_(KIND, name, Type, field, feature, bounded, what) \
+  PARAM_FIELD_BUFFER_(const Type, field)
+#define SCENE_GEOMETRY_KIND_PARAM_(KIND, name, Type, field, feature, bounded, what) PARAM_BUFFER_(const Type, field)
+#define SCENE_GEOMETRY_KIND_NAME_(KIND, name, Type, field, feature, bounded, what) PARAM_NAME_(const Type, field)
+#define SCENE_GEOMETRY_KIND_ASSIGN_(KIND, name, Type, field, feature, bounded, what) PARAM_ASSIGN_(const Type, field)
+
 typedef struct SceneGeometry {
-  GLOBAL const Bvh4Node* nodes;
-  GLOBAL const uint* prim_refs;
-  GLOBAL const Triangle* triangles;
-  GLOBAL const Sphere* spheres;
-  GLOBAL const Plane* planes;
-  uint num_nodes;
-  uint num_planes;
-  GLOBAL const SdfObject* sdf_objects;
-  GLOBAL const SdfNode* sdf_nodes;
-  GLOBAL uint* sdf_counters; /* NUM_SDF_COUNTERS (types.h), or 0: marches are not counted */
+  SCENE_GEOMETRY_LIST(PARAM_FIELD_VALUE_, PARAM_FIELD_BUFFER_, SCENE_GEOMETRY_KIND_FIELD_)
+  HOST_ONLY(HostTraversal traversal = nullptr; /* null: the BVH above */ const void* traversal_scene = nullptr;)
 } SceneGeometry;
 
-/* The kernel parameters that make a SceneGeometry, in the order scene_geometry() takes them. */
-#define SCENE_GEOMETRY_PARAMS                                                                                         \
-  GLOBAL const Bvh4Node *nodes, uint num_nodes, GLOBAL const uint *prim_refs, GLOBAL const Triangle *triangles,       \
-      GLOBAL const Sphere *spheres, GLOBAL const Plane *planes, uint num_planes, GLOBAL const SdfObject *sdf_objects, \
-      GLOBAL const SdfNode *sdf_nodes, GLOBAL uint *sdf_counters
-#define SCENE_GEOMETRY_ARGS \
-  nodes, num_nodes, prim_refs, triangles, spheres, planes, num_planes, sdf_objects, sdf_nodes, sdf_counters
+/* The kernel parameters that make a SceneGeometry (a parameter group of kernels/stages.h), and the arguments that
+ * pass them on. */
+#define SCENE_GEOMETRY_PARAMS \
+  PARAMS_EXPAND_(SCENE_GEOMETRY_LIST(PARAM_VALUE_, PARAM_BUFFER_, SCENE_GEOMETRY_KIND_PARAM_))
+#define SCENE_GEOMETRY_ARGS PARAMS_EXPAND_(SCENE_GEOMETRY_LIST(PARAM_NAME_, PARAM_NAME_, SCENE_GEOMETRY_KIND_NAME_))
 
 INLINE SceneGeometry scene_geometry(SCENE_GEOMETRY_PARAMS) {
-  SceneGeometry g;
-  g.nodes = nodes;
-  g.num_nodes = num_nodes;
-  g.prim_refs = prim_refs;
-  g.triangles = triangles;
-  g.spheres = spheres;
-  g.planes = planes;
-  g.num_planes = num_planes;
-  g.sdf_objects = sdf_objects;
-  g.sdf_nodes = sdf_nodes;
-  g.sdf_counters = sdf_counters;
-  return g;
+  SceneGeometry s;
+  SCENE_GEOMETRY_LIST(PARAM_ASSIGN_, PARAM_ASSIGN_, SCENE_GEOMETRY_KIND_ASSIGN_)
+  return s;
 }
 
 INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
@@ -66,7 +76,7 @@ INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tm
 /* Tests one primitive; on a hit inside [tmin, *tmax] that is closer (hit_is_closer) updates *tmax and *hit. s: the
  * ray's triangle_ray(d). */
 INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
-  uint kind = ref >> PRIM_KIND_SHIFT, index = ref & PRIM_INDEX_MASK;
+  uint kind = prim_kind(ref), index = prim_index(ref);
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
@@ -100,7 +110,7 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
   int found = 0;
   for (uint i = 0; FEATURE(FEATURE_PLANES) && i < g.num_planes; ++i) {
     real t;
-    uint ref = (PRIM_PLANE << PRIM_KIND_SHIFT) | i;
+    uint ref = prim_ref(PRIM_PLANE, i);
     if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t) && hit_is_closer(t, ref, *tmax, hit->prim)) {
       *tmax = t;
       hit->t = (float)t;
@@ -215,6 +225,13 @@ INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
   if (intersect_planes(g, o, d, tmin, &tmax, &hit, any_hit) && any_hit) return hit;
   if (g.num_nodes != 0) bvh4_traverse(g, 0, o, d, safe_inverse3(d), tmin, &tmax, &hit, any_hit);
   return hit;
+}
+
+/* The closest hit of a ray in the scene (any_hit: some hit, PRIM_NONE if there is none), as every stage traces:
+ * the BVH, or on the host the traversal the geometry carries (SceneGeometry.traversal: Embree). */
+INLINE Hit scene_intersect(SceneGeometry g, Ray ray, int any_hit) {
+  HOST_ONLY(if (g.traversal) return g.traversal(g.traversal_scene, &g, ray, any_hit);)
+  return intersect_bvh4(g, ray, any_hit);
 }
 
 #endif /* RAYTREE_BVH4_H */

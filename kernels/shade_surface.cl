@@ -7,6 +7,7 @@
  * (gbuffer_sample_index, camera.h's camera_gbuffer_sample) also writes its primary hit to its pixel's slot of
  * gbuffer, counted in the frame window (gbuffer.h).
  */
+#include "accumulate.h"
 #include "gbuffer.h"
 #include "shade.h"
 #include "stages.h"

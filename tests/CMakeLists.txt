@@ -7,9 +7,11 @@ include(GoogleTest)
 add_executable(raytree_tests
   offset_scenes.cpp
   robustness_cases.cpp
+  kernels/accumulate_test.cpp
   kernels/bvh4_packet_test.cpp
   kernels/camera_test.cpp
   kernels/cone_test.cpp
+  kernels/intersect_shadow_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
   kernels/refraction_test.cpp
@@ -18,6 +20,9 @@ add_executable(raytree_tests
   kernels/surface_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
+  host/app/view_test.cpp
+  host/app/view_ui_test.cpp
+  host/embree/embree_scene_test.cpp
   host/opencl/device_profile_test.cpp
   host/opencl/faults_test.cpp
   host/opencl/program_loader_test.cpp
@@ -31,11 +36,13 @@ add_executable(raytree_tests
   host/render/many_spheres_test.cpp
   host/render/part_test.cpp
   host/render/region_test.cpp
+  host/render/progressive_pass_test.cpp
   host/render/render_test.cpp
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp
   host/scene/default_camera_test.cpp
   host/scene/floating_origin_test.cpp
+  host/scene/kinds_test.cpp
   host/scene/mesh_normals_test.cpp
   host/scene/mesh_obj_test.cpp
   host/scene/mesh_ply_test.cpp

@@ -8,26 +8,28 @@
 
 namespace raytree {
 
-// The Embree path ready to render regions of one scene (render/region.h): the Embree scene is built once, by the
-// constructor. Each render gives the pixels of a region inside the image, each a pure function of its own samples
-// (and those of the margin its filter reads), and their G-buffer into options.gbuffer when that is set; stats gets
-// each render's rays and times added. scene and options must outlive it.
+// Renders on the Embree path, keeping across renders what does not depend on the camera: the Embree device and
+// scene (its BVH, built here) and the host shading data (rebuilt when the light samples change). Each render
+// takes its own options and reads scene.camera anew; the scene's geometry, materials and lights must not change
+// while the renderer lives, and the scene must outlive it. Each render gives the pixels of the options' region
+// (render/region.h; the whole image by default), each a pure function of its own samples (and those of the margin its
+// filter reads), and their G-buffer into options.gbuffer when that is set. One render at a time (the farm's workers,
+// farm/render_devices.h, keep one each).
 class EmbreeRenderer {
  public:
-  EmbreeRenderer(const Scene& scene, const RenderOptions& options, RenderStats& stats);
+  explicit EmbreeRenderer(const Scene& scene);
   ~EmbreeRenderer();
-  Image render(const PixelRect& region);
+  EmbreeRenderer(const EmbreeRenderer&) = delete;
+  EmbreeRenderer& operator=(const EmbreeRenderer&) = delete;
+  Image render(const RenderOptions& options, RenderStats* stats = nullptr);
 
  private:
-  struct Setup;
+  struct Session;
   const Scene& scene_;
-  const RenderOptions& options_;
-  RenderStats& stats_;
-  std::unique_ptr<Setup> setup_;
-  unsigned long long sdf_seen_[NUM_SDF_COUNTERS] = {};
+  std::unique_ptr<Session> session_;
 };
 
-// The options' region (render/region.h: render_region).
+// One render (the options' region) on a fresh EmbreeRenderer.
 Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
 
 }  // namespace raytree

@@ -46,6 +46,17 @@ void place(const Image& part, const PixelRect& t, const PixelRect& region, Image
               out.at(t.x0 - region.x0, y - region.y0));
 }
 
+// Adds one tile's stats to its worker's: the rays and stage times summed, the device and its build and upload
+// times (the same for every tile of a worker's session) kept.
+void add_tile(RenderStats& worker, const RenderStats& tile) {
+  worker.add_render(tile);
+  worker.backend = tile.backend, worker.device = tile.device, worker.features = tile.features;
+  worker.kernel_build_ms = std::max(worker.kernel_build_ms, tile.kernel_build_ms);
+  worker.upload_ms = std::max(worker.upload_ms, tile.upload_ms);
+  worker.geometry_bytes = std::max(worker.geometry_bytes, tile.geometry_bytes);
+  worker.texture_bytes = std::max(worker.texture_bytes, tile.texture_bytes);
+}
+
 void place(const GBuffer& part, const PixelRect& t, const PixelRect& region, GBuffer& out) {
   for (int y = t.y0; y < t.y1; ++y)
     for (int x = t.x0; x < t.x1; ++x)
@@ -130,7 +141,7 @@ Image render_on_devices(const Scene& scene, const RenderOptions& options, const 
   auto t1 = std::chrono::steady_clock::now();
   auto work = [&](size_t k) {
     try {
-      RenderOptions o = options;  // outlives the renderer, which keeps a reference
+      RenderOptions o = options;  // each tile's: its region, the shared BVH, this worker's G-buffer
       o.progress = false;
       o.bvh = &bvh;
       o.gbuffer = options.gbuffer ? &gbuffers[k] : nullptr;
@@ -139,15 +150,21 @@ Image render_on_devices(const Scene& scene, const RenderOptions& options, const 
       auto ts = std::chrono::steady_clock::now();
       std::unique_ptr<OpenClRenderer> cl;
       std::unique_ptr<EmbreeRenderer> em;
-      if (workers[k] == "embree")
-        em = std::make_unique<EmbreeRenderer>(scene, o, worker_stats[k]);
-      else
-        cl = std::make_unique<OpenClRenderer>(scene, o, workers[k], worker_stats[k]);
+      if (workers[k] == "embree") {
+        em = std::make_unique<EmbreeRenderer>(scene);  // builds the Embree scene
+      } else {
+        cl = std::make_unique<OpenClRenderer>(scene, workers[k]);
+        cl->prepare(o, &worker_stats[k]);  // builds (or loads) the kernels and uploads the scene
+      }
       share[k].start_ms = ms_since(ts);
       share[k].device = worker_stats[k].device;
       for (size_t i = next++; i < tiles.size() && !failed; i = next++) {
         auto tr = std::chrono::steady_clock::now();
-        Image part = em ? em->render(tiles[i]) : cl->render(tiles[i]);
+        o.region = tiles[i];
+        RenderStats tile_stats;
+        Image part = em ? em->render(o, &tile_stats) : cl->render(o, &tile_stats);
+        add_tile(worker_stats[k], tile_stats);
+        if (share[k].device.empty()) share[k].device = tile_stats.device;
         place(part, tiles[i], region, out);
         if (o.gbuffer) place(*o.gbuffer, tiles[i], region, *options.gbuffer);
         share[k].render_ms += ms_since(tr);

@@ -5,7 +5,8 @@
 // and, for filters wider than the one-pixel box, accumulate keeps one frame slot per camera sample and a last
 // stage, reconstruct, gathers each pixel from the samples around it (kernels/filter.h). The memory is sized by
 // RayQueues (opencl/ray_queues.h: chunks, depth first); kernels are bound and launched by Kernels
-// (opencl/kernels.h). Only counts are read back between waves.
+// (opencl/kernels.h). Only counts are read back between waves. A Wavefront is one render; what outlives it (the
+// device, the programs, the uploaded scene) is the OpenClRenderer's Session, which render_opencl uses once.
 //
 // A render covers a region of the image (render/region.h): the camera rays of its window (the region and the
 // margin its filter reads) are generated with their pixels' indices in the whole image, the frame holds the window,
@@ -19,6 +20,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "kernels/accumulate.h"
 #include "kernels/camera.h"
 #include "opencl/device_profile.h"
 #include "opencl/device_scene.h"
@@ -33,6 +35,20 @@
 #include "util/run_limits.h"
 
 namespace raytree {
+
+// What an OpenClRenderer keeps across renders (render_opencl.h).
+struct OpenClRenderer::Session {
+  explicit Session(const std::string& device) : cl(device) {}
+  OpenClSession cl;
+  std::optional<Kernels> kernels;  // rebuilt when a render needs another variant or a program they lack
+  bool uploaded = false;           // geometry holds the scene's BVH and primitives
+  DeviceGeometry geometry;
+  int light_samples = -1;     // the RenderOptions::light_samples of lights and shading; -1: none uploaded yet
+  std::vector<Light> lights;  // render_lights, kept alive for the upload
+  DeviceShadingData shading;
+  double shading_upload_ms = 0.0;
+};
+
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t) {
@@ -46,69 +62,84 @@ FrameWindow frame_window(const PixelRect& r, int image_width) {
   return w;
 }
 
-}  // namespace
-
 class Wavefront {
  public:
-  Wavefront(const Scene& scene, const RenderOptions& options, RenderStats& stats, const std::string& device)
-      : scene_(scene), options_(options), stats_(stats), sc_(render_constants(scene, options)), cl_(device) {}
+  Wavefront(OpenClRenderer::Session& session, const Scene& scene, const RenderOptions& options, RenderStats& stats)
+      : scene_(scene),
+        options_(options),
+        stats_(stats),
+        sc_(render_constants(scene, options)),
+        session_(session),
+        cl_(session.cl),
+        kernels_(session.kernels),
+        geometry_(session.geometry),
+        lights_(session.lights),
+        shading_(session.shading) {}
 
-  // Builds (or loads) the kernels and uploads the scene, once for every region rendered after.
-  void prepare() {
+  // The pixels of the options' region (render/region.h: render_region; the whole image by default), and their
+  // G-buffer into options.gbuffer if asked for.
+  Image render() {
     try {
-      stats_.device = cl_.describe() + (options_.double_precision ? ", float64" : "") +
-                      (options_.naive_intersection ? ", naive intersection" : "");
-      check_gbuffer_options(options_);
-      features_ = scene_features(scene_, sc_);
-      refuse_known_faults();
-      secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
-      if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
-      auto [w, h] = render_size(scene_, options_);
-      camera_ = render_camera(scene_, options_, w, h);
-      filter_ = render_filter(scene_, options_);
-      spp_ = camera_.spp;
-      sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
-      build_kernels();
-      upload_scene();
-      // Chunks sized for the whole image, whatever the region: the same chunks as a whole render on this device.
-      allocate(size_t(w) * size_t(h));
+      PixelRect region = render_region(scene_, options_);
+      prepare();
+      return render_pixels(region);
     } catch (const cl::Error& e) {
       cl_.fail(e);
     }
   }
 
-  // The pixels of `region` (inside the image), and its G-buffer into options.gbuffer if asked for.
-  Image render(const PixelRect& region) {
+  // Only what a render does before its first ray: the kernels built (or loaded) and the scene uploaded, into the
+  // session (OpenClRenderer::prepare).
+  void prepare_only() {
     try {
-      return render_region(region);
+      prepare();
     } catch (const cl::Error& e) {
       cl_.fail(e);
     }
   }
-
-  std::string device_name() const { return cl_.device.name; }
-  size_t chunk() const { return queues_->chunk(); }
 
  private:
-  Image render_region(const PixelRect& region) {
+  void prepare() {
+    stats_.device = cl_.describe() + (options_.double_precision ? ", float64" : "") +
+                    (options_.naive_intersection ? ", naive intersection" : "");
+    check_gbuffer_options(options_);
+    features_ = scene_features(scene_, sc_);
+    refuse_known_faults();
+    secondary_ = (features_ & (FEATURE_REFLECTION | FEATURE_REFRACTION)) != 0;
+    if (!secondary_) sc_.max_depth = 0;  // nothing can spawn a child: the kernels then write no child slots
+    auto [w, h] = render_size(scene_, options_);
+    camera_ = render_camera(scene_, options_, w, h);
+    filter_ = render_filter(scene_, options_);
+    spp_ = camera_traced_samples(camera_);  // the rays per pixel: camera_.spp, or 1 in a progressive pass
+    sample_slots_ = filter_gathers(filter_) ? spp_ : 1;
+    build_kernels();
+    upload_scene();
+  }
+
+  Image render_pixels(const PixelRect& region) {
     auto [w, h] = render_size(scene_, options_);
     int m = render_margin(scene_, options_);
     PixelRect win{std::max(0, region.x0 - m), std::max(0, region.y0 - m), std::min(w, region.x1 + m),
                   std::min(h, region.y1 + m)};
     window_ = frame_window(win, w);
     size_t pixels = win.pixels();
+    // Chunks sized for the whole image, whatever the region: the same chunks as a whole render on this device.
+    allocate(size_t(w) * size_t(h));
+
     auto t0 = std::chrono::steady_clock::now();
     if (options_.adaptive.on) {
       Image img = adaptive_supersample(
           win, options_.adaptive, [&](const std::vector<float4>& p) { return trace_points(p); }, stats_);
-      stats_.render_ms += ms_since(t0);
+      stats_.render_ms = ms_since(t0);
       read_counters();
+      finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
       return crop(img, win, region);
     }
     allocate_frame(pixels);
     Progress progress(options_.progress);
     size_t batch = queues_->chunk() / spp_;  // whole pixels: a pixel's samples never straddle two batches
     for (size_t first = 0; first < pixels; first += batch) {
+      stop_if_cancelled();
       uint count = uint(std::min(batch, pixels - first));
       generate_camera_rays(uint(first), count);
       trace_wave(0, count * spp_);
@@ -123,11 +154,9 @@ class Wavefront {
       img = crop(read_frame(win.width(), win.height(), frame_), win, region);
     }
     read_gbuffer(win, region);
-    stats_.render_ms += ms_since(t0);
-    stats_.primary_rays += pixels * spp_;
-    stats_.samples_per_pixel_mean = double(spp_);
-    stats_.samples_per_pixel_max = int(spp_);
+    stats_.render_ms = ms_since(t0);
     read_counters();
+    finish_render_stats(stats_, scene_, options_, pixels, spp_, sc_.max_depth);
     return img;
   }
 
@@ -145,6 +174,15 @@ class Wavefront {
   }
 
   uint shadow_slots() const { return sc_.shadow_slots; }
+
+  // RenderOptions::cancel: drains the queue (the session stays usable) and throws RenderCancelled.
+  void stop_if_cancelled() {
+    if (!render_cancelled(options_)) return;
+    cl_.queue.finish();
+    kernels_->collect_times();
+    if (features_ & FEATURE_SDF) read_sdf_counters();  // leave the session's counters at zero
+    throw RenderCancelled();
+  }
 
   void refuse_known_faults() const {
     bool packets = options_.choices.traversal == Traversal::packets;
@@ -202,6 +240,7 @@ class Wavefront {
   // Traces the `count` rays of wave `wave`'s queue, chunk by chunk (chunk_end), each chunk's children depth-first.
   void trace_wave(size_t wave, uint count) {
     for (uint off = 0, next = 0; off < count; off = next) {
+      stop_if_cancelled();
       next = chunk_end(wave, off, count);
       uint n = next - off;
       RayQueue& q = queues_->wave(wave);
@@ -235,26 +274,40 @@ class Wavefront {
                               Stage::intersect_shadow, Stage::accumulate};
     if (secondary_) stages.push_back(Stage::compact_rays);
     if (sample_slots_ > 1 && !options_.adaptive.on) stages.push_back(Stage::reconstruct);
-    kernels_.emplace(cl_, v, options_.kernel_cache, stages);
+    // The session's programs serve while their variant is this render's and they hold every program it launches;
+    // a rebuild of the same variant keeps the programs it had, so renders that alternate (a gathering filter or
+    // not) do not rebuild each time.
+    bool same_variant = kernels_ && kernel_build_options(kernels_->variant()) == kernel_build_options(v);
+    std::vector<Stage> built;
+    if (same_variant)
+      for (const auto& [stage, ms] : kernels_->program_build_ms()) built.push_back(stage);
+    bool missing = false;
+    for (Stage st : stages)
+      if (std::find(built.begin(), built.end(), st) == built.end()) missing = true, built.push_back(st);
+    if (!same_variant || missing) kernels_.emplace(cl_, v, options_.kernel_cache, built);
     kernels_->set_work_groups(profile_.item_group, profile_.packet_group, profile_.gpu_shape);
     stats_.kernel_build_ms = kernels_->build_ms();
     for (auto& [stage, ms] : kernels_->program_build_ms()) stats_.program_build_ms.emplace_back(stage_name(stage), ms);
   }
 
+  // Once per session; the shading data again when the light samples change.
   void upload_scene() {
-    geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality, options_.bvh);
+    if (!session_.uploaded) geometry_ = upload_geometry(cl_, scene_, options_.bvh_quality, options_.bvh);
+    session_.uploaded = true;
     stats_.bvh_build_ms = geometry_.build_ms;
     stats_.bvh_flatten_ms = geometry_.flatten_ms;
     stats_.bvh_depth = geometry_.bvh_depth;
     stats_.bvh_nodes = geometry_.num_nodes;
     stats_.geometry_bytes = geometry_.bytes;
-    stats_.max_depth = int(sc_.max_depth);
-    stats_.min_weight = render_min_weight(scene_, options_);
-    auto t0 = std::chrono::steady_clock::now();
-    lights_ = render_lights(scene_, options_);
-    shading_ = upload_shading_data(cl_, scene_, lights_);
+    if (session_.light_samples != options_.light_samples) {
+      auto t0 = std::chrono::steady_clock::now();
+      lights_ = render_lights(scene_, options_);
+      shading_ = upload_shading_data(cl_, scene_, lights_);
+      session_.light_samples = options_.light_samples;
+      session_.shading_upload_ms = ms_since(t0);
+    }
     stats_.texture_bytes = shading_.texel_bytes;
-    stats_.upload_ms = geometry_.upload_ms + ms_since(t0);
+    stats_.upload_ms = geometry_.upload_ms + session_.shading_upload_ms;
   }
 
   void allocate(size_t pixels) {
@@ -388,9 +441,7 @@ class Wavefront {
   void read_sdf_counters() {
     uint c[NUM_SDF_COUNTERS];
     read_and_reset_sdf_counters(cl_, geometry_, c);
-    unsigned long long wide[NUM_SDF_COUNTERS];
-    for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
-    stats_.add_sdf_counters(wide);
+    stats_.add_sdf_counters(c);
   }
 
   // Every pixel's G-buffer sample writes its pixel (a miss too), so the buffer needs no clearing. The window's
@@ -408,12 +459,10 @@ class Wavefront {
             all[size_t(y - win.y0) * size_t(win.width()) + size_t(x - win.x0)];
   }
 
-  // Adds the counters to the stats and zeroes them (for the next region).
   void read_counters() {
     cl_.doing = "reading the ray counters";
     uint c[NUM_COUNTERS];
     cl_.queue.enqueueReadBuffer(counters_, CL_TRUE, 0, sizeof c, c);
-    cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
     stats_.add_counters(c);
   }
 
@@ -421,12 +470,13 @@ class Wavefront {
   const RenderOptions& options_;
   RenderStats& stats_;
   SceneConstants sc_;
-  OpenClSession cl_;
-  DeviceProfile profile_;
-  std::optional<Kernels> kernels_;
-  DeviceGeometry geometry_;
-  std::vector<Light> lights_;  // render_lights
-  DeviceShadingData shading_;
+  OpenClRenderer::Session& session_;
+  OpenClSession& cl_;
+  DeviceProfile profile_;  // this render's (device_profile: the same for the device unless the choices differ)
+  std::optional<Kernels>& kernels_;
+  DeviceGeometry& geometry_;
+  std::vector<Light>& lights_;  // render_lights
+  DeviceShadingData& shading_;
   std::optional<RayQueues> queues_;
   Camera camera_{};
   Filter filter_{};
@@ -436,31 +486,42 @@ class Wavefront {
   bool secondary_ = false;
   bool media_ = false;    // the kernel variant keeps medium stacks (FEATURE_REFRACTION)
   bool packets_ = false;  // camera rays and their shadow rays in packets (float32, robust intersection only)
-  uint spp_ = 1;
+  uint spp_ = 1;          // camera rays per pixel (camera_traced_samples)
   cl::Buffer counters_, frame_, image_;
   cl::Buffer gbuffer_;  // only when options_.gbuffer
 };
 
-OpenClRenderer::OpenClRenderer(const Scene& scene, const RenderOptions& options, const std::string& device,
-                               RenderStats& stats) {
-  stats.backend = "opencl";
-  auto [w, h] = render_size(scene, options);
-  check_image_size(w, h);
-  wavefront_ = std::make_unique<Wavefront>(scene, options, stats, device);
-  wavefront_->prepare();
-}
+}  // namespace
+
+OpenClRenderer::OpenClRenderer(const Scene& scene, const std::string& device)
+    : scene_(scene), session_(std::make_unique<Session>(device)) {}
 
 OpenClRenderer::~OpenClRenderer() = default;
 
-Image OpenClRenderer::render(const PixelRect& region) { return wavefront_->render(region); }
+std::string OpenClRenderer::device() const { return session_->cl.describe(); }
 
-std::string OpenClRenderer::device_name() const { return wavefront_->device_name(); }
-
-Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+Image OpenClRenderer::render(const RenderOptions& options, RenderStats* stats) {
   RenderStats local;
   RenderStats& s = stats ? *stats : local;
-  PixelRect region = render_region(scene, options);
-  return OpenClRenderer(scene, options, options.device, s).render(region);
+  s.backend = "opencl";
+  auto [w, h] = render_size(scene_, options);
+  check_image_size(w, h);
+  return Wavefront(*session_, scene_, options, s).render();
+}
+
+void OpenClRenderer::prepare(const RenderOptions& options, RenderStats* stats) {
+  RenderStats local;
+  RenderStats& s = stats ? *stats : local;
+  s.backend = "opencl";
+  auto [w, h] = render_size(scene_, options);
+  check_image_size(w, h);
+  Wavefront(*session_, scene_, options, s).prepare_only();
+}
+
+Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats) {
+  auto [w, h] = render_size(scene, options);
+  check_image_size(w, h);  // before opening the device, as ever
+  return OpenClRenderer(scene, options.device).render(options, stats);
 }
 
 }  // namespace raytree

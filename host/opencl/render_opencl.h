@@ -9,24 +9,35 @@
 
 namespace raytree {
 
-class Wavefront;
-
-// One OpenCL device ready to render regions of one scene (render/region.h): its context, queue, programs and scene
-// buffers are made once, by the constructor (stats gets the build and upload times, and each render's rays and
-// times added). Each render gives the pixels of a region inside the image, bit for bit those of a render of the whole
-// image on this device, and their G-buffer into options.gbuffer when that is set. scene and options must outlive it.
+// Renders on one OpenCL device, keeping across renders what does not depend on the camera: the device's context
+// and queue, the kernel programs and the scene uploaded with its BVH (raytree view renders frame after frame
+// through one). Each render takes its own options and reads scene.camera anew; the scene's geometry, materials
+// and lights must not change while the renderer lives, and the scene must outlive it. The BVH is built at the
+// first render (its bvh_quality), unless that render's options.bvh holds one already built; the kernels (built through
+// the device profile, with only the programs the renders launch) are rebuilt only when a render needs another variant
+// (say, a depth limit of 0 or not) or a program they lack (reconstruct, for a gathering filter), the shading data only
+// when the light samples change. Each render gives the pixels of the options' region (render/region.h; the whole image
+// by default), bit for bit those of a render of the whole image on this device, and their G-buffer into options.gbuffer
+// when that is set. Not thread-safe: one render at a time (the farm's workers, farm/render_devices.h, keep one each).
 class OpenClRenderer {
  public:
-  OpenClRenderer(const Scene& scene, const RenderOptions& options, const std::string& device, RenderStats& stats);
+  OpenClRenderer(const Scene& scene, const std::string& device);  // device: select_device's selector
   ~OpenClRenderer();
-  Image render(const PixelRect& region);
-  std::string device_name() const;
+  OpenClRenderer(const OpenClRenderer&) = delete;
+  OpenClRenderer& operator=(const OpenClRenderer&) = delete;
+  Image render(const RenderOptions& options, RenderStats* stats = nullptr);
+  // What the first render would do before tracing: the kernels built (or loaded) and the scene uploaded (a worker's
+  // start, timed apart from its tiles); stats gets the device, build and upload times.
+  void prepare(const RenderOptions& options, RenderStats* stats = nullptr);
+  std::string device() const;  // as RenderStats::device names it, without the precision
+  struct Session;              // render_opencl.cpp
 
  private:
-  std::unique_ptr<Wavefront> wavefront_;
+  const Scene& scene_;
+  std::unique_ptr<Session> session_;
 };
 
-// The options' region (render/region.h: render_region) on the options' device.
+// One render (the options' region) on a fresh OpenClRenderer.
 Image render_opencl(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
 
 }  // namespace raytree

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/camera.h"
 #include "util/errors.h"
 
 #include "render/render.h"
@@ -29,6 +30,12 @@ void RenderStats::add_counters(const uint* c) {
   while (!rays_per_depth.empty() && rays_per_depth.back() == 0) rays_per_depth.pop_back();
   shadow_rays_per_light.resize(MAX_COUNTED_LIGHTS, 0);
   for (int j = 0; j < MAX_COUNTED_LIGHTS; ++j) shadow_rays_per_light[size_t(j)] += c[COUNTER_LIGHT_BASE + j];
+}
+
+void RenderStats::add_sdf_counters(const uint* c) {
+  unsigned long long wide[NUM_SDF_COUNTERS];
+  for (int k = 0; k < NUM_SDF_COUNTERS; ++k) wide[k] = c[k];
+  add_sdf_counters(wide);
 }
 
 void RenderStats::add_sdf_counters(const unsigned long long* c) {
@@ -92,6 +99,10 @@ static float default_filter_radius(uint type) {
 Filter render_filter(const Scene& scene, const RenderOptions& o) {
   const SamplingSettings& s = scene.sampling;
   Filter f{};
+  if (o.sample_index >= 0) {  // a progressive pass: each pixel is its own sample (RenderOptions::sample_index)
+    f.type = FILTER_BOX, f.radius = 0.5f, f.alpha = 1.0f / (2.0f * s.filter_sigma * s.filter_sigma);
+    return f;
+  }
   f.type = o.filter >= 0 ? uint(o.filter) : s.filter;
   f.radius = o.filter_radius > 0.0f                   ? o.filter_radius
              : o.filter < 0 && s.filter_radius > 0.0f ? s.filter_radius
@@ -109,6 +120,16 @@ Camera render_camera(const Scene& scene, const RenderOptions& o, int width, int 
   cam.spp = uint(render_spp(scene, o));
   cam.sampling = render_sampling(scene, o);
   cam.cone = o.ray_cones ? 1.0f : 0.0f;
+  if (o.sample_index >= 0) {
+    if (o.adaptive.on) throw InputError("a progressive pass (sample_index) needs grid sampling, not adaptive");
+    if (uint(o.sample_index) >= cam.spp)
+      throw InputError("progressive pass of sample " + std::to_string(o.sample_index) + ", but a pixel has " +
+                       std::to_string(cam.spp) + " samples");
+    if (o.gbuffer && uint(o.sample_index) != camera_gbuffer_sample(cam))
+      throw InputError("the G-buffer comes from sample " + std::to_string(camera_gbuffer_sample(cam)) +
+                       ", not from the pass of sample " + std::to_string(o.sample_index));
+    cam.sample_pass = uint(o.sample_index) + 1u;
+  }
   return cam;
 }
 
@@ -120,6 +141,17 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
   for (const Light& l : render_lights(scene, o)) sc.shadow_slots += l.samples;
   sc.min_weight = render_min_weight(scene, o) / float(render_spp(scene, o));
   return sc;
+}
+
+void finish_render_stats(RenderStats& st, const Scene& scene, const RenderOptions& o, size_t pixels, uint spp,
+                         uint max_depth) {
+  if (!o.adaptive.on) {
+    st.primary_rays = (unsigned long long)pixels * spp;
+    st.samples_per_pixel_mean = double(spp);
+    st.samples_per_pixel_max = int(spp);
+  }
+  st.max_depth = int(max_depth);
+  st.min_weight = render_min_weight(scene, o);
 }
 
 void check_gbuffer_options(const RenderOptions& o) {

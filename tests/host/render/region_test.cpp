@@ -21,16 +21,19 @@ class Regions {
  public:
   Regions(const std::string& backend, const Scene& s, const RenderOptions& o) : o_(o) {
     if (backend == "embree")
-      embree_ = std::make_unique<EmbreeRenderer>(s, o_, stats_);
+      embree_ = std::make_unique<EmbreeRenderer>(s);
     else
-      opencl_ = std::make_unique<OpenClRenderer>(s, o_, o_.device, stats_);
+      opencl_ = std::make_unique<OpenClRenderer>(s, o_.device);
   }
-  Image render(const PixelRect& r) { return embree_ ? embree_->render(r) : opencl_->render(r); }
+  Image render(const PixelRect& r) {
+    RenderOptions o = o_;
+    o.region = r;
+    return embree_ ? embree_->render(o) : opencl_->render(o);
+  }
   RenderOptions& options() { return o_; }
 
  private:
   RenderOptions o_;
-  RenderStats stats_;
   std::unique_ptr<EmbreeRenderer> embree_;
   std::unique_ptr<OpenClRenderer> opencl_;
 };
