@@ -1,5 +1,6 @@
 // accumulate_test.cpp: the accumulate stage's functions (kernels/accumulate.h), which the kernels and the Embree path
-// share: the frame slot of a camera sample, and an item's radiance, which adds only live shadow rays, in slot order.
+// share: the frame slot of a camera sample (in the whole image and in a region's frame window), and an item's
+// radiance, which adds only live shadow rays, in slot order.
 #include <gtest/gtest.h>
 
 #include "kernels/accumulate.h"
@@ -12,6 +13,19 @@ TEST(Accumulate, FrameSlotIsThePixelOrOnePerSample) {
   EXPECT_EQ(frame_slot(7, 3, 1), 7u);   // the box filter: every sample of pixel 7 sums into slot 7
   EXPECT_EQ(frame_slot(7, 3, 4), 31u);  // one slot per sample: 7 * 4 + 3
   EXPECT_EQ(frame_slot(0, 15, 16), 15u);
+}
+
+TEST(Accumulate, APathsSlotIsCountedInTheFrameWindow) {
+  // A window of 4 x 3 pixels at (5, 2) of a 10-pixel-wide image: pixel (6, 3) is the window's pixel 1 * 4 + 1 = 5.
+  FrameWindow w{5, 2, 4, 3, 10, 0, 0, 0};
+  PathState p{};
+  p.pixel = 3 * 10 + 6, p.sample = 2;
+  EXPECT_EQ(path_frame_slot(p, w, 1), 5u);
+  EXPECT_EQ(path_frame_slot(p, w, 4), 5u * 4u + 2u);
+  FrameWindow whole{0, 0, 10, 8, 10, 0, 0, 0};  // the whole image: the pixel's own index, as frame_slot
+  EXPECT_EQ(path_frame_slot(p, whole, 4), frame_slot(36, 2, 4));
+  p.pixel = 12345u, p.sample = POINT_SAMPLE | 17u;  // an adaptive point: its slot in the pass, whatever the window
+  EXPECT_EQ(path_frame_slot(p, w, 1), 17u);
 }
 
 TEST(Accumulate, AddsOnlyLiveShadowRaysInSlotOrder) {
