@@ -13,6 +13,14 @@ INLINE uint frame_slot(uint pixel, uint sample, uint sample_slots) {
   return sample_slots > 1u ? pixel * sample_slots + sample : pixel;
 }
 
+/* The frame slot a path adds to: frame_slot of its pixel's index in the frame window (FrameWindow, types.h: the whole
+ * image, or a region and its margin) and its camera sample; a point's slot in its pass (POINT_SAMPLE). */
+INLINE uint path_frame_slot(PathState p, FrameWindow w, uint sample_slots) {
+  if (p.sample & POINT_SAMPLE) return p.sample & ~POINT_SAMPLE;
+  return frame_slot((p.pixel / w.image_width - w.y0) * w.width + p.pixel % w.image_width - w.x0, p.sample,
+                    sample_slots);
+}
+
 /* c plus the radiance of the live ones of shadow[0 .. shadow_slots), in slot order (ShadowRay.radiance is already
  * scaled by what reaches the light: intersect_shadow.h). */
 INLINE float4 add_shadow_radiance(float4 c, GLOBAL const ShadowRay* shadow, uint shadow_slots) {

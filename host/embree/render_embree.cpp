@@ -4,6 +4,9 @@
 // then the live children; only traversal differs, Embree's under scene_intersect (EmbreeScene::geometry), over all
 // cores with TBB. So the images differ from the OpenCL path's only by intersection rounding and the order of sums.
 // An EmbreeRenderer keeps the Embree scene and the host shading data across renders; render_embree uses one once.
+// A render traces the pixels of its region's window (the region and its margin, render/region.h) and keeps the
+// region's: every pixel is a pure function of its own samples (and, for filters and adaptive sampling, of those in
+// the margin), so it is the same, bit for bit, as in a render of the whole image.
 #include <tbb/parallel_for.h>
 #include <chrono>
 #include <cmath>
@@ -22,6 +25,7 @@
 #include "render/adaptive.h"
 #include "render/gbuffer.h"
 #include "render/host_shading.h"
+#include "render/region.h"
 #include "render/render.h"
 #include "util/errors.h"
 #include "util/progress.h"
@@ -139,31 +143,36 @@ Image EmbreeRenderer::render(const RenderOptions& options, RenderStats* stats) {
 
   auto [w, h] = render_size(scene, options);
   check_image_size(w, h);
+  PixelRect region = render_region(scene, options);
+  int margin = render_margin(scene, options);
+  PixelRect win{std::max(0, region.x0 - margin), std::max(0, region.y0 - margin), std::min(w, region.x1 + margin),
+                std::min(h, region.y1 + margin)};
+  FrameWindow fw{uint(win.x0), uint(win.y0), uint(win.width()), uint(win.height()), uint(w), 0, 0, 0};
   Camera cam = render_camera(scene, options, w, h);
   uint spp = camera_traced_samples(cam);  // camera rays per pixel: cam.spp, or 1 in a progressive pass
   Filter filter = render_filter(scene, options);
   bool gather = filter_gathers(filter);  // as render_opencl: one slot per sample, then reconstruct_pixel
-  std::vector<float4> samples(gather ? size_t(w) * size_t(h) * spp : 0);
+  std::vector<float4> samples(gather ? win.pixels() * spp : 0);
   SceneConstants sc = render_constants(scene, options);
   if (!session_->host || session_->light_samples != options.light_samples) {
     session_->host = std::make_unique<HostShading>(scene, options);
     session_->light_samples = options.light_samples;
   }
   const ShadingData& sd = session_->host->sd;
-  if (options.gbuffer) options.gbuffer->reset(w, h);
+  if (options.gbuffer) options.gbuffer->reset(region.width(), region.height());
   uint aov_sample = camera_gbuffer_sample(cam);
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.rgb.assign(3 * size_t(w) * size_t(h), 0.0f);
+  Image img;  // the window's pixels, then the region's
+  img.width = win.width();
+  img.height = win.height();
+  img.rgb.assign(3 * win.pixels(), 0.0f);
   std::mutex mutex;
   uint counters[NUM_COUNTERS] = {};
   std::atomic<int> rows_done{0};
   Progress progress(options.progress);
-  std::vector<RayRecorder> rows(options.recorder ? size_t(h) : 0);  // one per row: no locks, rows kept in order
+  std::vector<RayRecorder> rows(options.recorder ? size_t(win.height()) : 0);  // one per row, kept in order
 
   auto t1 = std::chrono::steady_clock::now();
-  if (options.adaptive.on) {  // as render_opencl: each point's "pixel" is its index in the pass
+  if (options.adaptive.on) {  // as render_opencl: each point's random numbers are keyed on the point
     auto trace_points = [&](const std::vector<float4>& points) {
       std::vector<float3> out(points.size());
       tbb::parallel_for(size_t(0), points.size(), size_t(256), [&](size_t begin) {
@@ -177,26 +186,29 @@ Image EmbreeRenderer::render(const RenderOptions& options, RenderStats* stats) {
       });
       return out;
     };
-    img = adaptive_supersample(w, h, options.adaptive, trace_points, st);
+    img = adaptive_supersample(win, options.adaptive, trace_points, st);
   } else {
-    tbb::parallel_for(0, h, [&](int y) {
+    tbb::parallel_for(win.y0, win.y1, [&](int y) {
       if (render_cancelled(options)) return;  // thrown below, once every row has stopped
       PixelTracer tracer(rtc, sd, sc);
-      if (options.recorder) tracer.record = &rows[size_t(y)];
+      if (options.recorder) tracer.record = &rows[size_t(y - win.y0)];
       tracer.one_sample = spp == 1;
-      for (int x = 0; x < w; ++x) {
-        uint pixel = uint(y) * uint(w) + uint(x);
+      for (int x = win.x0; x < win.x1; ++x) {
+        uint slot = uint(y - win.y0) * uint(win.width()) + uint(x - win.x0);  // the pixel's in the window
         float3 c = make_float3(0, 0, 0);
-        GBufferSample* aov = options.gbuffer ? &options.gbuffer->samples[pixel] : nullptr;
+        GBufferSample* aov =
+            options.gbuffer && region.contains(x, y)
+                ? &options.gbuffer->samples[size_t(y - region.y0) * size_t(region.width()) + size_t(x - region.x0)]
+                : nullptr;
         for (uint j = 0; j < spp; ++j) {  // the same samples as generate_camera_rays, summed in sample order
           uint s = camera_traced_sample(cam, j);
           float3 v = tracer.trace(camera_sample_ray(cam, uint(x), uint(y), s),
                                   camera_grid_path(cam, uint(x), uint(y), s), s == aov_sample ? aov : nullptr);
-          if (gather) samples[frame_slot(pixel, s, spp)] = make_float4(v.x, v.y, v.z, 0.0f);
+          if (gather) samples[frame_slot(slot, s, spp)] = make_float4(v.x, v.y, v.z, 0.0f);
           c += v;
           tracer.flush_sdf(st, mutex);
         }
-        float* px = img.at(x, y);
+        float* px = &img.rgb[3 * size_t(slot)];
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
       }
       {
@@ -204,28 +216,36 @@ Image EmbreeRenderer::render(const RenderOptions& options, RenderStats* stats) {
         for (int k = 0; k < NUM_COUNTERS; ++k) counters[k] += tracer.counters[k];
       }
       int done = ++rows_done;
-      if (y % 16 == 0) progress.update(double(done) / double(h));
+      if (y % 16 == 0) progress.update(double(done) / double(win.height()));
     });
   }
   if (render_cancelled(options)) throw RenderCancelled();
-  if (gather)
-    tbb::parallel_for(0, h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        float4 c = reconstruct_pixel(cam, filter, samples.data(), x, y);
-        float* px = img.at(x, y);
+  Image out;  // the region's pixels
+  out.width = region.width();
+  out.height = region.height();
+  out.rgb.resize(3 * region.pixels());
+  tbb::parallel_for(region.y0, region.y1, [&](int y) {
+    for (int x = region.x0; x < region.x1; ++x) {
+      float* px = &out.rgb[3 * (size_t(y - region.y0) * size_t(region.width()) + size_t(x - region.x0))];
+      if (gather) {
+        float4 c = reconstruct_pixel(cam, filter, samples.data(), fw, x, y);
         px[0] = c.x, px[1] = c.y, px[2] = c.z;
+      } else {
+        const float* c = &img.rgb[3 * (size_t(y - win.y0) * size_t(win.width()) + size_t(x - win.x0))];
+        px[0] = c[0], px[1] = c[1], px[2] = c[2];
       }
-    });
+    }
+  });
   st.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   if (options.recorder) {
     *options.recorder = RayRecorder{};
     for (const RayRecorder& row : rows) options.recorder->append(row);
   }
   st.add_counters(counters);
-  finish_render_stats(st, scene, options, size_t(w) * size_t(h), spp, sc.max_depth);
+  finish_render_stats(st, scene, options, win.pixels(), spp, sc.max_depth);
   st.add_stage("trace_and_shade", st.render_ms);
   device.check("rendering");
-  return img;
+  return out;
 }
 
 Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats) {

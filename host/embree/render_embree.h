@@ -11,7 +11,10 @@ namespace raytree {
 // Renders on the Embree path, keeping across renders what does not depend on the camera: the Embree device and
 // scene (its BVH, built here) and the host shading data (rebuilt when the light samples change). Each render
 // takes its own options and reads scene.camera anew; the scene's geometry, materials and lights must not change
-// while the renderer lives, and the scene must outlive it. One render at a time.
+// while the renderer lives, and the scene must outlive it. Each render gives the pixels of the options' region
+// (render/region.h; the whole image by default), each a pure function of its own samples (and those of the margin its
+// filter reads), and their G-buffer into options.gbuffer when that is set. One render at a time (the farm's workers,
+// farm/render_devices.h, keep one each).
 class EmbreeRenderer {
  public:
   explicit EmbreeRenderer(const Scene& scene);
@@ -26,7 +29,7 @@ class EmbreeRenderer {
   std::unique_ptr<Session> session_;
 };
 
-// One render on a fresh EmbreeRenderer.
+// One render (the options' region) on a fresh EmbreeRenderer.
 Image render_embree(const Scene& scene, const RenderOptions& options, RenderStats* stats = nullptr);
 
 }  // namespace raytree
