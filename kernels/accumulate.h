@@ -7,10 +7,11 @@
 
 #include "types.h"
 
-/* The frame slot of camera sample `sample` of pixel `pixel`: the pixel's own (sample_slots 1: the box filter sums a
- * pixel's samples there), or one per sample, pixel * sample_slots + sample, for kernels/filter.h's reconstruction. */
+/* The frame slot of camera sample `sample` of pixel `pixel` (a path's sample: its low bits, types.h PathState): the
+ * pixel's own (sample_slots 1: the box filter sums a pixel's samples there), or one per sample, pixel * sample_slots +
+ * sample, for kernels/filter.h's reconstruction. */
 INLINE uint frame_slot(uint pixel, uint sample, uint sample_slots) {
-  return sample_slots > 1u ? pixel * sample_slots + sample : pixel;
+  return sample_slots > 1u ? pixel * sample_slots + (sample & PATH_CAMERA_SAMPLE) : pixel;
 }
 
 /* c plus the radiance of the live ones of shadow[0 .. shadow_slots), in slot order (ShadowRay.radiance is already

@@ -19,6 +19,8 @@
 #define RAYTREE_RAY_TREE_H
 
 #include "intersect.h"
+#include "microfacet.h"
+#include "random.h"
 #include "refraction.h"
 #include "surface.h"
 
@@ -111,14 +113,15 @@ INLINE void kill_ray(GLOBAL Ray* r) {
 }
 
 /* Writes child ray `r` with state `s` and media `m` (kept only with FEATURE_REFRACTION) if its weight and depth
- * allow; counts what it cuts. */
-INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, MediumStack m, uint kind, GLOBAL Ray* r,
-                       GLOBAL PathState* out, GLOBAL MediumStack* out_medium, GLOBAL uint* counters) {
+ * allow; counts what it cuts. One of `share` glossy rays of a lobe is cut when the lobe's weight, share times its own,
+ * is below the cutoff (each of N rays carries about 1 / N of it). */
+INLINE void emit_child(SceneConstants sc, float3 org, float3 dir, PathState s, MediumStack m, uint kind, float share,
+                       GLOBAL Ray* r, GLOBAL PathState* out, GLOBAL MediumStack* out_medium, GLOBAL uint* counters) {
   if (s.depth > sc.max_depth) {
     COUNT(counters, COUNTER_CUT_BY_DEPTH);
     return;
   }
-  if (max3(to_float3(s.weight)) < sc.min_weight) {
+  if (max3(to_float3(s.weight)) * share < sc.min_weight) {
     COUNT(counters, COUNTER_CUT_BY_WEIGHT);
     return;
   }
@@ -156,6 +159,124 @@ INLINE void emit_pass_through(SurfacePoint sp, Interface f, PathState s, float3 
   *out = s;
   *out_medium = m;
   COUNT(counters, COUNTER_REFRACTION);
+}
+
+/* The glossy rays per lobe at a rough hit of path p: N (the material's, the scene's or --glossy-samples), or 1 once
+ * the path has split (distribution ray tracing splits a path once, at its first rough hit; later rough hits take one
+ * ray per lobe, which is as unbiased and keeps the tree from growing as N^depth). At most half the child slots. */
+INLINE uint glossy_ray_count(SceneConstants sc, GLOBAL const Material* m, PathState p) {
+  if ((p.sample & PATH_BRANCHED) != 0u) return 1u;
+  uint n = sc.glossy_override || m->glossy_samples == 0u ? sc.glossy_samples : m->glossy_samples;
+  return clamp(n, 1u, max(sc.child_slots / 2u, 1u));
+}
+
+/* The sample key of glossy ray k of a hit whose key (shade.h's random-number key of the ray) is `key`: the camera
+ * sample, PATH_BRANCHED, and a hash of both in the bits between (types.h, PathState). */
+INLINE uint glossy_child_sample(uint key, uint k) {
+  return (key & PATH_CAMERA_SAMPLE) | PATH_BRANCHED | ((pcg_hash(key ^ pcg_hash(k + 0x9e3779b9u)) & 0x7fffffu) << 8);
+}
+
+/* The random-number key of a ray of the tree: one per camera sample (spp <= 256), depth and kind, and per glossy ray.
+ */
+INLINE uint path_random_key(PathState p) { return p.sample + 1024u * (3u * (uint)p.depth + (uint)p.kind); }
+
+/* Children of a hit on Cook-Torrance material m with microfacet parameters mf (microfacet.h): a mirror's one reflected
+ * and one refracted ray (the mirror direction, F(n.v); for metals exactly Whitted's Schlick metal), or a rough
+ * surface's n reflected rays in slots [0, n) and, for transmissive materials, n refracted ones in [n, 2n), their
+ * directions drawn from the visible normals on a stratified pattern (random.h stratified_2d), each weighing
+ * F G2 / G1 / n (reflection) or (1 - F) transmission base G2 / G1 / n (refraction). Rays that would leave below the
+ * geometric surface (or, refracted, above it) are not traced: that is the energy the masking already took. Thin-walled
+ * materials transmit straight on (a mirror's) or along the reflected ray mirrored through the surface (a rough one's),
+ * without entering a medium. */
+INLINE void spawn_microfacet_children(GLOBAL const Material* materials, SceneConstants sc, GLOBAL const Material* m,
+                                      Microfacet mf, SurfacePoint sp, PathState path, MediumStack medium, float3 weight,
+                                      GLOBAL Ray* child_rays, GLOBAL PathState* child_paths,
+                                      GLOBAL MediumStack* child_media, GLOBAL uint* counters) {
+  float3 p = sp.p, ng = sp.ng, n = sp.n, d = sp.dir, v = -sp.dir;
+  int transmits = FEATURE(FEATURE_REFRACTION) && mf.transmission > 0.0f && is_dielectric(m);
+  int thin = transmits && m->thin;
+  float share_t = (1.0f - mf.metallic) * mf.transmission;
+  MediumStack beyond = medium;
+  float n1 = 1.0f, n2 = mf.ior;
+  if (transmits && !thin) {
+    Interface f = dielectric_interface(materials, medium, sp.material, sp.front);
+    n1 = f.n1, n2 = f.n2, beyond = f.beyond;
+  }
+  float cos_i = fmin(1.0f, fmax(0.0f, -dot(d, n)));
+  if (microfacet_is_mirror(mf)) {
+    float cos_t = refracted_cos(cos_i, n1, n2);
+    float fd = microfacet_dielectric_fresnel(mf, cos_i, n1, n2);
+    float3 wr = microfacet_specular_fresnel(mf, fd, cos_i);
+    float3 r = reflect_dir(d, n);
+    if (dot(r, ng) <= 0.0f) r = reflect_dir(d, ng);
+    if (max3(wr) > 0.0f)
+      emit_child(sc, offset_ray(p, ng), r,
+                 child_state(path, weight * wr, sp.cone, reflected_spread(path.weight.w, sp.cone, sp.curvature)),
+                 medium, RAY_REFLECTION, 1.0f, &child_rays[0], &child_paths[0], &child_media[0], counters);
+    if (!transmits || (!thin && cos_t < 0.0f)) return;
+    float3 wt = (share_t * (1.0f - fd)) * mf.base;
+    float3 t = d;
+    if (!thin) {
+      t = refract_dir(d, n, n1, n2, cos_t);
+      if (dot(t, ng) >= 0.0f) t = refract_dir(d, ng, n1, n2, refracted_cos(fmin(1.0f, -dot(d, ng)), n1, n2));
+    }
+    if (max3(wt) > 0.0f && isfinite3(t) && dot(t, ng) < 0.0f)
+      emit_child(sc, offset_ray(p, -ng), t,
+                 child_state(path, weight * wt, sp.cone,
+                             refracted_spread(path.weight.w, sp.cone, sp.curvature, n1, n2, cos_i, fmax(cos_t, 0.0f))),
+                 beyond, RAY_REFRACTION, 1.0f, &child_rays[1], &child_paths[1], &child_media[1], counters);
+    return;
+  }
+  uint count = glossy_ray_count(sc, m, path);
+  uint lobes = transmits ? 2u : 1u;
+  if ((uint)path.depth + 1u > sc.max_depth) { /* every child would be cut: no need to draw them */
+    COUNT_ADD(counters, COUNTER_CUT_BY_DEPTH, count * lobes);
+    return;
+  }
+  uint key = path_random_key(path);
+  float a2 = mf.alpha * mf.alpha, nv = fmax(cos_i, MICROFACET_MIN_COS);
+  float inv = 1.0f / (float)count;
+  float spread_r = reflected_spread(path.weight.w, sp.cone, sp.curvature);
+  for (uint lobe = 0; lobe < lobes; ++lobe) {
+    uint pattern = random_uint(path.pixel, key, lobe == 0u ? RANDOM_GLOSSY_REFLECTION : RANDOM_GLOSSY_REFRACTION);
+    for (uint k = 0; k < count; ++k) {
+      float u1, u2;
+      stratified_2d(k, count, pattern, &u1, &u2);
+      float3 h = ggx_sample_visible_normal(n, v, mf.alpha, u1, u2);
+      float vh = dot(v, h);
+      if (!(vh > 0.0f)) continue;
+      float3 l = (2.0f * vh) * h - v; /* the mirror direction about h */
+      PathState s = path;
+      s.sample = glossy_child_sample(key, 2u * k + lobe);
+      uint slot = lobe * count + k;
+      float fd = microfacet_dielectric_fresnel(mf, vh, n1, n2);
+      if (lobe == 0u) {
+        float nl = dot(n, l);
+        if (!(nl > 0.0f) || dot(l, ng) <= 0.0f) continue;
+        float3 w = microfacet_specular_fresnel(mf, fd, vh) * (ggx_sample_weight(nv, nl, a2) * inv);
+        emit_child(sc, offset_ray(p, ng), l, child_state(s, weight * w, sp.cone, spread_r), medium, RAY_REFLECTION,
+                   (float)count, &child_rays[slot], &child_paths[slot], &child_media[slot], counters);
+        continue;
+      }
+      float3 t;
+      float cos_t = 0.0f;
+      if (thin) {
+        t = l - (2.0f * dot(l, ng)) * ng; /* through the surface, as the reflected ray would leave */
+      } else {
+        cos_t = refracted_cos(vh, n1, n2);
+        if (cos_t < 0.0f) continue; /* total internal reflection: the reflected rays carry all of it (F = 1) */
+        t = refract_dir(d, h, n1, n2, cos_t);
+      }
+      float nt = -dot(n, t);
+      if (!(nt > 0.0f) || !isfinite3(t) || dot(t, ng) >= 0.0f) continue;
+      float3 w = ((share_t * (1.0f - fd)) * (ggx_sample_weight(nv, nt, a2) * inv)) * mf.base;
+      emit_child(sc, offset_ray(p, -ng), t,
+                 child_state(s, weight * w, sp.cone,
+                             refracted_spread(path.weight.w, sp.cone, sp.curvature, n1, n2, cos_i, fmax(cos_t, 0.0f))),
+                 beyond, RAY_REFRACTION, (float)count, &child_rays[slot], &child_paths[slot], &child_media[slot],
+                 counters);
+    }
+  }
 }
 
 /* Reflection and refraction children of a hit sp on material m (sp.ng: geometric normal facing the incoming unit
@@ -202,7 +323,7 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
   if (FEATURE(FEATURE_REFLECTION) && max3(wr) > 0.0f)
     emit_child(sc, offset_ray(p, ng), r,
                child_state(path, weight * wr, sp.cone, reflected_spread(path.weight.w, sp.cone, sp.curvature)), medium,
-               RAY_REFLECTION, &child_rays[0], &child_paths[0], &child_media[0], counters);
+               RAY_REFLECTION, 1.0f, &child_rays[0], &child_paths[0], &child_media[0], counters);
   if (FEATURE(FEATURE_REFRACTION) && max3(wt) > 0.0f) {
     float3 t = refract_dir(d, n, n1, n2, cos_t);
     if (dot(t, ng) >= 0.0f) t = refract_dir(d, ng, n1, n2, refracted_cos(fmin(1.0f, -dot(d, ng)), n1, n2));
@@ -210,7 +331,7 @@ INLINE void spawn_children(GLOBAL const Material* materials, SceneConstants sc, 
       emit_child(sc, offset_ray(p, -ng), t,
                  child_state(path, weight * wt, sp.cone,
                              refracted_spread(path.weight.w, sp.cone, sp.curvature, n1, n2, cos_i, fmax(cos_t, 0.0f))),
-                 beyond, RAY_REFRACTION, &child_rays[1], &child_paths[1], &child_media[1], counters);
+                 beyond, RAY_REFRACTION, 1.0f, &child_rays[1], &child_paths[1], &child_media[1], counters);
   }
 }
 

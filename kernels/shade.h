@@ -135,6 +135,15 @@ INLINE float3 direct_light(GLOBAL const Material* m, float3 od, float3 n, float3
   return ip * ((m->kd * ndotl) * od + spec * cs);
 }
 
+/* The reflection of light ip arriving from l at a point of material m: the Phong/Blinn model (direct_light) or the
+ * Cook-Torrance model with parameters mf (microfacet.h: pi f (n.l) ip). */
+INLINE float3 surface_light(GLOBAL const Material* m, Microfacet mf, float3 od, float3 n, float3 l, float3 v,
+                            float3 ip) {
+  if (FEATURE(FEATURE_MICROFACET) && m->model == MODEL_COOK_TORRANCE)
+    return (M_PI_F * ip) * microfacet_reflect(mf, n, v, l);
+  return direct_light(m, od, n, l, v, ip);
+}
+
 INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
   s->ray.org = make_float4(0.0f, 0.0f, 0.0f, 0.0f);
   s->ray.dir = make_float4(0.0f, 0.0f, 1.0f, -1.0f);
@@ -147,7 +156,7 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
 
 /* Light L's term at a triangle's vertices, interpolated at the hit (Gouraud); eye is the ray's origin. */
 INLINE float3 gouraud_light(SceneGeometry g, ShadingData sd, GLOBAL const Light* L, float3 q, GLOBAL const Material* m,
-                            float3 od, SurfacePoint sp, float3 eye) {
+                            Microfacet mf, float3 od, SurfacePoint sp, float3 eye) {
   GLOBAL const Triangle* tri = &g.triangles[sp.triangle];
   GLOBAL const TriangleAttributes* a = &sd.attributes[tri->attributes];
   float3 ps[3] = {to_float3(tri->v0), to_float3(tri->v1), to_float3(tri->v2)};
@@ -158,7 +167,8 @@ INLINE float3 gouraud_light(SceneGeometry g, ShadingData sd, GLOBAL const Light*
     float3 l, ip;
     float dist;
     float3 n = dot(ns[k], sp.ng) < 0.0f ? -ns[k] : ns[k];
-    if (light_incidence(L, q, ps[k], &l, &dist, &ip)) c += w[k] * direct_light(m, od, n, l, normalize(eye - ps[k]), ip);
+    if (light_incidence(L, q, ps[k], &l, &dist, &ip))
+      c += w[k] * surface_light(m, mf, od, n, l, normalize(eye - ps[k]), ip);
   }
   return c;
 }
@@ -167,13 +177,15 @@ INLINE float3 gouraud_light(SceneGeometry g, ShadingData sd, GLOBAL const Light*
  * light's term (or a dead ray). Returns 1 for a live ray. Shadow rays toward sampled lights stop just short of
  * the light, so an emissive mesh placed on it does not shadow it. */
 INLINE int light_shadow_ray(SceneGeometry g, ShadingData sd, GLOBAL const Light* L, float3 q, GLOBAL const Material* m,
-                            float3 od, SurfacePoint sp, float3 eye, float3 v, float3 weight, GLOBAL ShadowRay* out) {
+                            Microfacet mf, float3 od, SurfacePoint sp, float3 eye, float3 v, float3 weight,
+                            GLOBAL ShadowRay* out) {
   float3 l = make_float3(0.0f, 0.0f, 1.0f), ip = make_float3(0.0f, 0.0f, 0.0f);
   float dist = 0.0f;
   float3 c = make_float3(0.0f, 0.0f, 0.0f);
   if (light_incidence(L, q, sp.p, &l, &dist, &ip) && dot(sp.ng, l) > 0.0f)
-    c = FEATURE(FEATURE_SURFACE_DETAIL) && sp.shading == SHADING_GOURAUD ? gouraud_light(g, sd, L, q, m, od, sp, eye)
-                                                                         : direct_light(m, od, sp.n, l, v, ip);
+    c = FEATURE(FEATURE_SURFACE_DETAIL) && sp.shading == SHADING_GOURAUD
+            ? gouraud_light(g, sd, L, q, m, mf, od, sp, eye)
+            : surface_light(m, mf, od, sp.n, l, v, ip);
   c = c * weight;
   if (max3(c) < SHADOW_MIN_RADIANCE) {
     kill_shadow_ray(out);
@@ -188,12 +200,11 @@ INLINE int light_shadow_ray(SceneGeometry g, ShadingData sd, GLOBAL const Light*
 }
 
 /* The shadow rays of light after light, sample after sample, into slots 0 .. sc.shadow_slots - 1. */
-INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc, GLOBAL const Material* m, float3 od,
-                              SurfacePoint sp, float3 eye, float3 v, float3 weight, PathState path,
-                              GLOBAL ShadowRay* shadow_out, GLOBAL uint* counters) {
+INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc, GLOBAL const Material* m,
+                              Microfacet mf, float3 od, SurfacePoint sp, float3 eye, float3 v, float3 weight,
+                              PathState path, GLOBAL ShadowRay* shadow_out, GLOBAL uint* counters) {
   uint slot = 0;
-  uint key =
-      path.sample + 1024u * (3u * (uint)path.depth + (uint)path.kind); /* spp <= 1024: one key per ray of the tree */
+  uint key = path_random_key(path); /* one key per ray of the tree */
   for (uint j = 0; j < sc.num_lights; ++j) {
     GLOBAL const Light* L = &sd.lights[j];
     uint n = FEATURE(FEATURE_AREA_LIGHTS) ? light_samples(L) : 1u;
@@ -202,26 +213,24 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
       if (is_sampled_light(L))
         q = light_sample_point(L, k, n, random_float(path.pixel, key, RANDOM_LIGHT_BASE + 2u * slot),
                                random_float(path.pixel, key, RANDOM_LIGHT_BASE + 2u * slot + 1u));
-      if (light_shadow_ray(g, sd, L, q, m, od, sp, eye, v, weight, &shadow_out[slot]))
+      if (light_shadow_ray(g, sd, L, q, m, mf, od, sp, eye, v, weight, &shadow_out[slot]))
         COUNT(counters, COUNTER_LIGHT_BASE + min(j, (uint)(MAX_COUNTED_LIGHTS - 1)));
     }
   }
 }
 
 /* Shades one ray of the tree at its hit (or miss). Returns the radiance that needs no shadow test, writes
- * sc.shadow_slots shadow rays to shadow_out (light_samples(L) per light, dead where it cannot contribute) and up
- * to two children to child_rays/child_paths/child_media ([0] reflection, [1] refraction or pass-through; dead ones
- * have tmax < 0; child_media only with FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the
- * absorption on its way. */
+ * sc.shadow_slots shadow rays to shadow_out (light_samples(L) per light, dead where it cannot contribute) and its
+ * sc.child_slots child slots child_rays/child_paths/child_media ([0] reflection, [1] refraction or pass-through, or a
+ * rough hit's glossy rays: ray_tree.h spawn_microfacet_children; dead ones have tmax < 0; child_media only with
+ * FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the absorption on its way. */
 INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstants sc, Ray ray, Hit hit, PathState path,
                                   MediumStack medium, GLOBAL ShadowRay* shadow_out, GLOBAL Ray* child_rays,
                                   GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media,
                                   GLOBAL uint* counters) {
   int spawns = (FEATURE(FEATURE_REFLECTION) || FEATURE(FEATURE_REFRACTION)) && sc.max_depth > 0;
-  if (spawns) { /* without secondary rays the child slots do not exist */
-    kill_ray(&child_rays[0]);
-    kill_ray(&child_rays[1]);
-  }
+  if (spawns) /* without secondary rays the child slots do not exist */
+    for (uint k = 0; k < sc.child_slots; ++k) kill_ray(&child_rays[k]);
   COUNT(counters, COUNTER_DEPTH_BASE + min((uint)path.depth, (uint)MAX_TREE_DEPTH));
   float3 d = normalize(to_float3(ray.dir));
   float dist = hit.prim == PRIM_NONE ? RT_INFINITY : hit.t * length(to_float3(ray.dir));
@@ -232,7 +241,8 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   }
   SurfacePoint sp = surface_point(g, sd, ray, hit);
   GLOBAL const Material* m = &sd.materials[sp.material];
-  if (spawns && FEATURE(FEATURE_REFRACTION) && is_dielectric(m)) {
+  int thin = FEATURE(FEATURE_MICROFACET) && m->thin; /* thin-walled: no interface, no medium */
+  if (spawns && FEATURE(FEATURE_REFRACTION) && is_dielectric(m) && !thin) {
     Interface f = dielectric_interface(sd.materials, medium, sp.material, sp.front);
     if (f.pass) {
       for (uint j = 0; j < sc.shadow_slots; ++j) kill_shadow_ray(&shadow_out[j]);
@@ -243,12 +253,18 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
   }
   sp.cone = cone_width_at(path, dist);
   float3 od = material_color(sd, m, sp);
+  int microfacet = FEATURE(FEATURE_MICROFACET) && m->model == MODEL_COOK_TORRANCE;
+  Microfacet mf = microfacet ? material_microfacet(sd, m, sp, od) : microfacet_none();
   float3 eye = to_float3(ray.org);
-  light_shadow_rays(g, sd, sc, m, od, sp, eye, -d, weight, path, shadow_out, counters);
+  light_shadow_rays(g, sd, sc, m, mf, od, sp, eye, -d, weight, path, shadow_out, counters);
   if (spawns) {
     if (FEATURE(FEATURE_SDF) && sp.cone > 0.0f && prim_kind(hit.prim) == PRIM_SDF)
       sp.curvature = sdf_surface_curvature(g, prim_index(hit.prim), sp, sp.cone); /* bends the children's cones */
-    spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
+    if (microfacet)
+      spawn_microfacet_children(sd.materials, sc, m, mf, sp, path, medium, weight, child_rays, child_paths, child_media,
+                                counters);
+    else
+      spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
   }
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);
 }

@@ -1,7 +1,8 @@
 /* shade_surface: the local model and the ray tree at the hits of rays [first, first + count) of a queue.
  * Item i writes the radiance that needs no shadow test to local_radiance[i], its sc.shadow_slots shadow
- * rays (light_samples(L) per light, light after light) to shadow_rays[i * sc.shadow_slots + slot], and its two child
- * slots child_rays/child_paths[2 i], [2 i + 1] (reflection, refraction), dead (tmax < 0) where no child is traced. The
+ * rays (light_samples(L) per light, light after light) to shadow_rays[i * sc.shadow_slots + slot], and its
+ * sc.child_slots child slots child_rays/child_paths[c i .. c i + c) (c = sc.child_slots: 2, reflection and refraction,
+ * or 2 N with glossy rays), dead (tmax < 0) where no child is traced. The
  * medium stacks (media, child_media) exist only in variants with FEATURE_REFRACTION: the host passes null buffers
  * otherwise. When gbuffer is not null (AOVs asked for), the camera ray of each pixel's G-buffer sample
  * (gbuffer_sample_index, camera.h's camera_gbuffer_sample) also writes its primary hit to gbuffer[pixel] (gbuffer.h).
@@ -22,6 +23,7 @@ __kernel void shade_surface(KERNEL_PARAMS(shade_surface)) {
   if (gbuffer && writes_gbuffer(path, medium, gbuffer_sample_index))
     gbuffer[path.pixel] = gbuffer_sample(g, sd, ray, hit);
   float3 c = shade_surface_point(g, sd, sc, ray, hit, path, medium, &shadow_rays[i * sc.shadow_slots],
-                                 &child_rays[2 * i], &child_paths[2 * i], &child_media[2 * i], counters);
+                                 &child_rays[sc.child_slots * i], &child_paths[sc.child_slots * i],
+                                 &child_media[sc.child_slots * i], counters);
   local_radiance[i] = (float4)(c, 0.0f);
 }

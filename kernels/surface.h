@@ -10,6 +10,7 @@
 
 #include "bvh4.h"
 #include "cone.h"
+#include "microfacet.h"
 #include "params.h"
 
 /* Everything shading reads besides the geometry: a parameter group (kernels/params.h) of the kernels that shade. */
@@ -217,6 +218,27 @@ INLINE float3 material_color(ShadingData sd, GLOBAL const Material* m, SurfacePo
     od = od * (1.0f - share) + to_float3(m->color2) * share; /* exactly either colour at share 0 or 1 */
   }
   return od;
+}
+
+/* The microfacet parameters of Cook-Torrance material m at sp, whose base colour is od (material_color): the
+ * metallic-roughness texture, where there is one, scales roughness by its G and metallic by its B channel (glTF). */
+INLINE Microfacet material_microfacet(ShadingData sd, GLOBAL const Material* m, SurfacePoint sp, float3 od) {
+  Microfacet p;
+  p.base = od;
+  p.metallic = m->metallic;
+  p.roughness = m->roughness;
+  if (FEATURE(FEATURE_SURFACE_DETAIL) && m->pbr_texture != NO_INDEX) {
+    float3 t = sample_texture(sd, m->pbr_texture, sp.u, sp.v, texture_footprint(sd, m->pbr_texture, sp));
+    p.roughness *= t.y;
+    p.metallic *= t.z;
+  }
+  p.alpha = p.roughness * p.roughness;
+  p.f0 = microfacet_f0(m->ior, m->specular);
+  p.f90 = m->specular;
+  p.transmission = m->transmission;
+  p.ior = m->ior;
+  p.exact_fresnel = m->transmission > 0.0f && !m->thin;
+  return p;
 }
 
 #endif /* RAYTREE_SURFACE_H */

@@ -27,7 +27,8 @@
   X(SPOT_LIGHTS, "spot-lights")                                                                           \
   X(TRANSMISSIVE_SHADOWS, "transparent-shadows")                                                          \
   X(AREA_LIGHTS, "area-lights")                   /* sampled lights (RT_LIGHT_KINDS): area and line lights */ \
-  X(SDF, "sdf")                                   /* ray-marched signed-distance (CSG) objects (kernels/sdf.h) */
+  X(SDF, "sdf")                                   /* ray-marched signed-distance (CSG) objects (kernels/sdf.h) */ \
+  X(MICROFACET, "microfacet")                     /* Cook-Torrance materials and glossy rays (kernels/microfacet.h) */
 /* clang-format on */
 #define RT_FEATURE_BIT(NAME, name) FEATURE_BIT_##NAME,
 RT_UINT_ENUM{RT_FEATURE_LIST(RT_FEATURE_BIT) NUM_FEATURES};
@@ -89,7 +90,11 @@ typedef struct Hit {
 #define MEDIUM_STACK_SIZE 4
 
 /* What a ray of the ray tree carries besides its geometry: the weight of its contribution to its pixel,
- * its depth, its kind, its ray cone (kernels/cone.h) and the camera sample it descends from. */
+ * its depth, its kind, its ray cone (kernels/cone.h) and the camera sample it descends from. `sample` holds the camera
+ * sample in its low bits (PATH_CAMERA_SAMPLE, spp <= 256); a path that has split into glossy rays (ray_tree.h) also
+ * sets PATH_BRANCHED and a key of its branch in the bits between, so each glossy ray draws numbers of its own. */
+#define PATH_CAMERA_SAMPLE 0xffu
+#define PATH_BRANCHED 0x80000000u
 typedef struct PathState {
   float4 weight;    /* rgb throughput; w the ray cone's spread angle (radians; the width grows by it per unit length) */
   uint pixel;       /* index into the frame buffer: y * width + x */
@@ -262,7 +267,30 @@ typedef struct Material {
   uint fresnel;
   uint priority;
   uint texture; /* index of the diffuse-colour texture, or NO_INDEX */
+  /* The Cook-Torrance model (kernels/microfacet.h), for model == MODEL_COOK_TORRANCE: color is the base colour (times
+   * texture), ior and absorption as above; kd, ks, shininess, specular_model, highlight, kr and fresnel are unused. */
+  uint model;          /* MODEL_WHITTED (Phong or Blinn, the fields above) or MODEL_COOK_TORRANCE */
+  float roughness;     /* perceptual roughness in [0, 1]: alpha = roughness^2 */
+  float metallic;      /* in [0, 1] */
+  float specular;      /* the dielectric's Fresnel factor (KHR_materials_specular): F0 = specular ((ior-1)/(ior+1))^2 */
+  float transmission;  /* in [0, 1]: the share of the dielectric base transmitted (kt is set with it) */
+  uint glossy_samples; /* glossy rays per lobe at a rough hit; 0: the scene's (SceneConstants.glossy_samples) */
+  uint thin;           /* 1: thin-walled transmission (glTF without KHR_materials_volume): straight through */
+  uint pbr_texture;    /* metallic-roughness texture (G scales roughness, B metallic), or NO_INDEX */
+  uint normal_texture; /* tangent-space normal map, or NO_INDEX */
+  float normal_scale;  /* scales the normal map's x and y */
+  uint alpha_mode;     /* ALPHA_OPAQUE, ALPHA_MASK or ALPHA_BLEND */
+  float alpha_cutoff;  /* ALPHA_MASK: coverage below it is a hole */
+  float alpha;         /* coverage factor (times alpha_texture's texel w) */
+  uint alpha_texture;  /* whose texels' w is the coverage, or NO_INDEX */
+  uint pad0, pad1;
 } Material;
+
+#define MODEL_WHITTED 0u
+#define MODEL_COOK_TORRANCE 1u
+#define ALPHA_OPAQUE 0u
+#define ALPHA_MASK 1u  /* cut-outs: an alpha test inside traversal */
+#define ALPHA_BLEND 2u /* see-through without bending: the rest of the light goes straight on */
 
 /* The light kinds, one row each, in the order of their numbers (LIGHT_KIND):
  *   X(KIND, name, sampling, samples, feature_name, feature)
@@ -373,6 +401,10 @@ typedef struct SceneConstants {
   float min_weight;          /* child rays with a smaller largest weight component are not traced */
   uint transmissive_shadows; /* 1: shadow rays pass transparent surfaces, scaled by their kt */
   uint shadow_slots;         /* shadow rays per queue item: the sum of the lights' samples */
+  uint child_slots;          /* child rays per queue item: 2, or 2 N for glossy rays (ray_tree.h) */
+  uint glossy_samples;       /* N of materials that give none (or of all, when glossy_override) */
+  uint glossy_override;      /* 1: --glossy-samples overrides every material's own N */
+  uint pad0;
 } SceneConstants;
 
 /* The layout checked on both sides: sizes, and the offsets of fields that follow float4s. The host checks it
@@ -393,13 +425,14 @@ typedef struct SceneConstants {
   OFFSET(Sphere, material)                                                                                  \
   OFFSET(Plane, material)                                                                                   \
   OFFSET(Material, emission) OFFSET(Material, ka) OFFSET(Material, pattern_scale) OFFSET(Material, texture) \
-  OFFSET(Material, kt)                                                                                      \
+  OFFSET(Material, kt) OFFSET(Material, model) OFFSET(Material, glossy_samples) OFFSET(Material, normal_scale) \
+  OFFSET(Material, alpha_texture)                                                                           \
   OFFSET(Light, intensity) OFFSET(Light, kc) OFFSET(Light, cos_inner) OFFSET(Light, samples)                \
   OFFSET(Light, edge2)                                                                                      \
   OFFSET(Camera, spp) OFFSET(Camera, dv) OFFSET(Camera, width) OFFSET(Camera, cone)                         \
   OFFSET(Filter, alpha)                                                                                     \
   OFFSET(SceneConstants, shadow_slots) OFFSET(SceneConstants, num_lights)                                   \
-  OFFSET(SceneConstants, transmissive_shadows)                                                              \
+  OFFSET(SceneConstants, transmissive_shadows) OFFSET(SceneConstants, child_slots)                          \
   OFFSET(SdfNode, params) OFFSET(SdfNode, op) OFFSET(SdfNode, k)                                            \
   OFFSET(SdfObject, hi) OFFSET(SdfObject, first) OFFSET(SdfObject, object)                                  \
   OFFSET(GBufferSample, albedo) OFFSET(GBufferSample, object) OFFSET(GBufferSample, prim)
@@ -425,6 +458,16 @@ inline Material default_material() {
   m.fresnel = FRESNEL_NONE;
   m.priority = 0;
   m.texture = NO_INDEX;
+  m.model = MODEL_WHITTED;
+  m.roughness = 1.0f;
+  m.specular = 1.0f;
+  m.pbr_texture = NO_INDEX;
+  m.normal_texture = NO_INDEX;
+  m.normal_scale = 1.0f;
+  m.alpha_mode = ALPHA_OPAQUE;
+  m.alpha_cutoff = 0.5f;
+  m.alpha = 1.0f;
+  m.alpha_texture = NO_INDEX;
   return m;
 }
 
@@ -442,20 +485,23 @@ static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96,
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(Plane, 32);
-RT_CHECK_LAYOUT(Material, 144);
+RT_CHECK_LAYOUT(Material, 208);
 RT_CHECK_LAYOUT(TriangleAttributes, 80);
 RT_CHECK_LAYOUT(TextureInfo, 16);
 RT_CHECK_LAYOUT(Light, 112);
 RT_CHECK_LAYOUT(Camera, 96);
 RT_CHECK_LAYOUT(Filter, 16);
-RT_CHECK_LAYOUT(SceneConstants, 64);
+RT_CHECK_LAYOUT(SceneConstants, 80);
 RT_CHECK_LAYOUT(SdfNode, 80);
 RT_CHECK_LAYOUT(SdfObject, 48);
 static_assert(offsetof(SdfNode, params) == 48 && offsetof(SdfNode, op) == 64 && offsetof(SdfNode, k) == 72,
               "SdfNode fields");
 static_assert(offsetof(SdfObject, first) == 32 && offsetof(SdfObject, object) == 44, "SdfObject fields");
 RT_CHECK_LAYOUT(GBufferSample, 64);
-static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140, "Material fields");
+static_assert(offsetof(Material, ka) == 96 && offsetof(Material, texture) == 140 && offsetof(Material, model) == 144 &&
+                  offsetof(Material, glossy_samples) == 164 && offsetof(Material, normal_scale) == 180 &&
+                  offsetof(Material, alpha_texture) == 196,
+              "Material fields");
 static_assert(offsetof(Light, kc) == 48 && offsetof(Light, cos_inner) == 64 && offsetof(Light, edge1) == 80,
               "Light fields");
 static_assert(offsetof(Camera, width) == 64 && offsetof(Camera, cone) == 80, "Camera fields");
@@ -464,7 +510,8 @@ static_assert(offsetof(PathState, pixel) == 16 && offsetof(PathState, kind) == 2
               "PathState fields");
 static_assert(offsetof(MediumStack, count) == 16, "MediumStack fields");
 static_assert(offsetof(ShadowRay, radiance) == 32, "ShadowRay fields");
-static_assert(offsetof(SceneConstants, num_lights) == 32, "SceneConstants fields");
+static_assert(offsetof(SceneConstants, num_lights) == 32 && offsetof(SceneConstants, child_slots) == 64,
+              "SceneConstants fields");
 static_assert(offsetof(GBufferSample, object) == 48 && offsetof(GBufferSample, prim) == 56, "GBufferSample fields");
 #endif
 

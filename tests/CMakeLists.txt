@@ -14,6 +14,7 @@ add_executable(raytree_tests
   kernels/intersect_shadow_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
+  kernels/microfacet_test.cpp
   kernels/refraction_test.cpp
   kernels/sdf_test.cpp
   kernels/shade_test.cpp

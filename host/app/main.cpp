@@ -107,7 +107,7 @@ struct RenderArgs {
               intersect = "robust";
   std::string traversal = "profile", texture_filter = "cone";
   size_t work_group = 0;
-  int spp = 0, light_samples = 0, aa_depth = 2;
+  int spp = 0, light_samples = 0, aa_depth = 2, glossy_samples = 0;
   float aa_threshold = 0.1f, filter_radius = 0.0f;
   bool stats = false, quiet = false, no_kernel_cache = false, aa_centre = false, aa_neighbours = false;
 };
@@ -169,6 +169,7 @@ int cmd_render(const RenderArgs& a) {
   o.double_precision = a.precision == "double";
   o.naive_intersection = a.intersect == "naive";
   o.light_samples = a.light_samples;
+  o.glossy_samples = a.glossy_samples;
   o.bvh_quality = a.quality == "low"    ? BuildQuality::low
                   : a.quality == "high" ? BuildQuality::high
                                         : BuildQuality::medium;
@@ -403,6 +404,11 @@ int main(int argc, char** argv) {
           "--light-samples", ra.light_samples,
           "shadow rays per area or line light, rounded to a square for area lights (default: each light's own)")
       ->check(CLI::Range(1, 4096));
+  render
+      ->add_option("--glossy-samples", ra.glossy_samples,
+                   "glossy rays per lobe at the first rough Cook-Torrance hit of a path, 1 to 256 (default: each "
+                   "material's, else the scene's ray_tree.glossy_samples, else 16)")
+      ->check(CLI::Range(1, kMaxGlossySamples));
   render
       ->add_option("--traversal", ra.traversal,
                    "OpenCL: profile (default: the device profile's choice), packets (camera rays and their shadow rays "

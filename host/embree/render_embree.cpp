@@ -36,7 +36,13 @@ RecordedKind recorded_kind(uint path_kind) {
 // One thread's tracer: ray trees, one camera sample at a time, counted into its own counters.
 struct PixelTracer {
   PixelTracer(const EmbreeScene& rtc, const ShadingData& sd, const SceneConstants& sc)
-      : g(rtc.geometry(sdf_counters)), sd(sd), sc(sc), shadow(std::max<size_t>(1, sc.shadow_slots)) {}
+      : g(rtc.geometry(sdf_counters)),
+        sd(sd),
+        sc(sc),
+        shadow(std::max<size_t>(1, sc.shadow_slots)),
+        child_rays(sc.child_slots),
+        child_paths(sc.child_slots),
+        child_media(sc.child_slots) {}
   PixelTracer(const PixelTracer&) = delete;  // g points at sdf_counters
   PixelTracer& operator=(const PixelTracer&) = delete;
 
@@ -46,6 +52,9 @@ struct PixelTracer {
   ShadingData sd;
   SceneConstants sc;
   std::vector<ShadowRay> shadow;
+  std::vector<Ray> child_rays;  // sc.child_slots each: 2, or 2 N with glossy rays
+  std::vector<PathState> child_paths;
+  std::vector<MediumStack> child_media;
   struct TreeRay {
     Ray ray;
     PathState path;
@@ -66,18 +75,18 @@ struct PixelTracer {
       if (record) record->kind[camera_hit ? RECORDED_PRIMARY : recorded_kind(path.kind)].push_back(ray);
       Hit hit = scene_intersect(g, ray, 0);  // intersect_closest
       if (aov && camera_hit) *aov = gbuffer_sample(g, sd, ray, hit);
-      Ray child_rays[2];  // dead unless shading spawns a child (it writes none at depth limit 0)
-      kill_ray(&child_rays[0]);
-      kill_ray(&child_rays[1]);
-      PathState child_paths[2] = {};
-      MediumStack child_media[2] = {air_medium(), air_medium()};
-      float3 local = shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays, child_paths,
-                                         child_media, counters);  // shade_surface
+      for (size_t k = 0; k < child_rays.size(); ++k) {  // dead unless shading spawns a child (none at depth limit 0)
+        kill_ray(&child_rays[k]);
+        child_paths[k] = PathState{};
+        child_media[k] = air_medium();
+      }
+      float3 local = shade_surface_point(g, sd, sc, ray, hit, path, medium, shadow.data(), child_rays.data(),
+                                         child_paths.data(), child_media.data(), counters);  // shade_surface
       if (record) record_shadow_rays(camera_hit);
       for (size_t j = 0; j < sc.shadow_slots; ++j)  // intersect_shadow
         intersect_shadow_ray(g, sd.materials, sc.transmissive_shadows, &shadow[j], counters);
       c = add_shadow_radiance(c + make_float4(local.x, local.y, local.z, 0.0f), shadow.data(), sc.shadow_slots);
-      for (int k = 1; k >= 0; --k)  // the live children, reflection first
+      for (size_t k = child_rays.size(); k-- > 0;)  // the live children, in slot order (reflection first)
         if (!ray_is_dead(child_rays[k])) stack.push_back({child_rays[k], child_paths[k], child_media[k]});
     }
     return to_float3(c);

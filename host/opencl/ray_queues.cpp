@@ -49,14 +49,15 @@ size_t RayQueues::bytes_per_chunk_ray(size_t levels) const {
 
 size_t RayQueues::chunk_size() const {
   size_t spp = plan_.spp;
-  if (plan_.max_batch_pixels) return std::min(plan_.pixels, plan_.max_batch_pixels) * spp;
+  if (plan_.max_batch_pixels)
+    return std::max<size_t>(std::min(plan_.pixels, plan_.max_batch_pixels) * spp, plan_.child_slots / 2);
   size_t rays = plan_.pixels * spp;
   size_t levels = plan_.secondary ? 2 * (size_t(plan_.max_depth) + 1) : 1;
   size_t by_memory = size_t(cl_.device.global_mem / 4) / bytes_per_chunk_ray(levels);
   size_t biggest = std::max({2 * sizeof(PathState), std::max<size_t>(1, plan_.shadow_slots) * sizeof(ShadowRay)});
   size_t by_alloc = size_t(cl_.device.max_alloc) / biggest;
   size_t chunk = std::min({rays, by_memory, by_alloc, std::max<size_t>(STAGE_GROUP_SIZE, plan_.batch_rays)});
-  chunk = std::max<size_t>(STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE);
+  chunk = std::max<size_t>({STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE, plan_.child_slots / 2});
   return std::max<size_t>(spp, chunk / spp * spp);
 }
 

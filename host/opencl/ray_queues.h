@@ -1,9 +1,13 @@
-// ray_queues.h: the wavefront's memory, sized by construction. A wave works on chunks of at most chunk() rays;
-// a chunk of n rays has at most 2n children (two child slots per ray), which is the capacity of every wave's
-// queue, and the next wave of a chunk is traced before the next chunk (depth first), so whatever the ray tree,
-// memory stays within what was sized here: the chunk's scratch buffers and one queue per wave reached.
+// ray_queues.h: the wavefront's memory, sized by construction. A wave works on steps of at most step() rays; each
+// ray has child_slots child slots (2: reflection and refraction; 2 N for glossy rays, kernels/ray_tree.h), so a step
+// has at most child_slots * step() <= 2 chunk() children, which is the capacity of every wave's queue and of the child
+// slots, and the next wave of a step is traced before the next step (depth first), so whatever the ray tree, memory
+// stays within what was sized here: the chunk's scratch buffers and one queue per wave reached. Glossy rays change
+// no size: a wave is shaded in steps of 2 chunk() / child_slots rays instead of chunk() (step() == chunk() for 2
+// slots), so a ray's N-fold children fit the same queues.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "opencl/device_scene.h"
@@ -21,6 +25,7 @@ struct QueuePlan {
   size_t pixels = 0;                    // of the whole render (or adaptive sample points)
   uint spp = 1;                         // camera samples per pixel: a chunk holds whole pixels
   uint shadow_slots = 0;                // shadow rays per item
+  uint child_slots = 2;                 // child slots per item (SceneConstants.child_slots)
   uint max_depth = 0;                   // the deepest ray of the tree
   bool secondary = false;               // the variant spawns children (child slots, next-wave queues, compaction)
   bool media = false;                   // the variant keeps medium stacks
@@ -35,6 +40,8 @@ class RayQueues {
   // The most rays per chunk whose buffers fit a quarter of the device memory and its largest allocation: a whole
   // number of pixels' camera samples, and a multiple of the work-group size when it can be.
   size_t chunk() const { return chunk_; }
+  // The most rays shaded at once: their child_slots children each fill at most the 2 chunk() slots.
+  size_t step() const { return plan_.child_slots <= 2 ? chunk_ : std::max<size_t>(1, 2 * chunk_ / plan_.child_slots); }
   // The queue of wave `w`, allocated when first reached (most scenes never reach deep waves).
   RayQueue& wave(size_t w);
 

@@ -124,9 +124,10 @@ class Wavefront {
     return out;
   }
 
-  // Traces the `count` rays of wave `wave`'s queue, chunk by chunk, each chunk's children depth-first.
+  // Traces the `count` rays of wave `wave`'s queue, step by step (RayQueues::step: a chunk, or less with glossy
+  // rays), each step's children depth-first.
   void trace_wave(size_t wave, uint count) {
-    uint chunk = uint(queues_->chunk());
+    uint chunk = uint(queues_->step());
     for (uint off = 0; off < count; off += chunk) {
       uint n = std::min(chunk, count - off);
       RayQueue& q = queues_->wave(wave);
@@ -135,7 +136,7 @@ class Wavefront {
       shade_surface(q, off, n);
       intersect_shadow(n * shadow_slots(), coherent);
       accumulate(q, off, n);
-      uint children = secondary_ ? compact_rays(2 * n, queues_->wave(wave + 1)) : 0;
+      uint children = secondary_ ? compact_rays(sc_.child_slots * n, queues_->wave(wave + 1)) : 0;
       kernels_->collect_times(stats_);
       if (features_ & FEATURE_SDF) read_sdf_counters();
       if (children) trace_wave(wave + 1, children);
@@ -183,6 +184,7 @@ class Wavefront {
   void allocate(size_t pixels) {
     QueuePlan plan;
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
+    plan.child_slots = sc_.child_slots;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
     plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);

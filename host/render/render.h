@@ -44,6 +44,7 @@ struct RenderOptions {
   int spp = 0;                  // camera samples per pixel, a square; 0: the scene's (Scene::sampling)
   int sampling = -1;            // SAMPLING_REGULAR or SAMPLING_JITTERED; -1: the scene's
   int light_samples = 0;        // shadow rays per area or line light (light_sample_count); 0: each light's own
+  int glossy_samples = 0;       // glossy rays per lobe of every rough Cook-Torrance material; 0: each material's own
   int filter = -1;              // FILTER_BOX, FILTER_TENT or FILTER_GAUSSIAN; -1: the scene's
   float filter_radius = 0.0f;   // pixels; 0: the scene's, else the filter's default
   AdaptiveSampling adaptive;

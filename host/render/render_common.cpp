@@ -106,6 +106,11 @@ SceneConstants render_constants(const Scene& scene, const RenderOptions& o) {
   sc.shadow_slots = 0;
   for (const Light& l : render_lights(scene, o)) sc.shadow_slots += l.samples;
   sc.min_weight = render_min_weight(scene, o) / float(render_spp(scene, o));
+  if (o.glossy_samples > 0) {
+    sc.glossy_samples = uint(std::min(o.glossy_samples, kMaxGlossySamples));
+    sc.glossy_override = 1;
+    sc.child_slots = glossy_child_slots(scene, sc.glossy_samples, true);
+  }
   return sc;
 }
 

@@ -3,6 +3,8 @@
 // build.
 #include "scene/scene.h"
 
+#include "kernels/microfacet.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -143,7 +145,17 @@ SceneConstants scene_constants(const Scene& scene) {
   sc.max_depth = uint(scene.ray_tree.max_depth);
   sc.min_weight = scene.ray_tree.min_weight;
   sc.transmissive_shadows = scene.ray_tree.transmissive_shadows ? 1u : 0u;
+  sc.glossy_samples = uint(scene.ray_tree.glossy_samples > 0 ? scene.ray_tree.glossy_samples : kDefaultGlossySamples);
+  sc.child_slots = glossy_child_slots(scene, sc.glossy_samples, false);
   return sc;
+}
+
+uint glossy_child_slots(const Scene& scene, uint glossy_samples, bool override) {
+  uint most = 1;
+  for (const Material& m : scene.materials)
+    if (m.model == MODEL_COOK_TORRANCE && m.roughness >= MICROFACET_MIRROR_ROUGHNESS)
+      most = std::max(most, override || m.glossy_samples == 0 ? glossy_samples : m.glossy_samples);
+  return 2 * std::min(most, uint(kMaxGlossySamples));
 }
 
 Triangle make_triangle(float4 v0, float4 v1, float4 v2, uint material, uint object) {

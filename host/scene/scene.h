@@ -38,7 +38,13 @@ struct RayTreeSettings {
   int max_depth = 5;                  // the primary ray is depth 0; 0 means no secondary rays
   float min_weight = 1e-3f;           // a child ray whose largest weight component is below this is not traced
   bool transmissive_shadows = false;  // shadow rays pass transparent objects, attenuated by kt
+  int glossy_samples = 0;             // glossy rays per lobe at a rough Cook-Torrance hit; 0: kDefaultGlossySamples
 };
+
+// Glossy rays per lobe (kernels/ray_tree.h) where neither the material, the scene nor --glossy-samples gives one:
+// chosen from the speed-against-error curve (README.md, "Cook-Torrance materials"), and the most any may ask for.
+constexpr int kDefaultGlossySamples = 16;
+constexpr int kMaxGlossySamples = 256;
 
 // Camera samples per pixel (README.md, "Scene format": "sampling"): spp = n * n on an n x n grid, regular or
 // jittered, box-filtered (every sample weighs 1 / spp).
@@ -116,6 +122,11 @@ size_t drop_invalid_primitives(Scene& scene, std::ostream& warn);
 Camera make_camera(const CameraSpec& spec, int width, int height);
 
 SceneConstants scene_constants(const Scene& scene);
+
+// The child slots each ray of the tree needs (SceneConstants.child_slots): 2 (reflection, refraction), or twice the
+// most glossy rays a rough Cook-Torrance material of the scene takes (each of its two lobes gets N), with N the
+// material's own unless `override`, else glossy_samples.
+uint glossy_child_slots(const Scene& scene, uint glossy_samples, bool override);
 
 // A flat-shaded triangle without vertex attributes.
 Triangle make_triangle(float4 v0, float4 v1, float4 v2, uint material, uint object);

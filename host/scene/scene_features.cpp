@@ -1,6 +1,8 @@
 // scene_features.cpp: see scene_features.h.
 #include "scene/scene_features.h"
 
+#include "kernels/microfacet.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -11,6 +13,7 @@ bool any3(float4 v) { return v.x > 0.0f || v.y > 0.0f || v.z > 0.0f; }
 
 struct Uses {
   bool reflection = false, refraction = false, fresnel = false, textures = false, checker = false, emission = false;
+  bool microfacet = false, glossy = false;
   bool flat = false, gouraud = false, phong = false;
   uint light_kinds = 0;  // bit t: the scene has a light of kind t
 };
@@ -22,7 +25,11 @@ Uses scan(const Scene& s, const SceneConstants& sc) {
     u.reflection |= secondary && any3(m.kr);
     u.refraction |= secondary && any3(m.kt);
     u.fresnel |= secondary && m.fresnel != FRESNEL_NONE && (any3(m.kr) || any3(m.kt));
-    u.textures |= m.texture != NO_INDEX;
+    bool ct = m.model == MODEL_COOK_TORRANCE;
+    u.microfacet |= ct;
+    u.reflection |= secondary && ct;  // every Cook-Torrance surface reflects (F > 0)
+    u.glossy |= secondary && ct && m.roughness >= MICROFACET_MIRROR_ROUGHNESS;
+    u.textures |= m.texture != NO_INDEX || m.pbr_texture != NO_INDEX || m.normal_texture != NO_INDEX;
     u.checker |= m.pattern == PATTERN_CHECKER;
     u.emission |= any3(m.emission);
   }
@@ -50,6 +57,7 @@ uint scene_features(const Scene& s, const SceneConstants& sc) {
   });
   if (u.reflection || u.refraction) f |= FEATURE_REFLECTION;  // total internal reflection needs it too
   if (u.refraction) f |= FEATURE_REFRACTION;
+  if (u.microfacet) f |= FEATURE_MICROFACET;
   if (u.textures || u.checker || u.gouraud || u.phong) f |= FEATURE_SURFACE_DETAIL;
   if (u.refraction && sc.transmissive_shadows) f |= FEATURE_TRANSMISSIVE_SHADOWS;
   for (const LightKind& k : kLightKinds)
@@ -80,6 +88,8 @@ std::vector<std::string> scene_feature_names(const Scene& s, const SceneConstant
   add(u.reflection, "reflection");
   add(u.refraction, "refraction");
   add(u.fresnel, "fresnel");
+  add(u.microfacet, "cook-torrance");
+  add(u.glossy, "glossy");
   add(u.refraction && sc.transmissive_shadows, "transparent-shadows");
   add(u.textures, "textures");
   add(u.checker, "checker");

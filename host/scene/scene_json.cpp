@@ -40,12 +40,76 @@ void read_camera(const Node& n, CameraSpec& cam, const glm::dvec3& origin) {
     n["up"].fail("must not be parallel to the view direction");
 }
 
-Material read_material(const Node& n) {
-  n.object({"color", "ka", "kd", "ks", "shininess", "specular", "highlight", "emission", "checker", "kr", "kt", "ior",
-            "absorption", "fresnel", "priority"});
-  Material m = default_material();
+// An integer key from lo to hi.
+int int_in(const Node& n, long long lo, long long hi) {
+  if (!n.raw().is_number_integer() || n.raw().get<long long>() < lo || n.raw().get<long long>() > hi)
+    n.fail("must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+  return int(n.raw().get<long long>());
+}
+
+// A number from 0 to 1 (malformed values are rejected with their JSON path, never clamped: README.md, "Scene format").
+float unit_number(const Node& n) {
+  float v = n.number();
+  if (!(v >= 0.0f && v <= 1.0f)) n.fail("must be from 0 to 1");
+  return v;
+}
+
+// The keys both models read, the keys only one of them has.
+void read_common_material(const Node& n, Material& m) {
   if (n.has("color")) m.color = to_float4(n["color"].colour());
   if (n.has("ka")) m.ka = n["ka"].non_negative();
+  if (n.has("emission")) m.emission = to_float4(n["emission"].colour());
+  if (n.has("absorption")) m.absorption = to_float4(n["absorption"].colour());
+  if (n.has("ior")) {
+    m.ior = n["ior"].number();
+    if (!(m.ior >= 1.0f && m.ior <= 10.0f)) n["ior"].fail("must be between 1 and 10");
+  }
+  if (n.has("priority")) m.priority = uint(int_in(n["priority"], 0, 1000));
+  if (n.has("checker")) {
+    Node c = n["checker"];
+    c.object({"color2", "size"});
+    m.pattern = PATTERN_CHECKER;
+    m.color2 = to_float4(c["color2"].colour());
+    m.pattern_scale = c.has("size") ? c["size"].positive() : 1.0f;
+  }
+}
+
+// "model": "cook-torrance" (kernels/microfacet.h): color is the base colour.
+Material read_cook_torrance(const Node& n) {
+  n.object({"model", "color", "ka", "emission", "absorption", "ior", "priority", "checker", "metallic", "roughness",
+            "specular", "transmission", "thin", "glossy_samples"});
+  Material m = default_material();
+  m.model = MODEL_COOK_TORRANCE;
+  m.kd = m.ks = 0.0f;
+  m.roughness = 0.5f;
+  read_common_material(n, m);
+  if (n.has("metallic")) m.metallic = unit_number(n["metallic"]);
+  if (n.has("roughness")) m.roughness = unit_number(n["roughness"]);
+  if (n.has("specular")) m.specular = unit_number(n["specular"]);
+  if (n.has("transmission")) m.transmission = unit_number(n["transmission"]);
+  if (n.has("glossy_samples")) m.glossy_samples = uint(int_in(n["glossy_samples"], 1, kMaxGlossySamples));
+  if (n.has("thin")) {
+    if (!n["thin"].raw().is_boolean()) n["thin"].fail("expected true or false");
+    m.thin = n["thin"].raw().get<bool>() ? 1u : 0u;
+  }
+  float kt = m.transmission * (1.0f - m.metallic);  // what transmissive shadows pass, and what makes it a dielectric
+  if (kt > 0.0f) {
+    m.kt = make_float4(kt, kt, kt, 0.0f);
+    m.fresnel = FRESNEL_DIELECTRIC;
+  }
+  return m;
+}
+
+Material read_material(const Node& n) {
+  if (n.raw().is_object() && n.has("model")) {
+    std::string model = n["model"].str();
+    if (model == "cook-torrance") return read_cook_torrance(n);
+    if (model != "whitted") n["model"].fail("must be \"whitted\" or \"cook-torrance\", not \"" + model + "\"");
+  }
+  n.object({"model", "color", "ka", "kd", "ks", "shininess", "specular", "highlight", "emission", "checker", "kr", "kt",
+            "ior", "absorption", "fresnel", "priority"});
+  Material m = default_material();
+  read_common_material(n, m);
   if (n.has("kd")) m.kd = n["kd"].non_negative();
   if (n.has("ks")) m.ks = n["ks"].non_negative();
   if (n.has("shininess")) m.shininess = n["shininess"].non_negative();
@@ -67,14 +131,8 @@ Material read_material(const Node& n) {
     else
       n["highlight"].fail("must be \"plastic\" or \"metal\", not \"" + s + "\"");
   }
-  if (n.has("emission")) m.emission = to_float4(n["emission"].colour());
   if (n.has("kr")) m.kr = to_float4(n["kr"].colour());
   if (n.has("kt")) m.kt = to_float4(n["kt"].colour());
-  if (n.has("absorption")) m.absorption = to_float4(n["absorption"].colour());
-  if (n.has("ior")) {
-    m.ior = n["ior"].number();
-    if (!(m.ior >= 1.0f && m.ior <= 10.0f)) n["ior"].fail("must be between 1 and 10");
-  }
   bool transparent = m.kt.x > 0.0f || m.kt.y > 0.0f || m.kt.z > 0.0f;
   m.fresnel = transparent ? FRESNEL_DIELECTRIC : FRESNEL_NONE;
   if (n.has("fresnel")) {
@@ -87,19 +145,6 @@ Material read_material(const Node& n) {
       m.fresnel = FRESNEL_DIELECTRIC;
     else
       n["fresnel"].fail("must be \"none\", \"schlick\" or \"dielectric\", not \"" + s + "\"");
-  }
-  if (n.has("priority")) {
-    Node p = n["priority"];
-    if (!p.raw().is_number_integer() || p.raw().get<long long>() < 0 || p.raw().get<long long>() > 1000)
-      p.fail("must be an integer from 0 to 1000");
-    m.priority = uint(p.raw().get<long long>());
-  }
-  if (n.has("checker")) {
-    Node c = n["checker"];
-    c.object({"color2", "size"});
-    m.pattern = PATTERN_CHECKER;
-    m.color2 = to_float4(c["color2"].colour());
-    m.pattern_scale = c.has("size") ? c["size"].positive() : 1.0f;
   }
   return m;
 }
@@ -240,13 +285,9 @@ void read_sampling(const Node& n, SamplingSettings& s) {
 }
 
 void read_ray_tree(const Node& n, RayTreeSettings& rt) {
-  n.object({"max_depth", "min_weight", "shadows"});
-  if (n.has("max_depth")) {
-    Node d = n["max_depth"];
-    if (!d.raw().is_number_integer() || d.raw().get<long long>() < 0 || d.raw().get<long long>() > 64)
-      d.fail("must be an integer from 0 to 64");
-    rt.max_depth = int(d.raw().get<long long>());
-  }
+  n.object({"max_depth", "min_weight", "shadows", "glossy_samples"});
+  if (n.has("max_depth")) rt.max_depth = int_in(n["max_depth"], 0, 64);
+  if (n.has("glossy_samples")) rt.glossy_samples = int_in(n["glossy_samples"], 1, kMaxGlossySamples);
   if (n.has("min_weight")) rt.min_weight = n["min_weight"].non_negative();
   if (n.has("shadows")) {
     std::string s = n["shadows"].str();
