@@ -4,8 +4,8 @@
  *   f = mix(dielectric, metal, metallic)
  *   metal      = F_m(v.h) D V                         F_m = base + (1 - base) (1 - v.h)^5
  *   dielectric = F_d(v.h) D V + (1 - F_d(v.h)) ((1 - transmission) base / pi + transmission base btdf)
- *                                                     F_d = f0 + (f90 - f0) (1 - v.h)^5, f0 = specular ((ior-1)/(ior+1))^2
- *   D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)   (GGX / Trowbridge-Reitz, alpha = roughness^2)
+ *                                                     F_d = f0 + (f90 - f0) (1 - v.h)^5, f0 = specular
+ * ((ior-1)/(ior+1))^2 D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)   (GGX / Trowbridge-Reitz, alpha = roughness^2)
  *   V = G2 / (4 (n.l)(n.v))                            (height-correlated Smith: G2 = 1 / (1 + Lambda(v) + Lambda(l)))
  *
  * f90 = specular is KHR_materials_specular's factor (1 by default); its colour is not modelled. Transmissive
@@ -72,9 +72,7 @@ INLINE float ggx_g2(float nv, float nl, float a2) {
 }
 
 /* glTF's visibility term V = G2 / (4 (n.l)(n.v)). */
-INLINE float ggx_vis(float nv, float nl, float a2) {
-  return 0.5f / (nl * ggx_root(nv, a2) + nv * ggx_root(nl, a2));
-}
+INLINE float ggx_vis(float nv, float nl, float a2) { return 0.5f / (nl * ggx_root(nv, a2) + nv * ggx_root(nl, a2)); }
 
 /* The weight of a direction drawn from the visible normals: G2(v, l) / G1(v). */
 INLINE float ggx_sample_weight(float nv, float nl, float a2) {

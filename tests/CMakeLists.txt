@@ -32,6 +32,7 @@ add_executable(raytree_tests
   host/render/filter_test.cpp
   host/render/gbuffer_test.cpp
   host/render/many_spheres_test.cpp
+  host/render/microfacet_render_test.cpp
   host/render/render_test.cpp
   host/render/sampling_test.cpp
   host/render/sdf_render_test.cpp

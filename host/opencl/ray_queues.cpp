@@ -51,7 +51,9 @@ size_t RayQueues::chunk_size() const {
   size_t spp = plan_.spp;
   if (plan_.max_batch_pixels)
     return std::max<size_t>(std::min(plan_.pixels, plan_.max_batch_pixels) * spp, plan_.child_slots / 2);
-  size_t rays = plan_.pixels * spp;
+  // With glossy rays a wave is shaded in steps of 2 chunk / child_slots rays (step()): a chunk of up to child_slots / 2
+  // times the render's rays lets a small render still go in one step per wave.
+  size_t rays = plan_.pixels * spp * std::max<size_t>(1, plan_.child_slots / 2);
   size_t levels = plan_.secondary ? 2 * (size_t(plan_.max_depth) + 1) : 1;
   size_t by_memory = size_t(cl_.device.global_mem / 4) / bytes_per_chunk_ray(levels);
   size_t biggest = std::max({2 * sizeof(PathState), std::max<size_t>(1, plan_.shadow_slots) * sizeof(ShadowRay)});
