@@ -71,7 +71,8 @@ TEST_P(MicrofacetPixels, RoughnessZeroIsTheMirrorImageBitForBit) {
     floor.pattern = PATTERN_CHECKER, floor.color2 = make_float4(0.1f, 0.1f, 0.1f, 0), floor.pattern_scale = 0.5f;
     test::add_plane(s, {0, 1, 0}, 0.0f, test::add_material(s, floor, "floor"));
     test::add_sphere(s, {0, 1, 0}, 1.0f, test::add_material(s, ball, "ball"));
-    test::add_sphere(s, {1.8f, 0.5f, 0.5f}, 0.5f, test::add_material(s, test::matte({0.9f, 0.2f, 0.1f}, 0.1f, 0.9f), "red"));
+    test::add_sphere(s, {1.8f, 0.5f, 0.5f}, 0.5f,
+                     test::add_material(s, test::matte({0.9f, 0.2f, 0.1f}, 0.1f, 0.9f), "red"));
     s.lights.push_back(test::point_light({3, 5, 4}, {1, 1, 1}, 1, 0, 0));
     return s;
   };
@@ -176,7 +177,8 @@ TEST(MicrofacetParity, EveryLightKindOnBothBackends) {
   s.lights.push_back(spot);
   Light quad{};
   quad.type = LIGHT_QUAD, quad.position = make_float4(-0.5f, 3, -0.5f, 0), quad.edge1 = make_float4(0, 0, 1, 0);
-  quad.edge2 = make_float4(1, 0, 0, 0), quad.direction = make_float4(0, -1, 0, 0), quad.intensity = make_float4(1, 1, 1, 0);
+  quad.edge2 = make_float4(1, 0, 0, 0), quad.direction = make_float4(0, -1, 0, 0),
+  quad.intensity = make_float4(1, 1, 1, 0);
   quad.samples = 4;
   s.lights.push_back(quad);
   Light line = test::point_light({-2, 2.5f, 1}, {2, 1.5f, 1}, 1, 0, 0);
