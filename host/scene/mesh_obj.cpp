@@ -1,7 +1,8 @@
 // mesh_obj.cpp: Wavefront OBJ/MTL meshes through tinyobjloader (Debian's libtinyobjloader-dev), which
 // parses the files and triangulates polygons; this file maps them onto raytree's triangles and materials.
 // MTL mapping: Od = Kd (kd = 1, or 0 when Kd is black), ka = mean(Ka), ks = mean(Ks), shininess = Ns,
-// emission = Ke. A JSON scene may replace any MTL material by name, or all of them (MeshMaterials).
+// emission = Ke; d < 1 and map_d (dissolve, cut-outs) are warned about and rendered opaque. A JSON scene may
+// replace any MTL material by name, or all of them (MeshMaterials).
 // A face whose three corners have vn normals gets them as vertex normals (transformed by the inverse transpose of
 // the mesh transform, normalised) and SHADING_PHONG; one whose corners have vt coordinates gets those as its
 // texture coordinates. A face with texture coordinates but no normals keeps flat shading (its attributes hold the
@@ -141,6 +142,9 @@ uint append_obj_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf
       material_of.push_back(uint(mapped->second));
       continue;
     }
+    if (mtl.dissolve < 1.0 || !mtl.alpha_texname.empty())  // never a silently wrong image (README.md, "OBJ")
+      loader_warnings() << "warning: " << path << ": material \"" << mtl.name
+                        << "\": d / map_d (dissolve, cut-outs) are not rendered; opaque\n";
     scene.materials.push_back(from_mtl(mtl));
     scene.material_names.push_back(stem + ":" + mtl.name);
     material_of.push_back(uint(scene.materials.size() - 1));

@@ -10,9 +10,11 @@
 // - Instancing is flattened: a mesh used by k nodes is copied k times, transformed. Each copied triangle costs
 //   sizeof(Triangle) = 64 bytes, plus sizeof(TriangleAttributes) = 80 when the primitive has normals or
 //   texture coordinates: 144 bytes per triangle per instance. Each node with a mesh is one scene object.
-// - Materials: metallic-roughness mapped onto the Phong model by the rule in README.md ("glTF 2.0"), with
-//   KHR_materials_transmission, _ior and _emissive_strength. baseColorTexture images are decoded (by tinygltf's
-//   stb_image loader, only when a material the scene uses refers to them) into scene.textures as linear RGB.
+// - Materials: metallic-roughness onto raytree's Cook-Torrance model (kernels/microfacet.h, the glTF specification's
+//   BRDF), with KHR_materials_transmission, _volume, _ior, _specular (its factor) and _emissive_strength; malformed
+//   factors (outside the ranges glTF defines) are errors naming the element. baseColorTexture and
+//   metallicRoughnessTexture images are decoded (by tinygltf's stb_image loader, only when a material the scene uses
+//   refers to them) into scene.textures as linear RGB, with alpha in w.
 // - load_gltf_scene also reads the first perspective camera node and the KHR_lights_punctual lights, whose
 //   intensities are divided by pi (README.md, "glTF 2.0": light units).
 #include <tiny_gltf.h>
@@ -28,6 +30,7 @@
 #include <iostream>
 #include <limits>
 #include <optional>
+#include <set>
 
 #include "scene/floating_origin.h"
 #include "scene/scene_loaders.h"
@@ -46,8 +49,9 @@ constexpr double kLightScale = 1.0 / M_PI;
 constexpr int kDefaultWidth = 640;
 // Extensions a file may require: those this loader reads. Other required material extensions (KHR_materials_*)
 // only change how surfaces look, so they are warned about and ignored; any other required extension is an error.
-const char* const kSupportedExtensions[] = {"KHR_lights_punctual", "KHR_materials_transmission", "KHR_materials_ior",
-                                            "KHR_materials_emissive_strength", "KHR_mesh_quantization"};
+const char* const kSupportedExtensions[] = {
+    "KHR_lights_punctual",  "KHR_materials_transmission", "KHR_materials_ior",    "KHR_materials_emissive_strength",
+    "KHR_materials_volume", "KHR_materials_specular",     "KHR_mesh_quantization"};
 
 std::string idx(const char* array, size_t i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
@@ -407,8 +411,9 @@ std::vector<PlacedNode> place_nodes(const Gltf& g) {
 // ---------------------------------------------------------------------------------------------------------
 // Images
 
-// An image decoded (by tinygltf's stb_image loader) to linear RGB. Colour textures (base colour, emissive) are
-// sRGB-encoded whatever their bit depth (glTF 2.0, 3.9); metallic-roughness textures are linear. Alpha is dropped.
+// An image decoded (by tinygltf's stb_image loader) to linear RGB, with alpha (linear; 1 without) in w. Colour textures
+// (base colour, emissive) are sRGB-encoded whatever their bit depth (glTF 2.0, 3.9); metallic-roughness textures are
+// linear.
 TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
   const tinygltf::Image& img = g.model.images[index];
   std::string where = idx("images", index);
@@ -432,16 +437,18 @@ TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
   size_t texels = size_t(t.width) * size_t(t.height), comps = size_t(decoded.component),
          bytes_per = decoded.bits == 16 ? 2 : 1;
   t.texels.resize(texels);
+  bool has_alpha = comps == 2 || comps == 4;  // grey + alpha, or RGBA
   for (size_t i = 0; i < texels; ++i) {
-    float c[3];
-    for (size_t k = 0; k < 3; ++k) {
-      const unsigned char* p = &decoded.image[(i * comps + std::min(k, comps - 1)) * bytes_per];
+    float c[4];
+    for (size_t k = 0; k < 4; ++k) {
+      size_t ch = k < 3 ? std::min(k, has_alpha ? comps - 2 : comps - 1) : comps - 1;
+      const unsigned char* p = &decoded.image[(i * comps + ch) * bytes_per];
       uint16_t wide = 0;  // stb_image's 16-bit texels are native uint16_t
       if (bytes_per == 2) std::memcpy(&wide, p, 2);
       float v = bytes_per == 2 ? float(wide) / 65535.0f : float(p[0]) / 255.0f;
-      c[k] = srgb ? srgb_decode(v) : v;
+      c[k] = k == 3 ? (has_alpha ? v : 1.0f) : srgb ? srgb_decode(v) : v;
     }
-    t.texels[i] = make_float4(c[0], c[1], c[2], 0.0f);
+    t.texels[i] = make_float4(c[0], c[1], c[2], c[3]);
   }
   return t;
 }
@@ -466,10 +473,13 @@ glm::vec3 mean_texel(const TextureImage& t) {
 // ---------------------------------------------------------------------------------------------------------
 // Materials
 
-// The glTF parameters that the Phong mapping reads, checked and clamped to their documented ranges.
+// The glTF parameters of a material, checked: factors outside the ranges glTF defines are errors naming the element
+// (never clamped; README.md, "glTF 2.0"), as the JSON scene format rejects them.
 struct PbrParams {
-  glm::vec3 base{1.0f}, emission{0.0f};
-  float metallic = 1.0f, roughness = 1.0f, transmission = 0.0f, ior = 1.5f;
+  glm::vec3 base{1.0f}, emission{0.0f}, absorption{0.0f};
+  float alpha = 1.0f, metallic = 1.0f, roughness = 1.0f, transmission = 0.0f, ior = 1.5f, specular = 1.0f;
+  bool thin = true;  // without KHR_materials_volume (or with thickness 0) transmission is thin-walled
+  int emissive_image = -1;
 };
 
 // A number of a material extension, or `fallback` if the extension or the key is absent.
@@ -483,71 +493,103 @@ double extension_number(const Gltf& g, const tinygltf::Material& m, const std::s
   return v.GetNumberAsDouble();
 }
 
-float clamp01(double v) { return float(std::min(std::max(v, 0.0), 1.0)); }
+// A factor that glTF defines on [lo, hi] (hi may be infinite).
+float checked_factor(const Gltf& g, double v, const std::string& where, double lo = 0.0,
+                     double hi = std::numeric_limits<double>::infinity()) {
+  if (!(v >= lo && v <= hi))
+    g.fail(where, std::to_string(v) + " is out of range: must be from " + std::to_string(lo) +
+                      (std::isinf(hi) ? " up" : " to " + std::to_string(hi)));
+  return float(v);
+}
+
+// The extension's colour (3 numbers from 0 to 1), or `fallback`.
+glm::vec3 extension_colour(const Gltf& g, const tinygltf::Material& m, const std::string& where, const char* ext,
+                           const char* key, glm::vec3 fallback) {
+  auto it = m.extensions.find(ext);
+  if (it == m.extensions.end() || !it->second.IsObject() || !it->second.Has(key)) return fallback;
+  const tinygltf::Value& v = it->second.Get(key);
+  std::string w = where + ".extensions." + ext + "." + key;
+  if (!v.IsArray() || v.ArrayLen() != 3) g.fail(w, "expected 3 numbers");
+  glm::vec3 c;
+  for (int k = 0; k < 3; ++k) {
+    if (!v.Get(k).IsNumber()) g.fail(w, "expected 3 numbers");
+    c[k] = checked_factor(g, v.Get(k).GetNumberAsDouble(), w, 0.0, 1.0);
+  }
+  return c;
+}
 
 PbrParams read_pbr(const Gltf& g, size_t index) {
   const tinygltf::Material& m = g.model.materials[index];
   std::string where = idx("materials", index);
+  std::string pw = where + ".pbrMetallicRoughness";
   const tinygltf::PbrMetallicRoughness& pbr = m.pbrMetallicRoughness;
   PbrParams p;
-  std::vector<double> base = checked_vector(g, pbr.baseColorFactor, 4, where + ".pbrMetallicRoughness.baseColorFactor");
-  p.base = glm::clamp(vec3_of(base), 0.0f, 1.0f);
-  p.metallic = clamp01(pbr.metallicFactor);
-  p.roughness = clamp01(pbr.roughnessFactor);
-  if (int img =
-          texture_image(g, pbr.metallicRoughnessTexture, where + ".pbrMetallicRoughness.metallicRoughnessTexture");
-      img >= 0) {
-    glm::vec3 mr = mean_texel(decode_image(g, size_t(img), false));  // G roughness, B metallic
-    p.roughness *= mr.g;
-    p.metallic *= mr.b;
-  }
+  std::vector<double> base = checked_vector(g, pbr.baseColorFactor, 4, pw + ".baseColorFactor");
+  for (double c : base) checked_factor(g, c, pw + ".baseColorFactor", 0.0, 1.0);
+  p.base = vec3_of(base);
+  p.alpha = float(base[3]);
+  p.metallic = checked_factor(g, pbr.metallicFactor, pw + ".metallicFactor", 0.0, 1.0);
+  if (m.alphaMode != "OPAQUE" && m.alphaMode != "MASK" && m.alphaMode != "BLEND")
+    g.fail(where + ".alphaMode", "must be \"OPAQUE\", \"MASK\" or \"BLEND\", not \"" + m.alphaMode + "\"");
+  checked_factor(g, m.alphaCutoff, where + ".alphaCutoff");
+  p.roughness = checked_factor(g, pbr.roughnessFactor, pw + ".roughnessFactor", 0.0, 1.0);
   if (!m.emissiveFactor.empty()) {
     std::vector<double> e = checked_vector(g, m.emissiveFactor, 3, where + ".emissiveFactor");
-    double strength = extension_number(g, m, where, "KHR_materials_emissive_strength", "emissiveStrength", 1.0);
-    p.emission = glm::max(vec3_of(e) * float(strength), glm::vec3(0.0f));
-    if (int img = texture_image(g, m.emissiveTexture, where + ".emissiveTexture"); img >= 0)
-      p.emission *= mean_texel(decode_image(g, size_t(img), true));
+    for (double c : e) checked_factor(g, c, where + ".emissiveFactor", 0.0, 1.0);
+    double strength =
+        checked_factor(g, extension_number(g, m, where, "KHR_materials_emissive_strength", "emissiveStrength", 1.0),
+                       where + ".extensions.KHR_materials_emissive_strength.emissiveStrength");
+    p.emission = vec3_of(e) * float(strength);
+    p.emissive_image = texture_image(g, m.emissiveTexture, where + ".emissiveTexture");
   }
-  p.transmission = clamp01(extension_number(g, m, where, "KHR_materials_transmission", "transmissionFactor", 0.0));
+  std::string tw = where + ".extensions.KHR_materials_transmission.transmissionFactor";
+  p.transmission = checked_factor(
+      g, extension_number(g, m, where, "KHR_materials_transmission", "transmissionFactor", 0.0), tw, 0, 1);
   double ior = extension_number(g, m, where, "KHR_materials_ior", "ior", 1.5);
-  if (ior < 1.0 || ior > 10.0) {
+  if (ior < 1.0 || ior > 10.0) {  // glTF allows any ior >= 1 (and 0); raytree's media hold 1 to 10
     warn(g.file, where + ".extensions.KHR_materials_ior.ior", std::to_string(ior) + " clamped to [1, 10]");
     ior = std::min(std::max(ior, 1.0), 10.0);
   }
   p.ior = float(ior);
+  p.specular = checked_factor(g, extension_number(g, m, where, "KHR_materials_specular", "specularFactor", 1.0),
+                              where + ".extensions.KHR_materials_specular.specularFactor", 0, 1);
+  std::string vw = where + ".extensions.KHR_materials_volume";
+  double thickness = checked_factor(g, extension_number(g, m, where, "KHR_materials_volume", "thicknessFactor", 0.0),
+                                    vw + ".thicknessFactor");
+  p.thin = !(thickness > 0.0);
+  double distance = extension_number(g, m, where, "KHR_materials_volume", "attenuationDistance",
+                                     std::numeric_limits<double>::infinity());
+  if (!(distance > 0.0)) g.fail(vw + ".attenuationDistance", "must be > 0");
+  glm::vec3 colour = extension_colour(g, m, where, "KHR_materials_volume", "attenuationColor", glm::vec3(1.0f));
+  if (!p.thin && std::isfinite(distance))  // Beer-Lambert: colour c remains after the distance: sigma = -ln(c) / d
+    for (int k = 0; k < 3; ++k) p.absorption[k] = float(-std::log(std::max(double(colour[k]), 1e-6)) / distance);
   return p;
 }
 
-// The Phong material for glTF's metallic-roughness parameters (README.md, "glTF 2.0"):
-//   kd = (1 - metallic)(1 - transmission), ka = 1 - transmission (ambient light stands for the environment
-//   that metals would reflect; without it a rough metal under one light is black), ks = mix(F0, 1, metallic) with F0 =
-//   ((ior - 1) / (ior + 1))^2, Blinn exponent 2 / alpha^2 - 2 (at least 1) with alpha = roughness^2 clamped to [0.02,
-//   1], metal highlight when metallic > 0.5; mirror kr = mix(F0, baseColor, metallic) * max(0, 1 - roughness / 0.2);
-//   transmissive: kt = transmission (1 - metallic) baseColor, kr = 1, both weighted by the dielectric Fresnel.
-Material phong_from_pbr(const PbrParams& p) {
+// The Cook-Torrance material of glTF's metallic-roughness parameters (README.md, "glTF 2.0"): the same base colour,
+// metallic, roughness, ior and specular factor; transmission as a rough dielectric (kt set so that transmissive shadows
+// and media see it), thin-walled unless KHR_materials_volume gives it a thickness, then with its absorption; ka =
+// 1 - transmission (the scene's ambient stands for the environment a metal would reflect).
+Material cook_torrance_from_pbr(const PbrParams& p) {
   Material m = default_material();
-  float f0 = (p.ior - 1.0f) / (p.ior + 1.0f);
-  f0 *= f0;
-  float alpha = std::min(std::max(p.roughness * p.roughness, 0.02f), 1.0f);
-  float smooth = std::max(0.0f, 1.0f - p.roughness / 0.2f);
+  m.model = MODEL_COOK_TORRANCE;
   m.color = to_float4(p.base);
-  m.kd = (1.0f - p.metallic) * (1.0f - p.transmission);
+  m.kd = m.ks = 0.0f;
   m.ka = 1.0f - p.transmission;
-  m.ks = f0 + (1.0f - f0) * p.metallic;
-  m.shininess = std::max(2.0f / (alpha * alpha) - 2.0f, 1.0f);
-  m.specular_model = SPECULAR_BLINN;
-  m.highlight = p.metallic > 0.5f ? HIGHLIGHT_METAL : HIGHLIGHT_PLASTIC;
-  m.emission = to_float4(p.emission);
+  m.metallic = p.metallic;
+  m.roughness = p.roughness;
   m.ior = p.ior;
-  glm::vec3 kt = p.transmission * (1.0f - p.metallic) * p.base;
-  if (kt.x > 0.0f || kt.y > 0.0f || kt.z > 0.0f) {
-    m.kt = to_float4(kt);
-    m.kr = make_float4(1.0f, 1.0f, 1.0f, 0.0f);
+  m.specular = p.specular;
+  m.transmission = p.transmission;
+  m.emission = to_float4(p.emission);
+  float kt = p.transmission * (1.0f - p.metallic);
+  if (kt > 0.0f) {
+    m.kt = make_float4(kt, kt, kt, 0.0f);
     m.fresnel = FRESNEL_DIELECTRIC;
-  } else {
-    m.kr = to_float4(smooth * glm::mix(glm::vec3(f0), p.base, p.metallic));
-    m.fresnel = FRESNEL_NONE;
+    m.thin = p.thin ? 1u : 0u;
+    m.absorption = to_float4(p.absorption);
   }
+  m.alpha = p.alpha;
   return m;
 }
 
@@ -644,7 +686,9 @@ class GltfReader {
         nodes_(place_nodes(g_)),
         meshes_(g_.model.meshes.size()),
         materials_(g_.model.materials.size(), -1),
-        textures_(g_.model.images.size(), -1) {}
+        cut_(g_.model.materials.size(), false),
+        textures_srgb_(g_.model.images.size(), -1),
+        textures_linear_(g_.model.images.size(), -1) {}
 
   // Appends the triangles of every node with a mesh; returns the object index of the first.
   uint append_meshes(const glm::dmat4& xf) {
@@ -657,7 +701,8 @@ class GltfReader {
       if (prims.empty()) continue;
       uint object = new_object(p.node);
       if (!first) first = object;
-      for (const PrimitiveData& prim : prims) append_primitive(prim, xf * p.world, object);
+      for (const PrimitiveData& prim : prims)
+        if (!cut_out(prim.material)) append_primitive(prim, xf * p.world, object);
     }
     if (!first) throw InputError(g_.file + ": the scene has no triangle primitives to render");
     return *first;
@@ -747,8 +792,18 @@ class GltfReader {
     if (!name.empty() && mapped != mm_.by_mtl_name.end()) {
       materials_[i] = mapped->second;
     } else {
-      Material m = phong_from_pbr(read_pbr(g_, i));
-      m.texture = base_color_texture(i);
+      PbrParams pbr = read_pbr(g_, i);
+      Material m = cook_torrance_from_pbr(pbr);
+      const tinygltf::Material& gm = g_.model.materials[i];
+      std::string where = idx("materials", i);
+      m.texture = scene_texture(gm.pbrMetallicRoughness.baseColorTexture,
+                                where + ".pbrMetallicRoughness.baseColorTexture", true);
+      m.pbr_texture = scene_texture(gm.pbrMetallicRoughness.metallicRoughnessTexture,
+                                    where + ".pbrMetallicRoughness.metallicRoughnessTexture", false);
+      if (pbr.emissive_image >= 0)  // not sampled: the emission takes its mean texel (README.md, "glTF 2.0")
+        m.emission = to_float4(to_vec3(m.emission) * mean_texel(decode_image(g_, size_t(pbr.emissive_image), true)));
+      warn_unrendered(gm, where, m.texture);
+      cut_[i] = gm.alphaMode == "MASK" && !texture_has_alpha(m.texture) && !(pbr.alpha >= float(gm.alphaCutoff));
       scene_.materials.push_back(m);
       scene_.material_names.push_back(fs::path(g_.file).filename().string() + ":" +
                                       (name.empty() ? idx("materials", i) : name));
@@ -757,15 +812,60 @@ class GltfReader {
     return uint(materials_[i]);
   }
 
-  uint base_color_texture(size_t material) {
-    std::string where = idx("materials", material) + ".pbrMetallicRoughness.baseColorTexture";
-    int image = texture_image(g_, g_.model.materials[material].pbrMetallicRoughness.baseColorTexture, where);
+  // Whether material `gltf` is wholly cut out: alphaMode MASK with a constant coverage below alphaCutoff. Its
+  // primitives are left out, which is exactly what the alpha test would do at every point.
+  bool cut_out(int gltf) {
+    if (gltf < 0 || mm_.override_material >= 0) return false;
+    scene_material(gltf);
+    return cut_[size_t(gltf)];
+  }
+
+  // Whether scene texture t has texels that are not wholly opaque (its alpha, in w, below 1).
+  bool texture_has_alpha(uint t) const {
+    if (t == NO_INDEX) return false;
+    for (const float4& c : scene_.textures[t].texels)
+      if (c.w < 1.0f) return true;
+    return false;
+  }
+
+  // Warns, naming them, about the parts of material `gm` that raytree does not render, so that an image that lacks
+  // them is never silently wrong (README.md, "glTF 2.0"): textured cut-outs and blending, normal maps, texture
+  // transforms and material extensions other than those kSupportedExtensions lists. Each once per file.
+  void warn_unrendered(const tinygltf::Material& gm, const std::string& where, uint base_texture) {
+    auto once = [&](const std::string& key, const std::string& at, const std::string& what) {
+      if (warned_.insert(key).second) warn(g_.file, at, what + " (further such materials not named)");
+    };
+    bool textured_alpha = texture_has_alpha(base_texture);
+    if (gm.alphaMode == "MASK" && textured_alpha)
+      once("mask", where + ".alphaMode",
+           "MASK with a base colour texture's alpha: raytree has no alpha test in traversal; rendered opaque");
+    if (gm.alphaMode == "BLEND" && (textured_alpha || gm.pbrMetallicRoughness.baseColorFactor[3] < 1.0))
+      once("blend", where + ".alphaMode", "BLEND is not rendered (no see-through surfaces); rendered opaque");
+    if (gm.normalTexture.index >= 0)
+      once("normal", where + ".normalTexture",
+           "normal maps are not applied; shading uses the interpolated vertex normals");
+    for (const auto& [ext, value] : gm.extensions)
+      if (std::find(std::begin(kSupportedExtensions), std::end(kSupportedExtensions), ext) ==
+          std::end(kSupportedExtensions))
+        once("ext:" + ext, where + ".extensions." + ext,
+             "material extension \"" + ext + "\" is not supported; ignored");
+    const tinygltf::TextureInfo* infos[] = {&gm.pbrMetallicRoughness.baseColorTexture,
+                                            &gm.pbrMetallicRoughness.metallicRoughnessTexture, &gm.emissiveTexture};
+    for (const tinygltf::TextureInfo* info : infos)
+      if (info->index >= 0 && info->extensions.count("KHR_texture_transform"))
+        once("transform", where, "KHR_texture_transform is not supported; textures are read untransformed");
+  }
+
+  // The scene texture of a material's texture reference (decoded once per image and encoding), or NO_INDEX.
+  uint scene_texture(const tinygltf::TextureInfo& info, const std::string& where, bool srgb) {
+    int image = texture_image(g_, info, where);
     if (image < 0) return NO_INDEX;
-    if (textures_[size_t(image)] < 0) {
-      scene_.textures.push_back(decode_image(g_, size_t(image), true));
-      textures_[size_t(image)] = int(scene_.textures.size() - 1);
+    int& t = (srgb ? textures_srgb_ : textures_linear_)[size_t(image)];
+    if (t < 0) {
+      scene_.textures.push_back(decode_image(g_, size_t(image), srgb));
+      t = int(scene_.textures.size() - 1);
     }
-    return uint(textures_[size_t(image)]);
+    return uint(t);
   }
 
   Scene& scene_;
@@ -774,7 +874,9 @@ class GltfReader {
   std::vector<PlacedNode> nodes_;
   std::vector<std::optional<std::vector<PrimitiveData>>> meshes_;  // read on first use
   std::vector<int> materials_;                                     // glTF material -> scene material, -1: not yet
-  std::vector<int> textures_;                                      // glTF image -> scene texture, -1: not yet
+  std::vector<bool> cut_;                                          // glTF material -> cut_out
+  std::set<std::string> warned_;                                   // what warn_unrendered has said
+  std::vector<int> textures_srgb_, textures_linear_;  // glTF image -> scene texture (colour, data), -1: not yet
 };
 
 }  // namespace

@@ -1,6 +1,6 @@
 // mesh_obj_test.cpp: the OBJ loader (host/scene/mesh_obj.cpp) reading gzipped files (.obj.gz) through zlib: the same
-// triangles and MTL materials as the plain file, bare or from a JSON scene; a missing MTL is a warning; a
-// truncated or corrupt .gz is an InputError naming the file.
+// triangles and MTL materials as the plain file, bare or from a JSON scene; a missing MTL is a warning, and so are
+// cut-outs (d, map_d) it does not render; a truncated or corrupt .gz is an InputError naming the file.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -102,6 +102,20 @@ TEST_F(MeshObjGz, AMissingMtlIsAWarningAndTheFacesGetTheDefaultMaterial) {
   for (const Triangle& t : s.triangles) EXPECT_EQ(s.material_names[t.material], "default");
   EXPECT_NE(err.find("warning: " + dir_.path("quad.obj.gz")), std::string::npos) << err;
   EXPECT_NE(err.find("quad.mtl"), std::string::npos) << err;
+}
+
+// MTL dissolve (d < 1) and map_d are cut-outs raytree does not render: a warning naming the material, never a silently
+// opaque image; an opaque d 1 is no warning.
+TEST_F(MeshObjGz, DissolveAndMapDAreWarnedAboutNotSilentlyOpaque) {
+  dir_.write("quad.mtl", "newmtl red\nKd 1 0 0\nd 0.5\nnewmtl leaf\nKd 0 1 0\nmap_d leaf.png\nnewmtl solid\nd 1\n");
+  dir_.write("quad.obj", kObj);
+  testing::internal::CaptureStderr();
+  Scene s = load_mesh(dir_.path("quad.obj"));
+  std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(s.triangles.size(), 3u);
+  EXPECT_NE(err.find("material \"red\": d / map_d"), std::string::npos) << err;
+  EXPECT_NE(err.find("material \"leaf\": d / map_d"), std::string::npos) << err;
+  EXPECT_EQ(err.find("\"solid\""), std::string::npos) << err;
 }
 
 TEST_F(MeshObjGz, ATruncatedOrCorruptGzipIsAnInputErrorNamingTheFile) {

@@ -144,7 +144,8 @@ TEST_F(SceneGltf, ReadsTheBoxSample) {
 TEST_F(SceneGltf, ReadsSuzanneWithNormalsUvsAndItsBaseColourTexture) {
   Scene s = load_scene(sample("Suzanne/Suzanne.gltf"));
   ASSERT_EQ(s.triangles.size(), 11808u / 3);
-  ASSERT_EQ(s.textures.size(), 1u);  // the metallic-roughness image is not a texture of the scene
+  ASSERT_EQ(s.textures.size(), 2u);  // base colour (sRGB) and metallic-roughness (linear)
+  EXPECT_EQ(s.materials[s.triangles[0].material].pbr_texture, 1u);
   EXPECT_EQ(s.textures[0].width, 1024);
   EXPECT_EQ(s.textures[0].height, 1024);
   EXPECT_EQ(s.textures[0].texels.size(), 1024u * 1024u);
@@ -301,12 +302,13 @@ TEST_F(SceneGltf, DefaultsFillOnlyWhatIsMissing) {
   EXPECT_FLOAT_EQ(lit.camera.fov_deg, 40.0f);  // the default camera framing the geometry
 }
 
-TEST_F(SceneGltf, MapsMetallicRoughnessOntoPhong) {
+TEST_F(SceneGltf, MapsMetallicRoughnessOntoCookTorrance) {
   GltfWriter w;
   w.doc["materials"] = {
       {{"name", "plastic"},
        {"pbrMetallicRoughness",
-        {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}}},
+        {{"baseColorFactor", {0.5, 0.25, 1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}},
+       {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.5}}}}}},
       {{"name", "mirror"},
        {"pbrMetallicRoughness",
         {{"baseColorFactor", {1, 0.5, 0.25, 1}}, {"metallicFactor", 1}, {"roughnessFactor", 0}}}},
@@ -317,34 +319,69 @@ TEST_F(SceneGltf, MapsMetallicRoughnessOntoPhong) {
         {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
          {"KHR_materials_ior", {{"ior", 1.33}}},
          {"KHR_materials_emissive_strength", {{"emissiveStrength", 4}}}}}},
-      {{"pbrMetallicRoughness", {{"metallicFactor", 0}}}}};
-  for (int m = -1; m < 4; ++m) add_triangle_mesh(w, m);
-  for (int m = 0; m < 5; ++m) w.doc["nodes"].push_back({{"mesh", m}});
+      {{"pbrMetallicRoughness", {{"metallicFactor", 0}}}},
+      {{"name", "tinted"},
+       {"pbrMetallicRoughness", {{"metallicFactor", 0}, {"roughnessFactor", 0.3}}},
+       {"extensions",
+        {{"KHR_materials_transmission", {{"transmissionFactor", 0.8}}},
+         {"KHR_materials_volume",
+          {{"thicknessFactor", 0.1}, {"attenuationDistance", 2}, {"attenuationColor", {0.5, 1, 0.25}}}}}}}};
+  for (int m = -1; m < 5; ++m) add_triangle_mesh(w, m);
+  for (int m = 0; m < 6; ++m) w.doc["nodes"].push_back({{"mesh", m}});
   Scene s = load_scene(w.write(dir_, "mats"));
-  ASSERT_EQ(s.triangles.size(), 5u);
+  ASSERT_EQ(s.triangles.size(), 6u);
   auto mat = [&](int i) { return s.materials[s.triangles[size_t(i)].material]; };
   EXPECT_EQ(s.material_names[s.triangles[0].material], "default");  // a primitive without a material
   EXPECT_EQ(s.material_names[s.triangles[4].material], "mats.gltf:materials[3]");
-  Material plastic = mat(1), mirror = mat(2), glass = mat(3);
+  Material plastic = mat(1), mirror = mat(2), glass = mat(3), fallback = mat(4), tinted = mat(5);
+  for (const Material& m : {plastic, mirror, glass, fallback, tinted}) EXPECT_EQ(m.model, MODEL_COOK_TORRANCE);
   expect_vec3(v3(plastic.color), {0.5, 0.25, 1}, "baseColorFactor");
-  EXPECT_FLOAT_EQ(plastic.kd, 1.0f);
-  EXPECT_NEAR(plastic.ks, 0.04f, 1e-6f);         // F0 of ior 1.5
-  EXPECT_NEAR(plastic.shininess, 30.0f, 1e-3f);  // alpha = 0.25: 2 / alpha^2 - 2
-  EXPECT_EQ(plastic.specular_model, SPECULAR_BLINN);
-  EXPECT_EQ(plastic.highlight, HIGHLIGHT_PLASTIC);
-  expect_vec3(v3(plastic.kr), glm::vec3(0.0f), "rough: no mirror");
-  EXPECT_FLOAT_EQ(mirror.kd, 0.0f);
-  EXPECT_FLOAT_EQ(mirror.ks, 1.0f);
-  EXPECT_EQ(mirror.highlight, HIGHLIGHT_METAL);
-  expect_vec3(v3(mirror.kr), {1, 0.5, 0.25}, "smooth metal mirror: baseColor");
-  EXPECT_EQ(mirror.fresnel, FRESNEL_NONE);
-  expect_vec3(v3(glass.kt), {1, 1, 0.5}, "transmission * baseColor");
-  expect_vec3(v3(glass.kr), glm::vec3(1.0f), "dielectric reflection");
+  EXPECT_FLOAT_EQ(plastic.metallic, 0.0f);
+  EXPECT_FLOAT_EQ(plastic.roughness, 0.5f);
+  EXPECT_FLOAT_EQ(plastic.ior, 1.5f);
+  EXPECT_FLOAT_EQ(plastic.specular, 0.5f);
+  EXPECT_FLOAT_EQ(plastic.transmission, 0.0f);
+  EXPECT_FLOAT_EQ(plastic.ka, 1.0f);
+  EXPECT_EQ(plastic.pbr_texture, NO_INDEX);
+  EXPECT_FLOAT_EQ(mirror.metallic, 1.0f);
+  EXPECT_FLOAT_EQ(mirror.roughness, 0.0f);
+  EXPECT_FLOAT_EQ(fallback.roughness, 1.0f);  // glTF's defaults
+  EXPECT_FLOAT_EQ(fallback.specular, 1.0f);
+  EXPECT_FLOAT_EQ(glass.transmission, 1.0f);
+  expect_vec3(v3(glass.kt), glm::vec3(1.0f), "transmission (1 - metallic): a dielectric");
   EXPECT_EQ(glass.fresnel, FRESNEL_DIELECTRIC);
+  EXPECT_EQ(glass.thin, 1u);  // no KHR_materials_volume: thin-walled
   EXPECT_FLOAT_EQ(glass.ior, 1.33f);
-  EXPECT_FLOAT_EQ(glass.kd, 0.0f);
+  EXPECT_FLOAT_EQ(glass.ka, 0.0f);
   expect_vec3(v3(glass.emission), {4, 2, 0}, "emissiveFactor * emissiveStrength");
   EXPECT_EQ(glass.texture, NO_INDEX);
+  EXPECT_EQ(tinted.thin, 0u);  // a volume: refracting, with Beer-Lambert absorption -ln(colour) / distance
+  expect_vec3(v3(tinted.absorption), {std::log(2.0f) / 2, 0, std::log(4.0f) / 2}, "attenuation", 1e-5f);
+  EXPECT_FLOAT_EQ(tinted.kt.x, 0.8f);
+}
+
+// Factors outside the ranges glTF defines are rejected, naming the element, as the JSON format rejects them.
+TEST_F(SceneGltf, RejectsMalformedMaterialFactors) {
+  const char* cases[][2] = {
+      {R"({"pbrMetallicRoughness": {"metallicFactor": 1.5}})", "materials[0].pbrMetallicRoughness.metallicFactor"},
+      {R"({"pbrMetallicRoughness": {"roughnessFactor": -0.1}})", "materials[0].pbrMetallicRoughness.roughnessFactor"},
+      {R"({"pbrMetallicRoughness": {"baseColorFactor": [1, 2, 1, 1]}})",
+       "materials[0].pbrMetallicRoughness.baseColorFactor"},
+      {R"({"extensions": {"KHR_materials_transmission": {"transmissionFactor": 3}}})", "transmissionFactor"},
+      {R"({"extensions": {"KHR_materials_volume": {"thicknessFactor": 1, "attenuationDistance": 0}}})",
+       "attenuationDistance"},
+      {R"({"alphaMode": "CLIP"})", "materials[0].alphaMode"},
+      {R"({"alphaMode": "MASK", "alphaCutoff": -1})", "materials[0].alphaCutoff"},
+      {R"({"extensions": {"KHR_materials_volume": {"attenuationColor": [1, 1]}}})", "attenuationColor"}};
+  int k = 0;
+  for (const auto& c : cases) {
+    GltfWriter w;
+    add_triangle_mesh(w, 0);
+    w.doc["materials"] = json::array({json::parse(c[0])});
+    w.doc["nodes"] = {{{"mesh", 0}}};
+    std::string path = w.write(dir_, "bad" + std::to_string(k++));
+    test::expect_input_error([&] { load_scene(path); }, {c[1]}, c[0]);
+  }
 }
 
 TEST_F(SceneGltf, LoadsBaseColourTexturesFromFilesAndBufferViews) {
@@ -377,8 +414,9 @@ TEST_F(SceneGltf, LoadsBaseColourTexturesFromFilesAndBufferViews) {
   EXPECT_EQ(s.materials[s.triangles[2].material].texture, 0u);
 }
 
-// Metallic-roughness and emissive textures, which raytree does not sample, scale the factors by their mean texel.
-TEST_F(SceneGltf, UnsampledTexturesEnterAsTheirMeanTexel) {
+// The metallic-roughness texture is sampled (a linear texture of the scene, kernels/surface.h material_microfacet); the
+// emissive texture, which raytree does not sample, scales the emission by its mean texel.
+TEST_F(SceneGltf, MetallicRoughnessTexturesAreSampledEmissiveOnesAveraged) {
   Image img;  // 0 and 1 are the same in sRGB and linear: mean G 0.5, mean B 1
   img.width = 2, img.height = 1;
   img.rgb = {0, 1, 1, 0, 0, 1};
@@ -392,10 +430,56 @@ TEST_F(SceneGltf, UnsampledTexturesEnterAsTheirMeanTexel) {
   w.doc["nodes"] = {{{"mesh", 0}}};
   Scene s = load_scene(w.write(dir_, "mr"));
   const Material& m = s.materials[s.triangles[0].material];
-  EXPECT_FLOAT_EQ(m.kd, 0.0f);             // metallic 1 * mean B 1
-  EXPECT_NEAR(m.shininess, 30.0f, 1e-3f);  // roughness 1 * mean G 0.5
+  EXPECT_FLOAT_EQ(m.metallic, 1.0f);
+  EXPECT_FLOAT_EQ(m.roughness, 1.0f);
+  ASSERT_EQ(m.pbr_texture, 0u);
+  ASSERT_EQ(s.textures.size(), 1u);
+  expect_vec3(v3(s.textures[0].texels[0]), {0, 1, 1}, "linear, not sRGB-decoded");
+  EXPECT_EQ(s.textures[0].texels[0].w, 1.0f);  // no alpha channel: opaque
   expect_vec3(v3(m.emission), {0, 0.5, 1}, "emission");
-  EXPECT_TRUE(s.textures.empty());
+}
+
+// alphaMode MASK with a constant coverage is exact: below alphaCutoff the primitive is left out, at or above it kept;
+// what raytree does not render (a textured cut-out, BLEND, normal maps, other material extensions) is a warning that
+// names it, never a silently different image. OPAQUE ignores alpha, as glTF says.
+TEST_F(SceneGltf, AlphaMasksCutOutWhatTheyCanAndTheRestIsWarnedAbout) {
+  // A 2 x 1 RGBA PNG: one opaque white texel, one transparent one.
+  static const char kRgba[] =
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x02\x00\x00\x00\x01\x08\x06\x00"
+      "\x00\x00\xf4\x22\x7f\x8a\x00\x00\x00\x0c\x49\x44\x41\x54\x78\x9c\x63\xf8\x0f\x01\x0c\x00\x22\xe6\x06\xfa\x08"
+      "\xfa\x02\x27\x00\x00\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82";
+  GltfWriter w;
+  int png = w.view(kRgba, sizeof kRgba - 1);
+  w.doc["images"] = {{{"bufferView", png}, {"mimeType", "image/png"}}};
+  w.doc["textures"] = {{{"source", 0}}};
+  w.doc["materials"] = json::parse(R"([
+      {"name": "cut", "alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.2]}},
+      {"name": "kept", "alphaMode": "MASK", "alphaCutoff": 0.6, "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.6]}},
+      {"name": "textured", "alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}},
+      {"name": "blend", "alphaMode": "BLEND", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.5]}},
+      {"name": "opaque", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.1]}},
+      {"name": "bumpy", "normalTexture": {"index": 0}},
+      {"name": "coated", "extensions": {"KHR_materials_clearcoat": {"clearcoatFactor": 1}}}])");
+  for (int m = 0; m < 7; ++m) add_triangle_mesh(w, m);
+  for (int m = 0; m < 7; ++m) w.doc["nodes"].push_back({{"mesh", m}});
+  std::string path = w.write(dir_, "alpha");
+  testing::internal::CaptureStderr();
+  Scene s = load_scene(path);
+  std::string warnings = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(s.triangles.size(), 6u);  // "cut" is gone
+  std::vector<std::string> names;
+  for (const Triangle& t : s.triangles) names.push_back(s.material_names[t.material]);
+  EXPECT_EQ(names, (std::vector<std::string>{"alpha.gltf:kept", "alpha.gltf:textured", "alpha.gltf:blend",
+                                             "alpha.gltf:opaque", "alpha.gltf:bumpy", "alpha.gltf:coated"}));
+  EXPECT_EQ(s.textures[0].texels[0].w, 1.0f);  // the texture keeps its alpha
+  EXPECT_EQ(s.textures[0].texels[1].w, 0.0f);
+  for (const char* expected : {"materials[2].alphaMode: MASK with a base colour texture's alpha",
+                               "materials[3].alphaMode: BLEND is not rendered", "materials[5].normalTexture",
+                               "materials[6].extensions.KHR_materials_clearcoat: material extension"})
+    EXPECT_NE(warnings.find(expected), std::string::npos) << expected << "\n" << warnings;
+  EXPECT_EQ(warnings.find("materials[0]"), std::string::npos) << warnings;  // cut exactly: nothing to warn about
+  EXPECT_EQ(warnings.find("materials[1]"), std::string::npos) << warnings;
+  EXPECT_EQ(warnings.find("materials[4]"), std::string::npos) << warnings;
 }
 
 TEST_F(SceneGltf, JsonScenesIncludeGltfMeshes) {
