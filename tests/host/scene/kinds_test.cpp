@@ -24,9 +24,10 @@ TEST(Kinds, NumbersAreThoseBeforeTheTables) {
                            FEATURE_PLANES,      FEATURE_REFLECTION,
                            FEATURE_REFRACTION,  FEATURE_SURFACE_DETAIL,
                            FEATURE_SPOT_LIGHTS, FEATURE_TRANSMISSIVE_SHADOWS,
-                           FEATURE_AREA_LIGHTS, FEATURE_SDF};
-  for (uint b = 0; b < 10; ++b) EXPECT_EQ(features[b], 1u << b) << b;
-  EXPECT_EQ(uint(FEATURE_ALL), 0x3ffu);
+                           FEATURE_AREA_LIGHTS, FEATURE_SDF,
+                           FEATURE_MICROFACET};  // added after the tables, as the last bit: the others keep theirs
+  for (uint b = 0; b < 11; ++b) EXPECT_EQ(features[b], 1u << b) << b;
+  EXPECT_EQ(uint(FEATURE_ALL), 0x7ffu);
   EXPECT_STREQ(feature_name(FEATURE_TRANSMISSIVE_SHADOWS), "transparent-shadows");
   EXPECT_STREQ(feature_name(FEATURE_SDF), "sdf");
 }
