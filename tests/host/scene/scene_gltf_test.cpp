@@ -587,5 +587,49 @@ TEST_F(SceneGltf, OpenClMatchesEmbreeOnGltfScenes) {
   }
 }
 
+// KHR_materials_transmission renders as a Whitted refraction through the Cook-Torrance interface, on both backends:
+// a smooth thin-walled glass quad facing the camera before an emitting plane passes (1 - F) of it, F = 0.04 at normal
+// incidence (ior 1.5), with nothing else in the pixel (no lights, no ambient, a black background); a rough one
+// (roughness 0.3, 16 glossy rays) passes a little less (above 0.9 of it), never more. OpenCL and Embree agree on both.
+TEST_F(SceneGltf, TransmissionIsARefractionThroughTheInterfaceOnBothBackends) {
+  GltfWriter w;
+  int pos = w.floats({-2, -2, 0, 2, -2, 0, 2, 2, 0, -2, -2, 0, 2, 2, 0, -2, 2, 0}, "VEC3");
+  w.doc["materials"] = json::parse(R"([
+      {"name": "smooth", "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0},
+       "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}},
+      {"name": "rough", "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 0.3},
+       "extensions": {"KHR_materials_transmission": {"transmissionFactor": 1}}}])");
+  w.doc["extensionsUsed"] = {"KHR_materials_transmission"};
+  for (int m : {0, 1}) {
+    w.doc["meshes"] =
+        json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}, {"material", m}}})}}});
+    w.doc["nodes"] = {{{"mesh", 0}}};
+    std::string glass = w.write(dir_, m == 0 ? "smooth" : "rough");
+    Scene s = load_scene(write_text("glass.json", R"({"version": 1,
+        "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 20, "width": 16, "height": 16},
+        "ray_tree": {"glossy_samples": 16},
+        "materials": {"emitter": {"color": [0, 0, 0], "ka": 0, "kd": 0, "emission": [1, 0.5, 0.25]}},
+        "objects": [{"type": "mesh", "file": ")" + glass +
+                                                      R"("},
+                    {"type": "plane", "point": [0, 0, -1], "normal": [0, 0, 1], "material": "emitter"}]})"));
+    ASSERT_EQ(s.lights.size(), 0u);
+    RenderOptions o;
+    Image cl = render_opencl(s, o), em = render_embree(s, o);
+    EXPECT_LE(test::share_of_pixels_differing(cl, em), 0.001) << m;
+    for (int c = 0; c < 3; ++c) {
+      float e = c == 0 ? 1.0f : c == 1 ? 0.5f : 0.25f;
+      float centre = em.rgb[size_t(8 * 16 + 8) * 3 + size_t(c)];
+      std::cout << (m == 0 ? "smooth" : "rough") << " glass, channel " << c << ": " << centre / e
+                << " of the emitter\n";
+      if (m == 0) {
+        EXPECT_NEAR(centre, 0.96f * e, 1e-3f) << "smooth, channel " << c;
+      } else {
+        EXPECT_LE(centre, 0.96f * e + 1e-4f) << "rough, channel " << c;
+        EXPECT_GE(centre, 0.9f * e) << "rough, channel " << c;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace raytree
