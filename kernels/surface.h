@@ -3,8 +3,9 @@
  *
  * Shading normals: a triangle with vertex attributes and Phong or Gouraud shading interpolates its vertex
  * normals; the result is turned to the side of the geometric normal that faces the ray, so it never shades
- * the back of a surface. Spheres get (u, v) from longitude and latitude. SDF objects take the normal from the
- * distance gradient (kernels/sdf.h) and the hit moved onto the surface along it. */
+ * the back of a surface. A material's tangent-space normal map (glTF's normalTexture) then tilts it (normal_mapped);
+ * materials without one take the same path as before, bit for bit. Spheres get (u, v) from longitude and latitude. SDF
+ * objects take the normal from the distance gradient (kernels/sdf.h) and the hit moved onto the surface along it. */
 #ifndef RAYTREE_SURFACE_H
 #define RAYTREE_SURFACE_H
 
@@ -51,6 +52,31 @@ typedef struct SurfacePoint {
   float uv_density; /* texture coordinates per world unit at the point (the square root of the uv area over the area) */
 } SurfacePoint;
 
+INLINE float3 sample_texture(ShadingData sd, uint index, float u, float v, float texels);
+
+/* The normal of a tangent-space normal map (glTF's normalTexture) at texture coordinates (u, v) of triangle
+ * p0 p1 p2 with coordinates uv0 uv1 uv2, about the shading normal n: the texel, 2 c - 1 with x and y times `scale`, in
+ * the frame of the triangle's tangent (dP/du) and bitangent (dP/dv), both made orthogonal to n (Gram-Schmidt, with
+ * the bitangent's handedness from the texture coordinates: mirrored uvs flip it). The frame is per triangle (from
+ * its positions and texture coordinates, as MikkTSpace starts before it averages tangents across vertices), so a
+ * coarse curved mesh may show its triangles in the bumps. n where the coordinates are degenerate. */
+INLINE float3 normal_mapped(ShadingData sd, uint texture, float scale, float3 n, float3 p0, float3 p1, float3 p2,
+                            float4 uv01, float4 uv2, float u, float v) {
+  float3 e1 = p1 - p0, e2 = p2 - p0; /* corner k's coordinates: uv01.xy, uv01.zw, uv2.xy */
+  float du1 = uv01.z - uv01.x, dv1 = uv01.w - uv01.y, du2 = uv2.x - uv01.x, dv2 = uv2.y - uv01.y;
+  float det = du1 * dv2 - du2 * dv1;
+  if (!(fabs(det) > 0.0f)) return n;
+  float3 t = (e1 * dv2 - e2 * dv1) / det, b = (e2 * du1 - e1 * du2) / det;
+  t = t - dot(n, t) * n;
+  if (!(dot(t, t) > 0.0f) || !isfinite3(t)) return n;
+  t = normalize(t);
+  float3 bt = cross(n, t);
+  if (dot(bt, b) < 0.0f) bt = -bt;
+  float3 c = sample_texture(sd, texture, u, v, 0.0f) * 2.0f - make_float3(1.0f, 1.0f, 1.0f);
+  float3 m = (c.x * scale) * t + (c.y * scale) * bt + c.z * n;
+  return dot(m, m) > 0.0f && isfinite3(m) ? normalize(m) : n;
+}
+
 INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hit, SurfacePoint* sp) {
   GLOBAL const Triangle* tri = &g.triangles[index];
   float3 p0 = to_float3(tri->v0), p1 = to_float3(tri->v1), p2 = to_float3(tri->v2);
@@ -69,11 +95,17 @@ INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hi
       fabs((a->uv01.z - a->uv01.x) * (a->uv2.y - a->uv01.y) - (a->uv2.x - a->uv01.x) * (a->uv01.w - a->uv01.y));
   float area = length(cross(p1 - p0, p2 - p0));
   sp->uv_density = area > 0.0f ? sqrt(uv_area / area) : 0.0f;
-  if (tri->shading == SHADING_FLAT) return;
-  float3 n = sp->bary.x * to_float3(a->n0) + sp->bary.y * to_float3(a->n1) + sp->bary.z * to_float3(a->n2);
-  if (dot(n, n) > 0.0f && isfinite3(n)) {
-    sp->n = normalize(n);
-    sp->shading = tri->shading;
+  if (tri->shading != SHADING_FLAT) {
+    float3 n = sp->bary.x * to_float3(a->n0) + sp->bary.y * to_float3(a->n1) + sp->bary.z * to_float3(a->n2);
+    if (dot(n, n) > 0.0f && isfinite3(n)) {
+      sp->n = normalize(n);
+      sp->shading = tri->shading;
+    }
+  }
+  GLOBAL const Material* m = &sd.materials[tri->material];
+  if (m->normal_texture != NO_INDEX) {
+    sp->n = normal_mapped(sd, m->normal_texture, m->normal_scale, sp->n, p0, p1, p2, a->uv01, a->uv2, sp->u, sp->v);
+    sp->shading = SHADING_PHONG;
   }
 }
 

@@ -13,8 +13,9 @@
 // - Materials: metallic-roughness onto raytree's Cook-Torrance model (kernels/microfacet.h, the glTF specification's
 //   BRDF), with KHR_materials_transmission, _volume, _ior, _specular (its factor) and _emissive_strength; malformed
 //   factors (outside the ranges glTF defines) are errors naming the element. baseColorTexture and
-//   metallicRoughnessTexture images are decoded (by tinygltf's stb_image loader, only when a material the scene uses
-//   refers to them) into scene.textures as linear RGB, with alpha in w.
+//   metallicRoughnessTexture (and normalTexture: tangent space, per-triangle tangents) images are decoded (by
+//   tinygltf's stb_image loader, only when a material the scene uses refers to them) into scene.textures as linear RGB,
+//   with alpha in w.
 // - load_gltf_scene also reads the first perspective camera node and the KHR_lights_punctual lights, whose
 //   intensities are divided by pi (README.md, "glTF 2.0": light units).
 #include <tiny_gltf.h>
@@ -800,6 +801,13 @@ class GltfReader {
                                 where + ".pbrMetallicRoughness.baseColorTexture", true);
       m.pbr_texture = scene_texture(gm.pbrMetallicRoughness.metallicRoughnessTexture,
                                     where + ".pbrMetallicRoughness.metallicRoughnessTexture", false);
+      if (gm.normalTexture.index >= 0) {  // tangent space, linear (kernels/surface.h normal_mapped)
+        tinygltf::TextureInfo info;
+        info.index = gm.normalTexture.index, info.texCoord = gm.normalTexture.texCoord;
+        info.extensions = gm.normalTexture.extensions;
+        m.normal_texture = scene_texture(info, where + ".normalTexture", false);
+        m.normal_scale = float(gm.normalTexture.scale);
+      }
       if (pbr.emissive_image >= 0)  // not sampled: the emission takes its mean texel (README.md, "glTF 2.0")
         m.emission = to_float4(to_vec3(m.emission) * mean_texel(decode_image(g_, size_t(pbr.emissive_image), true)));
       warn_unrendered(gm, where, m.texture);
@@ -829,7 +837,7 @@ class GltfReader {
   }
 
   // Warns, naming them, about the parts of material `gm` that raytree does not render, so that an image that lacks
-  // them is never silently wrong (README.md, "glTF 2.0"): textured cut-outs and blending, normal maps, texture
+  // them is never silently wrong (README.md, "glTF 2.0"): textured cut-outs and blending, texture
   // transforms and material extensions other than those kSupportedExtensions lists. Each once per file.
   void warn_unrendered(const tinygltf::Material& gm, const std::string& where, uint base_texture) {
     auto once = [&](const std::string& key, const std::string& at, const std::string& what) {
@@ -841,9 +849,6 @@ class GltfReader {
            "MASK with a base colour texture's alpha: raytree has no alpha test in traversal; rendered opaque");
     if (gm.alphaMode == "BLEND" && (textured_alpha || gm.pbrMetallicRoughness.baseColorFactor[3] < 1.0))
       once("blend", where + ".alphaMode", "BLEND is not rendered (no see-through surfaces); rendered opaque");
-    if (gm.normalTexture.index >= 0)
-      once("normal", where + ".normalTexture",
-           "normal maps are not applied; shading uses the interpolated vertex normals");
     for (const auto& [ext, value] : gm.extensions)
       if (std::find(std::begin(kSupportedExtensions), std::end(kSupportedExtensions), ext) ==
           std::end(kSupportedExtensions))
@@ -851,6 +856,8 @@ class GltfReader {
              "material extension \"" + ext + "\" is not supported; ignored");
     const tinygltf::TextureInfo* infos[] = {&gm.pbrMetallicRoughness.baseColorTexture,
                                             &gm.pbrMetallicRoughness.metallicRoughnessTexture, &gm.emissiveTexture};
+    if (gm.normalTexture.index >= 0 && gm.normalTexture.extensions.count("KHR_texture_transform"))
+      once("transform", where, "KHR_texture_transform is not supported; textures are read untransformed");
     for (const tinygltf::TextureInfo* info : infos)
       if (info->index >= 0 && info->extensions.count("KHR_texture_transform"))
         once("transform", where, "KHR_texture_transform is not supported; textures are read untransformed");

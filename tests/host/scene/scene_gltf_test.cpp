@@ -474,12 +474,16 @@ TEST_F(SceneGltf, AlphaMasksCutOutWhatTheyCanAndTheRestIsWarnedAbout) {
   EXPECT_EQ(s.textures[0].texels[0].w, 1.0f);  // the texture keeps its alpha
   EXPECT_EQ(s.textures[0].texels[1].w, 0.0f);
   for (const char* expected : {"materials[2].alphaMode: MASK with a base colour texture's alpha",
-                               "materials[3].alphaMode: BLEND is not rendered", "materials[5].normalTexture",
+                               "materials[3].alphaMode: BLEND is not rendered",
                                "materials[6].extensions.KHR_materials_clearcoat: material extension"})
     EXPECT_NE(warnings.find(expected), std::string::npos) << expected << "\n" << warnings;
   EXPECT_EQ(warnings.find("materials[0]"), std::string::npos) << warnings;  // cut exactly: nothing to warn about
   EXPECT_EQ(warnings.find("materials[1]"), std::string::npos) << warnings;
   EXPECT_EQ(warnings.find("materials[4]"), std::string::npos) << warnings;
+  EXPECT_EQ(warnings.find("materials[5]"), std::string::npos) << warnings;  // normal maps are applied
+  const Material& bumpy = s.materials[s.triangles[4].material];
+  EXPECT_EQ(bumpy.normal_texture, 1u);  // the same image, decoded linear
+  EXPECT_FLOAT_EQ(bumpy.normal_scale, 1.0f);
 }
 
 TEST_F(SceneGltf, JsonScenesIncludeGltfMeshes) {
@@ -628,6 +632,48 @@ TEST_F(SceneGltf, TransmissionIsARefractionThroughTheInterfaceOnBothBackends) {
         EXPECT_GE(centre, 0.9f * e) << "rough, channel " << c;
       }
     }
+  }
+}
+
+// normalTexture tilts the shading normal in the frame of the triangle's tangent (dP/du) and bitangent (dP/dv): a
+// Lambertian quad (specularFactor 0: no specular lobe) facing the camera, with a one-texel normal map (204, 128, 230)
+// = a normal tilted toward +u, lit by a directional light from +x, has radiance n'.l, n' the texel's normal; with the
+// u coordinates mirrored the tilt goes to -x (the frame follows the coordinates). Both backends, in parity.
+TEST_F(SceneGltf, NormalMapsTiltTheShadingNormalInTheTangentFrame) {
+  static const char kNormalPng[] =
+      "\x89\x50\x4e\x47\x0d\x0a\x1a\x0a\x00\x00\x00\x0d\x49\x48\x44\x52\x00\x00\x00\x01\x00\x00\x00\x01\x08\x02\x00"
+      "\x00\x00\x90\x77\x53\xde\x00\x00\x00\x0c\x49\x44\x41\x54\x78\x9c\x63\x38\xd3\xf0\x0c\x00\x04\x4e\x02\x33\xf7"
+      "\x60\x10\x7b\x00\x00\x00\x00\x49\x45\x4e\x44\xae\x42\x60\x82";
+  glm::vec3 texel_normal = glm::normalize(glm::vec3(204, 128, 230) / 255.0f * 2.0f - 1.0f);
+  glm::vec3 l = glm::normalize(glm::vec3(1, 0, 1));  // toward the light
+  for (bool mirrored : {false, true}) {
+    GltfWriter w;
+    int png = w.view(kNormalPng, sizeof kNormalPng - 1);
+    int pos = w.floats({-2, -2, 0, 2, -2, 0, 2, 2, 0, -2, -2, 0, 2, 2, 0, -2, 2, 0}, "VEC3");
+    float u0 = mirrored ? 1.0f : 0.0f, u1 = 1.0f - u0;  // glTF's v runs down the image
+    int uv = w.floats({u0, 1, u1, 1, u1, 0, u0, 1, u1, 0, u0, 0}, "VEC2");
+    w.doc["images"] = {{{"bufferView", png}, {"mimeType", "image/png"}}};
+    w.doc["textures"] = {{{"source", 0}}};
+    w.doc["materials"] = json::parse(R"([{"normalTexture": {"index": 0},
+        "pbrMetallicRoughness": {"metallicFactor": 0, "roughnessFactor": 1},
+        "extensions": {"KHR_materials_specular": {"specularFactor": 0}}}])");
+    w.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"material", 0}}})}}});
+    w.doc["nodes"] = {{{"mesh", 0}}};
+    std::string quad = w.write(dir_, mirrored ? "mirrored" : "bumpy");
+    Scene s = load_scene(write_text("bumpy.json", R"({"version": 1,
+        "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 20, "width": 16, "height": 16},
+        "lights": [{"type": "directional", "direction": [-1, 0, -1], "intensity": [1, 1, 1]}],
+        "objects": [{"type": "mesh", "file": ")" + quad +
+                                                      R"("}]})"));
+    RenderOptions o;
+    Image cl = render_opencl(s, o), em = render_embree(s, o);
+    EXPECT_LE(test::share_of_pixels_differing(cl, em), 0.001) << mirrored;
+    glm::vec3 n = mirrored ? glm::vec3(-texel_normal.x, texel_normal.y, texel_normal.z) : texel_normal;
+    float expected = glm::dot(n, l), centre = em.rgb[size_t(8 * 16 + 8) * 3];
+    std::cout << (mirrored ? "mirrored" : "plain") << " uvs: radiance " << centre << ", n'.l " << expected
+              << " (unmapped " << glm::dot(glm::vec3(0, 0, 1), l) << ")\n";
+    EXPECT_NEAR(centre, expected, 2e-3f) << mirrored;
   }
 }
 
