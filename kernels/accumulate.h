@@ -7,16 +7,17 @@
 
 #include "types.h"
 
-/* The frame slot of camera sample `sample` of pixel `pixel`: the pixel's own (sample_slots 1: the box filter sums a
- * pixel's samples there), or one per sample, pixel * sample_slots + sample, for kernels/filter.h's reconstruction. */
+/* The frame slot of camera sample `sample` of pixel `pixel` (a path's sample: its low bits, types.h PathState): the
+ * pixel's own (sample_slots 1: the box filter sums a pixel's samples there), or one per sample, pixel * sample_slots +
+ * sample, for kernels/filter.h's reconstruction. */
 INLINE uint frame_slot(uint pixel, uint sample, uint sample_slots) {
-  return sample_slots > 1u ? pixel * sample_slots + sample : pixel;
+  return sample_slots > 1u ? pixel * sample_slots + (sample & PATH_CAMERA_SAMPLE) : pixel;
 }
 
 /* The frame slot a path adds to: frame_slot of its pixel's index in the frame window (FrameWindow, types.h: the whole
  * image, or a region and its margin) and its camera sample; a point's slot in its pass (POINT_SAMPLE). */
 INLINE uint path_frame_slot(PathState p, FrameWindow w, uint sample_slots) {
-  if (p.sample & POINT_SAMPLE) return p.sample & ~POINT_SAMPLE;
+  if (p.sample & POINT_SAMPLE) return p.sample & ~(POINT_SAMPLE | PATH_BRANCHED);
   return frame_slot((p.pixel / w.image_width - w.y0) * w.width + p.pixel % w.image_width - w.x0, p.sample,
                     sample_slots);
 }

@@ -110,8 +110,4 @@ INLINE uint tile_order_pixel(uint i, uint width, uint height) {
   return (band * CAMERA_TILE + k / tw) * width + tx * CAMERA_TILE + k % tw;
 }
 
-/* The camera sample that keys a path's random numbers with its pixel (shade.h's light samples): a point's rays have
- * one, sample 0, whatever their slot. */
-INLINE uint path_random_sample(PathState p) { return (p.sample & POINT_SAMPLE) ? 0u : p.sample; }
-
 #endif /* RAYTREE_CAMERA_H */

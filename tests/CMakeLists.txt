@@ -14,6 +14,7 @@ add_executable(raytree_tests
   kernels/intersect_shadow_test.cpp
   kernels/intersect_test.cpp
   kernels/layout_test.cpp
+  kernels/microfacet_test.cpp
   kernels/refraction_test.cpp
   kernels/sdf_test.cpp
   kernels/shade_test.cpp
@@ -34,6 +35,7 @@ add_executable(raytree_tests
   host/render/gbuffer_test.cpp
   host/farm/render_devices_test.cpp
   host/render/many_spheres_test.cpp
+  host/render/microfacet_render_test.cpp
   host/render/part_test.cpp
   host/render/region_test.cpp
   host/render/progressive_pass_test.cpp

@@ -215,11 +215,12 @@ class Wavefront {
     return out;
   }
 
-  // Where the chunk of wave `wave`'s queue that starts at `off` ends: at most chunk() rays on, moved back to the start
-  // of the frame slot whose items it would split (queues are in slot order), unless that slot began at `off` (a slot
-  // with more items than a chunk is then split every chunk() items from its start, as in any render on the device).
+  // Where the step of wave `wave`'s queue that starts at `off` ends: at most step() rays on (RayQueues::step: a
+  // chunk, or less with glossy rays), moved back to the start of the frame slot whose items it would split (queues
+  // are in slot order), unless that slot began at `off` (a slot with more items than a step is then split every
+  // step() items from its start, as in any render on the device).
   uint chunk_end(size_t wave, uint off, uint count) {
-    uint chunk = uint(queues_->chunk());
+    uint chunk = uint(queues_->step());
     if (count - off <= chunk) return count;
     uint end = off + chunk;
     cl_.doing = "reading the path states at a chunk's end";
@@ -237,7 +238,7 @@ class Wavefront {
     return end;
   }
 
-  // Traces the `count` rays of wave `wave`'s queue, chunk by chunk (chunk_end), each chunk's children depth-first.
+  // Traces the `count` rays of wave `wave`'s queue, step by step (chunk_end), each step's children depth-first.
   void trace_wave(size_t wave, uint count) {
     for (uint off = 0, next = 0; off < count; off = next) {
       stop_if_cancelled();
@@ -249,7 +250,7 @@ class Wavefront {
       shade_surface(q, off, n);
       intersect_shadow(n * shadow_slots(), coherent);
       accumulate(q, off, n);
-      uint children = secondary_ ? compact_rays(2 * n, queues_->wave(wave + 1)) : 0;
+      uint children = secondary_ ? compact_rays(sc_.child_slots * n, queues_->wave(wave + 1)) : 0;
       kernels_->collect_times(stats_);
       if (features_ & FEATURE_SDF) read_sdf_counters();
       if (children) trace_wave(wave + 1, children);
@@ -314,6 +315,7 @@ class Wavefront {
   void allocate(size_t pixels) {
     QueuePlan plan;
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
+    plan.child_slots = sc_.child_slots;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
     plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);
