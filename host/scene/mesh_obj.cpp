@@ -9,14 +9,19 @@
 // The file is read into memory first, through zlib when its name ends in .gz (sponza.obj.gz), and parsed from
 // there; its mtllib files are looked up in the OBJ file's directory, and one that is missing is a warning (its
 // faces get the "default" material), as are tinyobjloader's other complaints.
+// tinyobjloader skips what it cannot read, so the text is checked first (check_obj_text): every line must be an OBJ
+// statement with well-formed numbers and face corners, and a file must yield at least one face. Random bytes named
+// x.obj are an InputError naming the file and the first bad line, not an empty (black) render.
 // Positions are read in double (Debian's tinyobjloader_double, real_t = double) and transformed in double, so a
 // mesh far from the origin reaches the working frame (floating_origin.h) with the precision its file gives it.
 #include <tiny_obj_loader.h>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
@@ -111,10 +116,108 @@ void print_obj_warnings(const std::string& path, const std::string& warnings) {
     loader_warnings() << "warning: " << path << ": " << (count - shown) << " more OBJ/MTL warning(s)\n";
 }
 
+bool is_number(std::string_view w) {
+  std::string s(w);
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+// One face, line or point corner: v, v/vt, v//vn or v/vt/vn, each a non-zero integer (negative: relative).
+bool is_corner(std::string_view w) {
+  int parts = 0;
+  size_t start = 0;
+  for (;;) {
+    size_t slash = w.find('/', start);
+    std::string_view part = w.substr(start, slash == std::string_view::npos ? w.size() - start : slash - start);
+    bool empty_ok = parts == 1 && slash != std::string_view::npos;  // v//vn
+    if (part.empty() ? !empty_ok : false) return false;
+    if (!part.empty()) {
+      size_t i = part[0] == '-' ? 1 : 0;
+      if (i == part.size()) return false;
+      for (; i < part.size(); ++i)
+        if (part[i] < '0' || part[i] > '9') return false;
+    }
+    ++parts;
+    if (slash == std::string_view::npos) break;
+    start = slash + 1;
+  }
+  return parts <= 3;
+}
+
+// The statements of OBJ and its free-form extensions that tinyobjloader reads or may meet (and ignores).
+bool is_obj_keyword(std::string_view k) {
+  static const char* const known[] = {"v",     "vt",     "vn",         "vp",        "f",      "l",        "p",
+                                      "o",     "g",      "s",          "usemtl",    "mtllib", "mg",       "cstype",
+                                      "deg",   "bmat",   "step",       "curv",      "curv2",  "surf",     "parm",
+                                      "trim",  "hole",   "scrv",       "sp",        "end",    "con",      "call",
+                                      "csh",   "maplib", "usemap",     "lod",       "bevel",  "c_interp", "d_interp",
+                                      "ctech", "stech",  "shadow_obj", "trace_obj", "t",      "vw"};
+  for (const char* n : known)
+    if (k == n) return true;
+  return false;
+}
+
+}  // namespace
+
+void check_obj_text(const std::string& text, const std::string& path) {
+  size_t line_no = 0, faces = 0;
+  size_t pos = 0;
+  auto fail = [&](const std::string& why) {
+    throw InputError(path + ": line " + std::to_string(line_no) + ": " + why + " (not an OBJ mesh?)");
+  };
+  while (pos < text.size()) {
+    size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    std::string_view line(text.data() + pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    for (char c : line)
+      if ((unsigned char)c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v')
+        fail("a control byte " + std::to_string(int((unsigned char)c)) + " in the text");
+    std::vector<std::string_view> words;
+    for (size_t i = 0; i < line.size();) {
+      while (i < line.size() && std::isspace((unsigned char)line[i])) ++i;
+      size_t j = i;
+      while (j < line.size() && !std::isspace((unsigned char)line[j])) ++j;
+      if (j > i) words.push_back(line.substr(i, j - i));
+      i = j;
+    }
+    if (words.empty() || words[0][0] == '#') continue;
+    std::string_view k = words[0];
+    std::string shown(k.substr(0, 20));
+    for (char& c : shown)
+      if ((unsigned char)c >= 0x7f) c = '?';
+    if (!is_obj_keyword(k)) fail("'" + shown + "' is not an OBJ statement");
+    size_t numbers = k == "v" || k == "vn" ? 3 : k == "vt" ? 1 : k == "vp" ? 1 : 0;
+    if (numbers) {
+      if (words.size() < numbers + 1) fail("'" + shown + "' needs " + std::to_string(numbers) + " numbers");
+      for (size_t i = 1; i < words.size(); ++i)
+        if (words[i][0] == '#')
+          break;
+        else if (!is_number(words[i]))
+          fail("'" + shown + "': '" + std::string(words[i].substr(0, 20)) + "' is not a number");
+    }
+    if (k == "f" || k == "l" || k == "p") {
+      size_t corners = 0;
+      for (size_t i = 1; i < words.size() && words[i][0] != '#'; ++i, ++corners)
+        if (!is_corner(words[i]))
+          fail("'" + shown + "': '" + std::string(words[i].substr(0, 20)) + "' is not a vertex reference");
+      if (k == "f" && corners < 3) fail("a face needs at least 3 corners");
+      faces += k == "f";
+    }
+  }
+  if (faces == 0) throw InputError(path + ": no faces ('f' lines): nothing to render");
+}
+
+namespace {
+
 // Parses the OBJ text of the file (gunzipped if its name ends in .gz) with its polygons triangulated, and the
 // MTL files it names from its directory.
 ObjFile parse_obj_file(const std::string& path) {
-  std::istringstream text(read_file_bytes(path));
+  std::string bytes = read_file_bytes(path);
+  check_obj_text(bytes, path);
+  std::istringstream text(std::move(bytes));
   tinyobj::MaterialFileReader mtl_reader(std::filesystem::path(path).parent_path().string());
   ObjFile obj;
   std::string warnings, errors;

@@ -46,13 +46,22 @@ Scene load_scene_in_frame(const std::string& path, const glm::dvec3& origin) {
   return scene;
 }
 
+// A mesh file that yields no triangle is an error (nothing to render), whatever its format.
 uint append_mesh_file(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
   std::string ext = format_extension(path);
-  if (ext == ".obj" || ext == ".obj.gz") return append_obj_mesh(scene, path, xf, mm);
-  if (ext == ".ply" || ext == ".ply.gz") return append_ply_mesh(scene, path, xf, mm);
-  if (ext == ".gltf" || ext == ".glb") return append_gltf_meshes(scene, path, xf, mm);
-  throw InputError(path + ": unsupported mesh format '" + ext +
-                   "' (expected .obj, .obj.gz, .ply, .ply.gz, .gltf or .glb)");
+  size_t before = scene.triangles.size();
+  uint object = 0;
+  if (ext == ".obj" || ext == ".obj.gz")
+    object = append_obj_mesh(scene, path, xf, mm);
+  else if (ext == ".ply" || ext == ".ply.gz")
+    object = append_ply_mesh(scene, path, xf, mm);
+  else if (ext == ".gltf" || ext == ".glb")
+    object = append_gltf_meshes(scene, path, xf, mm);
+  else
+    throw InputError(path + ": unsupported mesh format '" + ext +
+                     "' (expected .obj, .obj.gz, .ply, .ply.gz, .gltf or .glb)");
+  if (scene.triangles.size() == before) throw InputError(path + ": the mesh has no triangles: nothing to render");
+  return object;
 }
 
 static bool finite(float4 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }

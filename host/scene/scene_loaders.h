@@ -55,6 +55,11 @@ uint append_mesh_file(Scene& scene, const std::string& path, const glm::dmat4& x
 // (README.md, "Scene format"); a missing MTL file is a warning on stderr, its faces get the "default" material.
 uint append_obj_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm);
 
+// Throws InputError naming the file (path) and the first bad line if OBJ text holds a line that is no OBJ statement
+// (random bytes, control characters), a v/vn/vt line without its numbers or a face corner that is no vertex
+// reference, or if it has no face at all (tinyobjloader would skip all of that and yield an empty mesh).
+void check_obj_text(const std::string& text, const std::string& path);
+
 // Appends the triangles of a PLY file (ascii, binary_little_endian or binary_big_endian; gzipped if the name ends
 // in .gz) transformed by xf, with its vertex normals if it has nx ny nz; returns the object index it used. The
 // triangles get mm.override_material if set, else the material named "default".

@@ -1,8 +1,10 @@
 // mesh_obj_test.cpp: the OBJ loader (host/scene/mesh_obj.cpp) reading gzipped files (.obj.gz) through zlib: the same
 // triangles and MTL materials as the plain file, bare or from a JSON scene; a missing MTL is a warning; a
-// truncated or corrupt .gz is an InputError naming the file.
+// truncated or corrupt .gz is an InputError naming the file; so is a file that is no OBJ text (random bytes: exit 2
+// from the CLI, naming the file and the first bad line) or that yields no face.
 #include <gtest/gtest.h>
 #include <zlib.h>
+#include <random>
 
 #include <fstream>
 #include <iterator>
@@ -116,6 +118,66 @@ TEST_F(MeshObjGz, ATruncatedOrCorruptGzipIsAnInputErrorNamingTheFile) {
   test::expect_input_error([&] { load_mesh(corrupt); }, {corrupt, "gzip"}, "corrupt");
   test::expect_input_error([&] { load_scene(dir_.path("missing.obj.gz")); }, {"missing.obj.gz", "does not exist"},
                            "missing");
+}
+
+TEST_F(MeshObjGz, RandomBytesAreAnInputErrorNamingTheFileAndTheFirstBadLine) {
+  std::mt19937 rng(20);
+  std::string bytes(4096, '\0');
+  for (char& c : bytes) c = char(rng() & 0xff);
+  std::string x = dir_.write("x.obj", bytes);
+  test::expect_input_error([&] { load_scene(x); }, {x, "line 1:"}, "random bytes");
+  test::CliResult r = test::run_raytree("render " + x + " -o " + dir_.path("x.png") + " --width 8 --height 8");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(x + ": line 1:"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_.path("x.png")));
+  // A valid OBJ (the quad) still loads and renders.
+  std::string quad = dir_.write("quad.obj", kObj);
+  test::CliResult ok = test::run_raytree("render " + quad + " -o " + dir_.path("quad.png") +
+                                         " --width 8 --height 8 --backend embree --quiet");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
+TEST_F(MeshObjGz, LinesThatAreNoPartOfObjAndFilesWithoutFacesAreInputErrors) {
+  struct Case {
+    const char* text;
+    std::vector<std::string> needles;
+  };
+  const Case cases[] = {
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nhello world\nf 1 2 3\n", {"line 4:", "'hello'"}},
+      {"v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n", {"line 2:", "'zero' is not a number"}},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", {"line 4:", "'x' is not a vertex reference"}},
+      {"v 0 0 0\nv 1 0 0\nf 1 2\n", {"line 3:", "at least 3 corners"}},
+      {"# only vertices\nv 0 0 0\nv 1 0 0\nv 0 1 0\n", {"no faces"}},
+      {"", {"no faces"}},
+  };
+  int i = 0;
+  for (const Case& c : cases) {
+    std::string path = dir_.write("bad" + std::to_string(i++) + ".obj", c.text);
+    try {
+      load_mesh(path);
+      ADD_FAILURE() << "accepted: " << c.text;
+    } catch (const InputError& e) {
+      std::string msg = e.what();
+      EXPECT_NE(msg.find(path), std::string::npos) << msg;
+      for (const std::string& n : c.needles)
+        EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
+    }
+  }
+  // Comments, blank lines, CRLF, groups, smoothing groups and every corner form still load.
+  std::string fine = dir_.write("fine.obj",
+                                "# c\r\n\r\nv 0 0 0 # end\r\nv 1 0 0 1\r\nv 0 1 0\r\nvt 0 0\r\nvn 0 0 1\r\n"
+                                "g a b\r\ns off\r\no thing\r\nf 1 2 3\r\nf 1/1 2/1 3/1\r\nf 1//1 2//1 3//1\r\n"
+                                "f -3/-1/-1 -2/-1/-1 -1/-1/-1\r\n");
+  EXPECT_EQ(load_mesh(fine).triangles.size(), 4u);
+}
+
+TEST(MeshFiles, APlyWithoutFacesIsAnInputError) {
+  test::TempDir dir("mesh-empty");
+  std::string ply = dir.write("empty.ply",
+                              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                              "property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
+                              "0 0 0\n1 0 0\n0 1 0\n");
+  test::expect_input_error([&] { load_scene(ply); }, {ply, "no triangles"}, "empty ply");
 }
 
 }  // namespace
