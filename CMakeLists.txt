@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(raytree LANGUAGES CXX)
+project(raytree VERSION 0.1.0 LANGUAGES CXX)
 
 # Reliability builds (README.md, "Reliability"): tests/fuzz.sh and tests/sanitize.sh configure these.
 option(RAYTREE_FUZZ "Build only the loaders and their libFuzzer targets (tests/fuzz/; needs clang)" OFF)
@@ -7,6 +7,8 @@ option(RAYTREE_SANITIZE "Build the library, the CLI and the tests with AddressSa
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# Every library goes into the shared libraytree and the Python module too (host/CMakeLists.txt).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()

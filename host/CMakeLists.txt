@@ -3,7 +3,10 @@
 # include view (build/include/TARGET/) holding links to exactly those folders, so an upward #include does not
 # compile, and it links only the libraries it depends on. host/README.md draws the same graph.
 #
-#   util  <-  scene  <-  bvh  <-  render  <-  opencl, embree  <-  query  <-  app
+#   util  <-  scene  <-  bvh  <-  render  <-  opencl, embree  <-  query  <-  api  <-  app
+#
+# include/raytree/ holds the public headers (the library's API, installed as include/raytree/): api/ implements them,
+# and every folder sees raytree/errors.h alone (util/errors.h includes it: the exceptions are the public ones).
 #
 # raytree_module(NAME [SOURCES...] DEPS folder... LIBS target...): the library raytree_NAME of host/NAME/.
 function(raytree_module name)
@@ -19,6 +22,8 @@ function(raytree_module name)
   file(REMOVE_RECURSE ${view})
   file(MAKE_DIRECTORY ${view})
   file(CREATE_LINK ${CMAKE_SOURCE_DIR}/kernels ${view}/kernels SYMBOLIC)
+  file(MAKE_DIRECTORY ${view}/raytree)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/include/raytree/errors.h ${view}/raytree/errors.h SYMBOLIC)
   foreach(f ${folders})
     file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${view}/${f} SYMBOLIC)
   endforeach()
@@ -73,11 +78,27 @@ raytree_module(opencl
   LIBS OpenCL::OpenCL)
 raytree_module(embree SOURCES embree/cast_embree.cpp embree/embree_scene.cpp embree/render_embree.cpp DEPS render)
 raytree_module(query SOURCES query/cast.cpp query/pick.cpp DEPS opencl embree)
+# The public API (include/raytree/raytree.h) on the folders below: the static raytree_api for the CLI, the tests and
+# the Python module, and the installed shared libraytree (only the API's symbols exported; the kernels inside it).
+raytree_module(api SOURCES api/api.cpp DEPS query)
+target_include_directories(raytree_api PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+add_library(raytree_shared SHARED api/api.cpp)
+target_include_directories(raytree_shared PRIVATE ${CMAKE_BINARY_DIR}/include/api
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(raytree_shared PRIVATE raytree_query)
+target_link_options(raytree_shared PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_compile_features(raytree_shared PUBLIC cxx_std_17)
+set_target_properties(raytree_shared PROPERTIES OUTPUT_NAME raytree EXPORT_NAME raytree
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+add_library(raytree::raytree ALIAS raytree_shared)
+
 raytree_module(app
   SOURCES app/bench.cpp app/bench_variants.cpp app/devices.cpp app/view/display.cpp app/view/progressive.cpp
           app/view/terminal_image.cpp app/view/view.cpp app/view/view_camera.cpp app/view/view_controls.cpp
           app/view/view_terminal.cpp app/view/view_window.cpp app/view/viewer.cpp
-  DEPS query
+  DEPS api
   LIBS CLI11::CLI11 Threads::Threads $<$<BOOL:${SDL2_FOUND}>:SDL2::SDL2>)
 target_compile_definitions(raytree_app PUBLIC RAYTREE_HAVE_SDL2=$<BOOL:${SDL2_FOUND}>)
 if(SDL2_FOUND)
@@ -95,3 +116,23 @@ add_executable(raytree app/main.cpp)
 raytree_use_view(raytree app)
 target_link_libraries(raytree PRIVATE raytree_app)
 set_target_properties(raytree PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Installed like a Debian library (README.md, "The library"): the shared library, its headers, the CLI, a CMake package
+# (find_package(raytree) -> raytree::raytree) and a pkg-config file (raytree.pc).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS raytree RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS raytree_shared EXPORT raytreeTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/raytree DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT raytreeTargets NAMESPACE raytree:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raytree)
+configure_package_config_file(raytreeConfig.cmake.in ${CMAKE_BINARY_DIR}/raytreeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raytree)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/raytreeConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/raytreeConfig.cmake ${CMAKE_BINARY_DIR}/raytreeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/raytree)
+# The prefix relative to the .pc file, so that the installed tree may move (cmake --install --prefix P).
+file(RELATIVE_PATH RAYTREE_PC_UP ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+configure_file(raytree.pc.in ${CMAKE_BINARY_DIR}/raytree.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/raytree.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

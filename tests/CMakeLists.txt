@@ -18,6 +18,7 @@ add_executable(raytree_tests
   kernels/sdf_test.cpp
   kernels/shade_test.cpp
   kernels/surface_test.cpp
+  host/api/api_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
   host/app/view_test.cpp
