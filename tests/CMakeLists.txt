@@ -72,3 +72,8 @@ gtest_discover_tests(raytree_tests
 
 # Formatting: every source as clang-format and .clang-format make it (tests/format.sh --fix repairs it).
 add_test(NAME Format.Clean COMMAND bash ${CMAKE_SOURCE_DIR}/tests/format.sh)
+
+# The installed tree: cmake --install into a temporary prefix, the README's library example built against it
+# (find_package and pkg-config) and run (tests/install/install_test.sh).
+add_test(NAME Install.ConsumerProject COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.ConsumerProject PROPERTIES TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
