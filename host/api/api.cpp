@@ -98,9 +98,7 @@ raytree::Scene scene_in_frame(const SceneArrays& a, const glm::dvec3& origin) {
     s.materials.push_back(to_material(a.materials[i]));
     s.material_names.push_back(a.materials[i].name.empty() ? "material " + std::to_string(i) : a.materials[i].name);
   }
-  auto vertex = [&](uint32_t i) {
-    return to_float4(glm::vec3(dvec(&a.vertices[3 * size_t(i)]) - origin));
-  };
+  auto vertex = [&](uint32_t i) { return to_float4(glm::vec3(dvec(&a.vertices[3 * size_t(i)]) - origin)); };
   size_t nt = a.triangles.size() / 3;
   if (nt) s.object_names.push_back("mesh");
   s.triangles.reserve(nt);
@@ -200,7 +198,8 @@ RenderOptions render_options(const RenderSettings& s) {
   o.device = s.device;
   o.kernel_cache = s.kernel_cache;
   o.spp = s.spp;
-  if (!s.aa.empty() && s.aa != "adaptive") o.sampling = s.aa == "jittered" ? int(SAMPLING_JITTERED) : int(SAMPLING_REGULAR);
+  if (!s.aa.empty() && s.aa != "adaptive")
+    o.sampling = s.aa == "jittered" ? int(SAMPLING_JITTERED) : int(SAMPLING_REGULAR);
   if (s.aa == "adaptive") {
     o.adaptive.on = true;
     o.adaptive.threshold = s.aa_threshold;
@@ -260,7 +259,8 @@ std::vector<Ray> frame_rays(const raytree::Scene& scene, const T* o, const T* d,
     const T* p = o + 3 * i;
     glm::vec3 q = moved ? glm::vec3(glm::dvec3(double(p[0]), double(p[1]), double(p[2])) - origin)
                         : glm::vec3(float(p[0]), float(p[1]), float(p[2]));
-    rays[i] = Ray{make_float4(q.x, q.y, q.z, t0), make_float4(float(d[3 * i]), float(d[3 * i + 1]), float(d[3 * i + 2]), t1)};
+    rays[i] =
+        Ray{make_float4(q.x, q.y, q.z, t0), make_float4(float(d[3 * i]), float(d[3 * i + 1]), float(d[3 * i + 2]), t1)};
   }
   return rays;
 }
@@ -296,8 +296,8 @@ Scene Scene::load_from_memory(const std::string& bytes, const std::string& forma
     // The loaders read files: the bytes go to a private temporary folder, and messages name `name` instead.
     namespace fs = std::filesystem;
     static std::atomic<unsigned> counter{0};
-    fs::path dir = fs::temp_directory_path() /
-                   ("raytree-memory-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::path dir =
+        fs::temp_directory_path() / ("raytree-memory-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::create_directories(dir);
     struct Remove {
       fs::path p;
@@ -432,8 +432,8 @@ Hits cast_vectors(Scene::Impl& m, const std::vector<T>& o, const std::vector<T>&
   size_t n = o.size() / 3;
   Hits h;
   h.t.resize(n), h.u.resize(n), h.v.resize(n), h.primitive.resize(n), h.object.resize(n);
-  cast_impl<T>(m, o.data(), d.data(), n, HitArrays{h.t.data(), h.primitive.data(), h.object.data(), h.u.data(), h.v.data()},
-               s, nullptr, nullptr);
+  cast_impl<T>(m, o.data(), d.data(), n,
+               HitArrays{h.t.data(), h.primitive.data(), h.object.data(), h.u.data(), h.v.data()}, s, nullptr, nullptr);
   return h;
 }
 
@@ -454,8 +454,7 @@ Hits Scene::cast(const std::vector<double>& o, const std::vector<double>& d, con
   return cast_vectors(*impl_, o, d, s);
 }
 
-std::vector<Pick> Scene::pick(const std::vector<std::pair<long long, long long>>& pixels,
-                              const PickSettings& s) const {
+std::vector<Pick> Scene::pick(const std::vector<std::pair<long long, long long>>& pixels, const PickSettings& s) const {
   check_choice("backend", s.backend, {"opencl", "embree"});
   return guarded([&] {
     Impl& m = *impl_;

@@ -71,10 +71,10 @@ struct Camera {
 // framing the geometry (README.md, "Default camera and light"). The triangles are object 0 ("mesh") and each sphere
 // one object after them ("sphere J"). Positions far from the origin keep their precision (the working origin).
 struct SceneArrays {
-  std::vector<double> vertices;      // x y z per vertex
-  std::vector<uint32_t> triangles;   // 3 vertex indices per triangle
+  std::vector<double> vertices;     // x y z per vertex
+  std::vector<uint32_t> triangles;  // 3 vertex indices per triangle
   std::vector<uint32_t> triangle_materials;
-  std::vector<double> spheres;       // cx cy cz r per sphere
+  std::vector<double> spheres;  // cx cy cz r per sphere
   std::vector<uint32_t> sphere_materials;
   std::vector<Material> materials;
   std::vector<Light> lights;
@@ -87,7 +87,7 @@ struct SceneArrays {
 // What a scene holds once loaded.
 struct SceneInfo {
   size_t triangles = 0, spheres = 0, planes = 0, sdf_objects = 0, lights = 0, materials = 0, objects = 0;
-  int width = 0, height = 0;  // the camera's resolution
+  int width = 0, height = 0;           // the camera's resolution
   double origin[3] = {0.0, 0.0, 0.0};  // the working origin (README.md, "Far from the origin")
 };
 
@@ -100,11 +100,11 @@ struct RenderSettings {
   float aa_threshold = 0.1f;       // adaptive
   int aa_depth = 2;                // adaptive
   std::string backend = "opencl";  // or "embree"
-  std::string device;              // OpenCL device selector: "P:D" or a name substring; "" = $RAYTREE_DEVICE or the first GPU/CPU
+  std::string device;  // OpenCL device selector: "P:D" or a name substring; "" = $RAYTREE_DEVICE or the first GPU/CPU
   std::string precision = "float";  // or "double" (OpenCL, needs cl_khr_fp64)
   int max_depth = -1;
   float min_weight = -1.0f;
-  std::string filter;               // "", "box", "tent" or "gaussian"
+  std::string filter;  // "", "box", "tent" or "gaussian"
   int light_samples = 0;
   bool kernel_cache = true;
   bool gbuffer = false;  // also fill RenderResult::gbuffer (not with adaptive sampling)
@@ -144,7 +144,7 @@ struct RenderResult {
 
 // What `raytree cast` takes: every ray of a call gets [tmin, tmax] unless per-ray arrays are given.
 struct CastSettings {
-  std::string backend = "opencl";   // or "embree"
+  std::string backend = "opencl";  // or "embree"
   std::string device;
   std::string precision = "float";  // or "double": OpenCL intersection and traversal in double
   bool any_hit = false;
@@ -154,8 +154,8 @@ struct CastSettings {
 
 // Where a cast writes, n entries each (any pointer may be null). A miss: t = inf, primitive = object = -1,
 // u = v = 0. primitive is the user-facing id of `raytree cast` (triangles, then spheres, planes, SDF objects, each in
-// scene order); with any_hit, which of the hits within [tmin, tmax] a hit reports is unspecified. Rays with NaN or inf components, a
-// zero direction or tmin > tmax are misses.
+// scene order); with any_hit, which of the hits within [tmin, tmax] a hit reports is unspecified. Rays with NaN or inf
+// components, a zero direction or tmin > tmax are misses.
 struct HitArrays {
   float* t = nullptr;
   int32_t* primitive = nullptr;
@@ -178,7 +178,7 @@ struct Pick {
   int32_t object = -1, primitive = -1, material = -1;  // primitive: as Hits::primitive
   std::string object_name, material_name, kind;        // kind: "triangle", "sphere", "plane" or "sdf"
   int32_t kind_index = -1;                             // the primitive's index among those of its kind
-  double point[3] = {0.0, 0.0, 0.0};             // world coordinates
+  double point[3] = {0.0, 0.0, 0.0};                   // world coordinates
   float distance = 0.0f;
   float normal[3] = {0.0f, 0.0f, 0.0f};
 };

@@ -103,8 +103,8 @@ TEST(Api, CastAgreesWithTheCliOnTheSameRays) {
   std::string ray_file = dir.write("rays.txt", rays.str());
   for (const char* backend : kBackends) {
     std::string out = dir.path(std::string("hits-") + backend + ".txt");
-    raytree::test::CliResult r = raytree::test::run_raytree("cast " + scene_path + " --rays " + ray_file + " -o " + out +
-                                          " --quiet --backend " + backend);
+    raytree::test::CliResult r = raytree::test::run_raytree("cast " + scene_path + " --rays " + ray_file + " -o " +
+                                                            out + " --quiet --backend " + backend);
     ASSERT_EQ(r.code, 0) << r.out;
     rt::CastSettings cs;
     cs.backend = backend;
@@ -143,7 +143,8 @@ TEST(Api, RenderAndGBufferMatchTheAnalyticDepthAndTheEmbreePath) {
   ASSERT_EQ(e.image.width, 64);
   ASSERT_EQ(c.image.rgb.size(), size_t(64 * 32 * 3));
   double diff = 0.0, sum = 0.0;
-  for (size_t i = 0; i < c.image.rgb.size(); ++i) diff += std::abs(c.image.rgb[i] - e.image.rgb[i]), sum += e.image.rgb[i];
+  for (size_t i = 0; i < c.image.rgb.size(); ++i)
+    diff += std::abs(c.image.rgb[i] - e.image.rgb[i]), sum += e.image.rgb[i];
   EXPECT_GT(sum, 1.0) << "the headlight lights the scene";
   EXPECT_LT(diff / double(c.image.rgb.size()), 1e-3) << "mean absolute difference against Embree";
   EXPECT_EQ(c.stats.backend, "opencl");
@@ -169,7 +170,8 @@ TEST(Api, PickAgreesWithTheCli) {
   ps.backend = "embree";
   ps.width = 64, ps.height = 48;
   std::vector<rt::Pick> picks = scene.pick({{32, 24}, {5, 5}, {40, 30}}, ps);
-  raytree::test::CliResult r = raytree::test::run_raytree("pick " + scene_path + " 32 24 5 5 40 30 --backend embree --width 64 --height 48");
+  raytree::test::CliResult r =
+      raytree::test::run_raytree("pick " + scene_path + " 32 24 5 5 40 30 --backend embree --width 64 --height 48");
   ASSERT_EQ(r.code, 0) << r.out;
   std::istringstream lines(r.out);
   std::string line;
