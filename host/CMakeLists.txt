@@ -136,3 +136,25 @@ install(FILES ${CMAKE_BINARY_DIR}/raytreeConfig.cmake ${CMAKE_BINARY_DIR}/raytre
 file(RELATIVE_PATH RAYTREE_PC_UP ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(raytree.pc.in ${CMAKE_BINARY_DIR}/raytree.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/raytree.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# host/python/: the Python module `raytree` on the public API alone (pybind11: Debian's python3-pybind11 for Debian's
+# python3, whose python3-numpy the tests use; `pip install .` builds the same target through scikit-build-core,
+# pyproject.toml). Without pybind11 there is no module, and the Python tests say "skipped: pybind11 missing".
+if(NOT DEFINED Python_EXECUTABLE AND NOT DEFINED SKBUILD AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND Python_FOUND)
+  message(STATUS "Python module: pybind11 ${pybind11_VERSION}, ${Python_EXECUTABLE}")
+  pybind11_add_module(raytree_python NO_EXTRAS python/raytree_python.cpp)
+  set_target_properties(raytree_python PROPERTIES OUTPUT_NAME raytree LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(raytree_python PRIVATE raytree_api)
+  target_link_options(raytree_python PRIVATE -Wl,--exclude-libs,ALL)
+  if(DEFINED SKBUILD)
+    install(TARGETS raytree_python LIBRARY DESTINATION . COMPONENT python)
+  endif()
+else()
+  message(STATUS "Python module: pybind11 not found (Debian python3-pybind11): no Python module")
+endif()

@@ -77,3 +77,8 @@ add_test(NAME Format.Clean COMMAND bash ${CMAKE_SOURCE_DIR}/tests/format.sh)
 # (find_package and pkg-config) and run (tests/install/install_test.sh).
 add_test(NAME Install.ConsumerProject COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(Install.ConsumerProject PROPERTIES TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
+
+# The Python module's tests (pytest in a venv, tests/python/run.sh): skipped, not passed, without the module, numpy
+# or pytest.
+add_test(NAME Python.Module COMMAND bash ${CMAKE_SOURCE_DIR}/tests/python/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} "${Python_EXECUTABLE}")
+set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
