@@ -31,3 +31,7 @@ target_link_libraries(raytree_offset_table PRIVATE raytree_render)
 add_executable(raytree_image_diff image_diff.cpp)
 raytree_use_view(raytree_image_diff render)
 target_link_libraries(raytree_image_diff PRIVATE raytree_render)
+
+# The C++ side of bench/python_cast.py: casting through the public API alone (README.md, "Benchmarks").
+add_executable(raytree_api_cast api_cast.cpp)
+target_link_libraries(raytree_api_cast PRIVATE raytree_api)
