@@ -42,7 +42,7 @@ function(raytree_use_view target folder)
 endfunction()
 
 raytree_module(util
-  SOURCES util/atomic_file.cpp util/file_bytes.cpp util/progress.cpp util/run_limits.cpp
+  SOURCES util/atomic_file.cpp util/file_bytes.cpp util/memory_files.cpp util/progress.cpp util/run_limits.cpp
   LIBS ZLIB::ZLIB)
 # The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone.
 raytree_module(scene

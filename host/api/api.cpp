@@ -7,7 +7,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +29,7 @@
 #include "scene/floating_origin.h"
 #include "scene/scene.h"
 #include "util/errors.h"
+#include "util/memory_files.h"
 
 namespace raytree::api {
 
@@ -292,8 +295,25 @@ Scene Scene::load(const std::string& path) {
 
 Scene Scene::load_from_memory(const std::string& bytes, const std::string& format, const std::string& name) {
   check_choice("format", format, {"json", "nff", "gltf", "glb", "obj", "obj.gz", "ply", "ply.gz"});
+  if (format != "gltf" && format != "glb")
+    return guarded([&] {
+      // The loaders read the bytes as a file in memory (util/memory_files.h) named `name` (with the format's
+      // extension, which picks the loader, added if it lacks it).
+      std::string path = name;
+      std::string ext = "." + format;
+      bool has_ext =
+          path.size() > ext.size() && std::equal(ext.rbegin(), ext.rend(), path.rbegin(),
+                                                 [](char a, char b) { return a == std::tolower((unsigned char)b); });
+      if (!has_ext) path += ext;
+      MemoryFiles in_memory(std::map<std::string, std::string>{{path, bytes}});
+      auto impl = std::make_shared<Impl>();
+      impl->scene = load_scene(path);
+      impl->scene.path = name;
+      drop_invalid_primitives(impl->scene, std::cerr);
+      return Scene(impl);
+    });
   return guarded([&] {
-    // The loaders read files: the bytes go to a private temporary folder, and messages name `name` instead.
+    // tinygltf reads its own files: glTF bytes go to a private temporary folder, and messages name `name` instead.
     namespace fs = std::filesystem;
     static std::atomic<unsigned> counter{0};
     fs::path dir =

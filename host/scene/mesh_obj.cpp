@@ -26,6 +26,7 @@
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/file_bytes.h"
+#include "util/memory_files.h"
 
 namespace raytree {
 
@@ -212,13 +213,32 @@ void check_obj_text(const std::string& text, const std::string& path) {
 
 namespace {
 
+// The MTL files an OBJ names, from memory (util/memory_files.h) where they are there, else from the OBJ's folder.
+class MtlReader : public tinyobj::MaterialReader {
+ public:
+  explicit MtlReader(std::string dir) : dir_(std::move(dir)), files_(dir_) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* by_name, std::string* warn, std::string* err) override {
+    if (const std::string* bytes = memory_file((std::filesystem::path(dir_) / name).string())) {
+      std::istringstream in(*bytes);
+      tinyobj::MaterialStreamReader stream(in);
+      return stream(name, materials, by_name, warn, err);
+    }
+    return files_(name, materials, by_name, warn, err);
+  }
+
+ private:
+  std::string dir_;
+  tinyobj::MaterialFileReader files_;
+};
+
 // Parses the OBJ text of the file (gunzipped if its name ends in .gz) with its polygons triangulated, and the
 // MTL files it names from its directory.
 ObjFile parse_obj_file(const std::string& path) {
   std::string bytes = read_file_bytes(path);
   check_obj_text(bytes, path);
   std::istringstream text(std::move(bytes));
-  tinyobj::MaterialFileReader mtl_reader(std::filesystem::path(path).parent_path().string());
+  MtlReader mtl_reader(std::filesystem::path(path).parent_path().string());
   ObjFile obj;
   std::string warnings, errors;
   bool ok = tinyobj::LoadObj(&obj.attrib, &obj.shapes, &obj.materials, &warnings, &errors, &text, &mtl_reader,
@@ -231,7 +251,7 @@ ObjFile parse_obj_file(const std::string& path) {
 }  // namespace
 
 uint append_obj_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
+  if (!is_input_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
   const ObjFile obj = parse_obj_file(path);
   const tinyobj::attrib_t& attrib = obj.attrib;
 

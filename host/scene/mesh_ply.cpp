@@ -22,6 +22,7 @@
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
 #include "util/file_bytes.h"
+#include "util/memory_files.h"
 
 namespace raytree {
 namespace {
@@ -503,7 +504,7 @@ void append_triangles(Scene& scene, const PlyMesh& mesh, const glm::dmat4& xf, u
 }  // namespace
 
 uint append_ply_mesh(Scene& scene, const std::string& path, const glm::dmat4& xf, const MeshMaterials& mm) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
+  if (!is_input_file(path)) throw InputError(path + ": mesh file does not exist or is not a file");
   std::string data = read_file_bytes(path);
   PlyHeader header = PlyHeaderParser(data, path).parse();
   PlyMesh mesh = header.format == PlyFormat::ascii ? read_body(AsciiSource(data, header, path), header)

@@ -10,6 +10,7 @@
 #include <iterator>
 
 #include "util/errors.h"
+#include "util/memory_files.h"
 #include "util/run_limits.h"
 
 namespace raytree {
@@ -35,7 +36,8 @@ Ray frame_ray(const double* v, const glm::dvec3& origin) {
 
 std::vector<Ray> read_text_rays(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
-  std::ifstream in(path);
+  std::unique_ptr<std::istream> stream = open_input_file(path);
+  std::istream& in = *stream;
   if (!in) throw InputError(path + ": cannot open the rays file");
   std::vector<Ray> rays;
   std::string line;
@@ -59,7 +61,8 @@ std::vector<Ray> read_text_rays(const std::string& path, const glm::dvec3& origi
 
 std::vector<Ray> read_binary_rays(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
-  std::ifstream in(path, std::ios::binary);
+  std::unique_ptr<std::istream> stream = open_input_file(path);
+  std::istream& in = *stream;
   if (!in) throw InputError(path + ": cannot open the rays file");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % 32 != 0)

@@ -15,6 +15,7 @@
 #include "scene/scene_json_sdf.h"
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
+#include "util/memory_files.h"
 #include "util/run_limits.h"
 
 namespace raytree {
@@ -404,11 +405,11 @@ glm::dmat4 read_transform(const Node& n) {
 
 Scene load_json_scene(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::unique_ptr<std::istream> in = open_input_file(path);
+  if (!*in) throw InputError(path + ": cannot open the scene file");
   json doc;
   try {
-    doc = json::parse(in);
+    doc = json::parse(*in);
   } catch (const json::exception& e) {  // syntax errors (with line and column) and number overflows
     throw InputError(path + ": not valid JSON: " + e.what());
   }

@@ -40,6 +40,7 @@
 #include "scene/floating_origin.h"
 #include "scene/scene_loaders.h"
 #include "util/errors.h"
+#include "util/memory_files.h"
 #include "util/run_limits.h"
 
 namespace raytree {
@@ -433,11 +434,11 @@ class NffReader {
 
 Scene load_nff_scene(const std::string& path, const glm::dvec3& origin) {
   check_input_file(path);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the scene file");
+  std::unique_ptr<std::istream> in = open_input_file(path);
+  if (!*in) throw InputError(path + ": cannot open the scene file");
   std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read the scene file");
+  text << in->rdbuf();
+  if (in->bad()) throw InputError(path + ": cannot read the scene file");
   Scene scene;
   scene.path = path;
   scene.origin = origin;

@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "util/errors.h"
+#include "util/memory_files.h"
 #include "util/run_limits.h"
 
 namespace raytree {
@@ -38,6 +39,35 @@ std::string read_gzip_file(const std::string& path) {
   return data;
 }
 
+// Gunzips bytes held in memory, with the same limit and messages as read_gzip_file.
+std::string gunzip(const std::string& path, const std::string& in) {
+  z_stream z{};
+  if (inflateInit2(&z, 16 + MAX_WBITS) != Z_OK) throw InputError(path + ": cannot decompress the gzip data");
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = uInt(in.size());
+  std::string data;
+  int rc = Z_OK;
+  while (rc == Z_OK) {
+    size_t old = data.size(), chunk = std::max<size_t>(1u << 20, old);
+    if (old > limits().max_input_bytes) {
+      inflateEnd(&z);
+      check_input_size(path, UINT64_MAX, "its decompressed contents");
+    }
+    data.resize(old + chunk);
+    z.next_out = reinterpret_cast<Bytef*>(&data[old]);
+    z.avail_out = uInt(chunk);
+    rc = inflate(&z, Z_NO_FLUSH);
+    data.resize(old + chunk - z.avail_out);
+    if (rc == Z_BUF_ERROR && z.avail_in == 0) break;  // truncated
+  }
+  inflateEnd(&z);
+  if (rc != Z_STREAM_END)
+    throw InputError(
+        path + ": cannot decompress the gzip data: " + (rc == Z_BUF_ERROR || rc == Z_OK ? "truncated" : "corrupt"));
+  check_input_size(path, data.size(), "its decompressed contents");
+  return data;
+}
+
 }  // namespace
 
 bool ends_with_ignoring_case(const std::string& s, const std::string& suffix) {
@@ -50,6 +80,8 @@ bool ends_with_ignoring_case(const std::string& s, const std::string& suffix) {
 
 std::string read_file_bytes(const std::string& path) {
   check_input_file(path);
+  if (const std::string* bytes = memory_file(path))
+    return ends_with_ignoring_case(path, ".gz") ? gunzip(path, *bytes) : *bytes;
   if (ends_with_ignoring_case(path, ".gz")) return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");

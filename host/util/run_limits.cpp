@@ -1,6 +1,8 @@
 // run_limits.cpp: see run_limits.h.
 #include "util/run_limits.h"
 
+#include "util/memory_files.h"
+
 #include <filesystem>
 
 #include "util/errors.h"
@@ -34,6 +36,7 @@ void check_input_size(const std::string& path, uint64_t bytes, const char* what)
 }
 
 void check_input_file(const std::string& path) {
+  if (const std::string* bytes = memory_file(path)) return check_input_size(path, bytes->size());
   std::error_code ec;
   uintmax_t size = std::filesystem::file_size(path, ec);
   if (!ec) check_input_size(path, uint64_t(size));

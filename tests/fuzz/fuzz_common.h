@@ -1,9 +1,10 @@
-// fuzz_common.h: what every libFuzzer target of tests/fuzz/ shares. A target writes the fuzzer's bytes to a file
-// in a private temporary directory (the loaders read files, and find the files a scene refers to beside it),
-// loads it the way `raytree render` does (load_scene, then drop_invalid_primitives and the scene's constants,
-// feature mask and camera), and checks what the renderers rely on: every index in range, every primitive left
-// finite. An InputError is the expected answer to bad input; anything else escaping, an invariant broken, a
-// sanitizer report, a leak or a hang is a finding.
+// fuzz_common.h: what every libFuzzer target of tests/fuzz/ shares. A target hands the fuzzer's bytes to the loaders
+// as files in memory (util/memory_files.h: no file written per input) under a private directory's name (the loaders
+// find the files a scene refers to beside it; glTF, which tinygltf reads itself, is still written there), loads it the
+// way `raytree render` does (load_scene, then drop_invalid_primitives and the scene's constants, feature mask and
+// camera), and checks what the renderers rely on: every index in range, every primitive left finite. An InputError is
+// the expected answer to bad input; anything else escaping, an invariant broken, a sanitizer report, a leak or a hang
+// is a finding.
 #pragma once
 
 #include <unistd.h>
@@ -15,12 +16,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include "scene/scene.h"
 #include "scene/scene_features.h"
 #include "util/errors.h"
+#include "util/memory_files.h"
 
 namespace raytree::fuzz {
 
@@ -38,15 +41,28 @@ inline const std::filesystem::path& dir() {
   return d;
 }
 
-// Writes bytes to NAME in the private directory; returns its path.
+// The files of the current input, in memory: path -> bytes.
+inline std::map<std::string, std::string>& files() {
+  static std::map<std::string, std::string> f;
+  return f;
+}
+
+// Holds bytes as NAME in the private directory, in memory; returns its path.
 inline std::string write(const std::string& name, const uint8_t* data, size_t size) {
+  std::string path = (dir() / name).string();
+  files()[path] = std::string(reinterpret_cast<const char*>(data), size);
+  return path;
+}
+
+// Writes bytes to NAME in the private directory on the disk (glTF); returns its path.
+inline std::string write_to_disk(const std::string& name, const uint8_t* data, size_t size) {
   std::string path = (dir() / name).string();
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f || (size && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) std::abort();
   return path;
 }
 
-inline void remove(const std::string& name) { std::filesystem::remove(dir() / name); }
+inline void remove(const std::string& name) { files().erase((dir() / name).string()); }
 
 inline bool starts_with(const uint8_t* data, size_t size, const char* magic, size_t n) {
   return size >= n && std::memcmp(data, magic, n) == 0;
@@ -105,6 +121,7 @@ inline void check_render_ready(const Scene& s) {
 
 // Loads PATH as `raytree render` does and checks the result; bad input must end in an InputError.
 inline void load_render_ready(const std::string& path) {
+  MemoryFiles in_memory(files());
   try {
     Scene s = load_scene(path);
     std::ostringstream warnings;

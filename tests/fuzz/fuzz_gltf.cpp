@@ -10,6 +10,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace raytree::fuzz;
   bool glb = starts_with(data, size, "glTF", 4);
-  load_render_ready(write(glb ? "scene.glb" : "scene.gltf", data, size));
+  load_render_ready(write_to_disk(glb ? "scene.glb" : "scene.gltf", data, size));
   return 0;
 }

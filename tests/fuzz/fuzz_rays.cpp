@@ -6,8 +6,10 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace raytree::fuzz;
   bool binary = std::memchr(data, 0, size) != nullptr;
+  std::string path = write(binary ? "rays.bin" : "rays.txt", data, size);
+  raytree::MemoryFiles in_memory(files());
   try {
-    (void)raytree::read_rays(write(binary ? "rays.bin" : "rays.txt", data, size));
+    (void)raytree::read_rays(path);
   } catch (const raytree::InputError&) {
   }
   return 0;

@@ -11,6 +11,7 @@
 
 #include "scene/scene_loaders.h"
 #include "test_util.h"
+#include "util/memory_files.h"
 
 namespace raytree {
 namespace {
@@ -169,6 +170,26 @@ TEST_F(MeshObjGz, LinesThatAreNoPartOfObjAndFilesWithoutFacesAreInputErrors) {
                                 "g a b\r\ns off\r\no thing\r\nf 1 2 3\r\nf 1/1 2/1 3/1\r\nf 1//1 2//1 3//1\r\n"
                                 "f -3/-1/-1 -2/-1/-1 -1/-1/-1\r\n");
   EXPECT_EQ(load_mesh(fine).triangles.size(), 4u);
+}
+
+TEST(MeshFiles, FilesInMemoryLoadLikeFilesOnDisk) {
+  // An OBJ and its MTL, plain and gzipped, from memory only: nothing on the disk under these names.
+  std::string dir = "/nonexistent-raytree-memory";
+  MemoryFiles files({{dir + "/quad.obj", kObj}, {dir + "/quad.mtl", kMtl}});
+  std::vector<TriangleRecord> r = records(load_mesh(dir + "/quad.obj"));
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0].material, "quad.obj:red");
+  EXPECT_EQ(r[2].material, "default");
+  Scene bare = load_scene(dir + "/./quad.obj");  // paths compare after normalisation
+  EXPECT_EQ(bare.triangles.size(), 3u);
+  test::expect_input_error([&] { load_scene(dir + "/other.obj"); }, {"other.obj", "does not exist"}, "not in memory");
+  // Gzipped bytes in memory are gunzipped there; truncated ones are the same InputError as on disk.
+  test::TempDir disk("mesh-memory");
+  gzip_to(disk.path("q.obj.gz"), kObj);
+  std::string gz = file_bytes(disk.path("q.obj.gz"));
+  MemoryFiles gz_files({{dir + "/q.obj.gz", gz}, {dir + "/t.obj.gz", gz.substr(0, gz.size() / 2)}});
+  EXPECT_EQ(load_mesh(dir + "/q.obj.gz").triangles.size(), 3u);
+  test::expect_input_error([&] { load_mesh(dir + "/t.obj.gz"); }, {"t.obj.gz", "gzip"}, "truncated in memory");
 }
 
 TEST(MeshFiles, APlyWithoutFacesIsAnInputError) {
