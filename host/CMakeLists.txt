@@ -44,13 +44,17 @@ endfunction()
 raytree_module(util
   SOURCES util/atomic_file.cpp util/file_bytes.cpp util/memory_files.cpp util/progress.cpp util/run_limits.cpp
   LIBS ZLIB::ZLIB)
-# The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone.
+# The scene and its loaders: no OpenCL, no Embree, no image files, so that the fuzz targets link them alone. stb_image
+# (Debian libstb-dev, which tinygltf decodes with) reads the size a glTF image claims before it is decoded.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
 raytree_module(scene
   SOURCES scene/floating_origin.cpp scene/mesh_normals.cpp scene/mesh_obj.cpp scene/mesh_ply.cpp scene/ray_file.cpp
           scene/scene.cpp scene/scene_features.cpp scene/scene_gltf.cpp scene/scene_json.cpp scene/scene_json_sdf.cpp
           scene/scene_nff.cpp scene/sdf_build.cpp
   DEPS util
-  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF glm::glm)
+  LIBS nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader_double TinyGLTF::TinyGLTF glm::glm ${STB_LIBRARY})
+target_include_directories(raytree_scene SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 if(RAYTREE_FUZZ)
   return()
 endif()

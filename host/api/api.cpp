@@ -30,6 +30,7 @@
 #include "scene/scene.h"
 #include "util/errors.h"
 #include "util/memory_files.h"
+#include "util/run_limits.h"
 
 namespace raytree::api {
 
@@ -278,6 +279,17 @@ std::vector<Device> devices() {
                            d.platform_name, d.type_name(), d.fp64});
     return out;
   });
+}
+
+Limits limits() {
+  const raytree::Limits& l = raytree::limits();
+  return Limits{l.max_pixels, l.max_input_bytes, l.max_texture_pixels, l.max_triangles};
+}
+
+void set_limits(const Limits& l) {
+  if (!l.max_pixels || !l.max_input_bytes || !l.max_texture_pixels || !l.max_triangles)
+    throw InputError("limits: every limit must be at least 1");
+  raytree::limits() = raytree::Limits{l.max_pixels, l.max_input_bytes, l.max_texture_pixels, l.max_triangles};
 }
 
 int exit_code(const std::exception& e) { return dynamic_cast<const InputError*>(&e) ? 2 : 1; }

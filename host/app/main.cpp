@@ -458,6 +458,13 @@ int main(int argc, char** argv) {
   double max_input_mib = double(limits().max_input_bytes) / 1048576.0;
   app.add_option("--max-pixels", max_pixels, "the most pixels an image may have (default 8192 x 8192)")
       ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
+  uint64_t max_texture_pixels = limits().max_texture_pixels, max_triangles = limits().max_triangles;
+  app.add_option("--max-texture-pixels", max_texture_pixels,
+                 "the most pixels a glTF image may claim (default 8192 x 8192)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
+  app.add_option("--max-triangles", max_triangles,
+                 "the most triangles a glTF scene may place, instances counted (default 2^27)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 40));
   app.add_option("--max-input-mib", max_input_mib,
                  "the largest input file, and gunzipped contents, in MiB (default 4096)")
       ->check(CLI::Range(1e-6, 1e9));
@@ -551,6 +558,8 @@ int main(int argc, char** argv) {
   }
   limits().max_pixels = max_pixels;
   limits().max_input_bytes = uint64_t(max_input_mib * 1048576.0);
+  limits().max_texture_pixels = max_texture_pixels;
+  limits().max_triangles = max_triangles;
   try {
     if (*devices) return cmd_devices(dvo, argc, argv);
     if (*render) return cmd_render(ra);

@@ -15,6 +15,7 @@
 //   stb_image loader, only when a material the scene uses refers to them) into scene.textures as linear RGB.
 // - load_gltf_scene also reads the first perspective camera node and the KHR_lights_punctual lights, whose
 //   intensities are divided by pi (README.md, "glTF 2.0": light units).
+#include <stb_image.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -421,6 +422,13 @@ TextureImage decode_image(const Gltf& g, size_t index, bool srgb) {
   if (size == 0)
     g.fail(where, img.uri.empty() ? "has no image data" : "cannot read the image file \"" + img.uri + "\"");
   if (size > size_t(std::numeric_limits<int>::max())) g.fail(where, "is too large");
+  // The size the header claims, before stb_image allocates for it: a small file may claim a huge image.
+  int claimed_w = 0, claimed_h = 0, claimed_c = 0;
+  if (stbi_info_from_memory(bytes, int(size), &claimed_w, &claimed_h, &claimed_c) &&
+      uint64_t(claimed_w) * uint64_t(claimed_h) > limits().max_texture_pixels)
+    g.fail(where, "claims " + std::to_string(claimed_w) + "x" + std::to_string(claimed_h) +
+                      " pixels, past the texture limit of " + std::to_string(limits().max_texture_pixels) +
+                      " pixels (--max-texture-pixels raises it)");
   tinygltf::Image decoded;
   std::string err, warnings;
   if (!tinygltf::LoadImageData(&decoded, int(index), &err, &warnings, 0, 0, bytes, int(size), nullptr))
@@ -655,6 +663,14 @@ class GltfReader {
       const std::vector<PrimitiveData>& prims =
           mesh_primitives(g_.check_index(mesh, g_.model.meshes.size(), "meshes", idx("nodes", p.node) + ".mesh"));
       if (prims.empty()) continue;
+      // Instancing multiplies a mesh by the nodes that share it: the total is capped before anything is copied.
+      uint64_t count = 0;
+      for (const PrimitiveData& prim : prims) count += prim.indices.size() / 3;
+      if (uint64_t(scene_.triangles.size()) + count > limits().max_triangles)
+        g_.fail(idx("nodes", p.node), "its mesh " + std::to_string(mesh) + " (" + std::to_string(count) +
+                                          " triangles) brings the scene past the limit of " +
+                                          std::to_string(limits().max_triangles) +
+                                          " triangles (--max-triangles raises it)");
       uint object = new_object(p.node);
       if (!first) first = object;
       for (const PrimitiveData& prim : prims) append_primitive(prim, xf * p.world, object);

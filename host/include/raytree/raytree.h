@@ -226,6 +226,17 @@ class RAYTREE_API Scene {
   std::shared_ptr<Impl> impl_;
 };
 
+// The process-wide caps on input (the CLI's --max-pixels, --max-input-mib, --max-texture-pixels, --max-triangles):
+// past one, a load or render is an InputError naming the option that raises it. Set them before loading.
+struct Limits {
+  uint64_t max_pixels = 0;          // of one rendered image
+  uint64_t max_input_bytes = 0;     // of one input file, and of what it gunzips to
+  uint64_t max_texture_pixels = 0;  // that a glTF image may claim
+  uint64_t max_triangles = 0;       // that a glTF scene may place, instances counted
+};
+RAYTREE_API Limits limits();
+RAYTREE_API void set_limits(const Limits& limits);
+
 // The exit code the CLI gives an exception: 2 for InputError, 1 for anything else.
 RAYTREE_API int exit_code(const std::exception& e);
 

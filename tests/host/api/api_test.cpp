@@ -232,6 +232,19 @@ TEST(Api, ErrorsAreThePublicTypesWithTheCliMessages) {
     EXPECT_NE(std::string(e.what()).find("no-such-device-anywhere"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(rt::devices().empty()) << "the tests run on PoCL at least";
+  // A limit set through the API is the one the loaders apply.
+  rt::Limits saved = rt::limits();
+  rt::Limits tiny = saved;
+  tiny.max_input_bytes = 10;
+  rt::set_limits(tiny);
+  try {
+    rt::Scene::load_from_memory("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "obj", "big.obj");
+    ADD_FAILURE() << "over the input limit";
+  } catch (const raytree::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--max-input-mib"), std::string::npos) << e.what();
+  }
+  rt::set_limits(saved);
+  EXPECT_THROW(rt::set_limits(rt::Limits{}), raytree::InputError);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "scene/scene_loaders.h"
 #include "test_util.h"
 #include "util/errors.h"
+#include "util/run_limits.h"
 
 namespace raytree {
 namespace {
@@ -396,6 +397,45 @@ TEST_F(SceneGltf, UnsampledTexturesEnterAsTheirMeanTexel) {
   EXPECT_NEAR(m.shininess, 30.0f, 1e-3f);  // roughness 1 * mean G 0.5
   expect_vec3(v3(m.emission), {0, 0.5, 1}, "emission");
   EXPECT_TRUE(s.textures.empty());
+}
+
+// The caps of run_limits.h: an image whose header claims a huge size fails before it is decoded; nodes that share a
+// mesh count each instance toward the triangle limit; each error names the element and the option that raises it.
+TEST_F(SceneGltf, ClaimedImageSizeAndInstancingAreCapped) {
+  Image img;
+  img.width = 3, img.height = 2;
+  img.rgb.assign(18, 0.5f);
+  write_image((dir_ / "small.png").string(), img);
+  std::ifstream png(dir_ / "small.png", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 24u);
+  for (int k = 0; k < 2;
+       ++k) {  // IHDR width and height (big-endian, bytes 16 to 23): 16000 each, under stb_image own limit
+    uint32_t v = 16000;
+    for (int b = 0; b < 4; ++b) bytes[16 + 4 * size_t(k) + size_t(b)] = char((v >> (24 - 8 * b)) & 0xff);
+  }
+  GltfWriter w;
+  int view = w.view(bytes.data(), bytes.size());
+  w.doc["images"] = {{{"bufferView", view}, {"mimeType", "image/png"}}};
+  w.doc["textures"] = {{{"source", 0}}};
+  w.doc["materials"].push_back({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  add_triangle_mesh(w, 0);
+  w.doc["nodes"].push_back({{"mesh", 0}});
+  expect_error(w.write(dir_, "huge"), "images[0]", "claims 16000x16000 pixels, past the texture limit");
+  expect_error((dir_ / "huge.gltf").string(), "images[0]", "--max-texture-pixels raises it");
+
+  struct RestoreLimits {
+    Limits saved = limits();
+    ~RestoreLimits() { limits() = saved; }
+  } restore;
+  std::string path = triangle_file("instances", R"({"nodes": [{"mesh": 0}, {"mesh": 0}, {"mesh": 0}]})");
+  limits().max_triangles = 2;
+  expect_error(path, "nodes[2]", "past the limit of 2 triangles (--max-triangles raises it)");
+  limits().max_triangles = 3;
+  EXPECT_EQ(load_scene(path).triangles.size(), 3u);
+  test::CliResult r = test::run_raytree("info " + path + " --max-triangles 2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("nodes[2]"), std::string::npos) << r.out;
 }
 
 TEST_F(SceneGltf, JsonScenesIncludeGltfMeshes) {
