@@ -19,6 +19,7 @@ add_executable(raytree_tests
   kernels/sdf_test.cpp
   kernels/shade_test.cpp
   kernels/surface_test.cpp
+  host/api/api_test.cpp
   host/app/bench_test.cpp
   host/app/cli_test.cpp
   host/app/view_test.cpp
@@ -81,3 +82,13 @@ set_tests_properties(Farm.Slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIR
 
 # Formatting: every source as clang-format and .clang-format make it (tests/format.sh --fix repairs it).
 add_test(NAME Format.Clean COMMAND bash ${CMAKE_SOURCE_DIR}/tests/format.sh)
+
+# The installed tree: cmake --install into a temporary prefix, the README's library example built against it
+# (find_package and pkg-config) and run (tests/install/install_test.sh).
+add_test(NAME Install.ConsumerProject COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(Install.ConsumerProject PROPERTIES TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
+
+# The Python module's tests (pytest in a venv, tests/python/run.sh): skipped, not passed, without the module, numpy
+# or pytest.
+add_test(NAME Python.Module COMMAND bash ${CMAKE_SOURCE_DIR}/tests/python/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} "${Python_EXECUTABLE}")
+set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "XDG_CACHE_HOME=${RAYTREE_TEST_CACHE}")
