@@ -44,6 +44,7 @@ struct Scene::Impl {
   std::unique_ptr<EmbreeRenderer> embree;
   std::unique_ptr<RayCaster> caster;
   std::string caster_key;
+  std::unique_ptr<EmbreeCaster> embree_caster;  // the committed Embree scene of backend "embree" casts
 };
 
 namespace {
@@ -435,7 +436,8 @@ void cast_impl(Scene::Impl& m, const T* o, const T* d, size_t n, const HitArrays
     std::vector<Hit> hits;
     CastStats st;
     if (s.backend == "embree") {
-      hits = cast_rays_embree(m.scene, rays, co, st);
+      if (!m.embree_caster) m.embree_caster = std::make_unique<EmbreeCaster>(m.scene, co.embree_watertight);
+      hits = m.embree_caster->cast(rays, s.any_hit, st);
     } else {
       std::string key = s.device + "|" + s.precision + "|" + (s.kernel_cache ? "1" : "0");
       if (!m.caster || m.caster_key != key) {
