@@ -29,6 +29,7 @@ scenes=(
   cornell_box scenes/cornell.json
   teapot scenes/teapot.json
   spd_teapot scenes/spd_teapot.nff
+  spheres_grid bench/gallery/spheres_grid.json
 )
 shared_scenes=(
   sibenik bench/gallery/sibenik.json

@@ -24,8 +24,12 @@ CONFIGS = (
     + [("precision", "double", BASE + ["--precision", "double"])]
     + [("bvh quality", q, BASE + ["--bvh-quality", q]) for q in ("low", "high")]
     + [("intersection", "naive", BASE + ["--intersect", "naive"])]
+    + [("glossy samples", str(n), BASE + ["--glossy-samples", str(n)]) for n in (1, 4, 16, 64)]
 )
-REFERENCE = ["--spp", "256", "--aa", "regular", "--precision", "double", "--depth", "10", "--min-weight", "0"]
+# Converged: 256 samples per pixel, and 64 glossy rays per lobe where a scene has rough Cook-Torrance surfaces (no
+# effect elsewhere); references cached before the glossy knob are those of Whitted-only scenes, so still valid.
+REFERENCE = ["--spp", "256", "--aa", "regular", "--precision", "double", "--depth", "10", "--min-weight", "0",
+             "--glossy-samples", "64"]
 
 
 def render(raytree, scene, size, extra, out):
@@ -93,7 +97,7 @@ def main():
     p.add_argument("--raytree", default="build/raytree")
     p.add_argument("--size", default="160x120")
     p.add_argument("--runs", type=int, default=3)
-    p.add_argument("--scenes", default="scenes/whitted.json scenes/teapot.json")
+    p.add_argument("--scenes", default="scenes/whitted.json scenes/teapot.json bench/gallery/spheres_grid.json")
     p.add_argument("--out", default="bench/out")
     a = p.parse_args()
     scenes = a.scenes.split()

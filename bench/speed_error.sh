@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # bench/speed_error.sh [options]: the speed-against-error report (README.md, "Benchmarks"). For each knob that trades
 # render time for accuracy (samples per pixel: regular, jittered, adaptive with several thresholds; the ray-tree
-# depth limit; the weight cutoff; float against double; BVH build quality; robust against naive intersection) it
-# renders scenes/whitted.json and scenes/teapot.json with the OpenCL backend at a modest size, takes the median
+# depth limit; the weight cutoff; float against double; BVH build quality; robust against naive intersection; glossy
+# rays per lobe) it renders scenes/whitted.json, scenes/teapot.json and bench/gallery/spheres_grid.json (Cook-Torrance
+# spheres) with the OpenCL backend at a modest size, takes the median
 # render time of several runs, and compares each image with OpenImageIO's idiff against a converged reference
-# (double precision, 256 regular samples per pixel, depth 10, no weight cutoff; rendered once and cached in
+# (double precision, 256 regular samples per pixel, 64 glossy rays, depth 10, no weight cutoff; rendered once, cached in
 # bench/out/reference/). Writes bench/out/speed_error.csv and bench/out/speed_error.png (time against RMSE, log
 # scales, one panel per scene, the Pareto front marked). Options: --size WxH (default 160x120), --runs N (3),
 # --scenes "a.json b.json", --out DIR. Needs build/raytree (RAYTREE overrides), idiff (openimageio-tools) and
