@@ -7,11 +7,16 @@
 # Parity, Robustness, Determinism, ManySpheres, Bench, SceneFeatures.SpecializedKernels*, the region test over every
 # shipped scene and the Slurm farm (whose tasks run the CLI the others test; about 60% of the suite's time under
 # ASan; their numerical checks run in the normal ctest). Other arguments go to ctest.
+# Always left out: the tests of other OpenCL implementations (Devices.PoclAndIntelsRuntime: this suite sees PoCL
+# alone, below; Intel's runtime and the ICD loader it ships leak at exit, LSan's reports all inside libintelocl.so and
+# its libOpenCL.so) and of the installed library and the Python module (Install.*, Python.*: they build and load
+# libraytree and the module, which this build does not make; the API's own tests run here).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-subset=()
+always='^Devices\.PoclAndIntelsRuntime$|^Install\.|^Python\.'
+subset=(-E "$always")
 if [[ "${1:-}" == --quick ]]; then
-  subset=(-E '^(Parity|Robustness|Determinism|ManySpheres|Bench)\.|^SceneFeatures\.SpecializedKernels|^Farm\.Slurm$|^Region/RegionOnScene\.EveryPixel')
+  subset=(-E "$always|^(Parity|Robustness|Determinism|ManySpheres|Bench)\.|^SceneFeatures\.SpecializedKernels|^Farm\.Slurm$|^Region/RegionOnScene\.EveryPixel")
   shift
 fi
 sup=$PWD/tests/sanitizers

@@ -23,15 +23,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-test::CliResult sh(const std::string& cmd) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+test::CliResult sh(const std::string& cmd) { return test::run_shell(cmd); }
 
 bool have(const std::string& tool) { return sh("command -v " + tool + " >/dev/null").code == 0; }
 
