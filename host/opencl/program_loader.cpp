@@ -1,12 +1,15 @@
 // program_loader.cpp: include expansion, build options, the program-binary cache and build-log reporting.
 #include "opencl/program_loader.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -116,11 +119,41 @@ static void write_file_atomically(const std::string& path, const std::vector<uns
   if (ec) fs::remove(tmp, ec);
 }
 
+namespace {
+
+// An exclusive lock on PATH.lock for as long as it lives (flock: released by the kernel if the process dies). Processes
+// that build the same program into one cache folder (the tests run in parallel; a farm's tasks share a folder) then
+// build it one at a time, and the later ones load the binary the first wrote. Two PoCL processes building the same
+// program at once share PoCL's own kernel cache too, and a binary serialized meanwhile can lack its kernels' metadata:
+// loading it aborts inside PoCL (pocl_binary_get_kernels_metadata: len > 0). No lock (an unwritable folder, a file
+// system without flock) only loses that ordering.
+class CacheLock {
+ public:
+  explicit CacheLock(const std::string& path) {
+    std::error_code ec;
+    fs::create_directories(fs::path(path).parent_path(), ec);
+    fd_ = ::open((path + ".lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ >= 0 && ::flock(fd_, LOCK_EX) != 0) ::close(fd_), fd_ = -1;
+  }
+  ~CacheLock() {
+    if (fd_ >= 0) ::flock(fd_, LOCK_UN), ::close(fd_);
+  }
+  CacheLock(const CacheLock&) = delete;
+  CacheLock& operator=(const CacheLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
 cl::Program ProgramLoader::load(const std::string& file) { return load_text(file, kernel_source(file)); }
 
 cl::Program ProgramLoader::load_text(const std::string& file, const std::string& text) {
   std::string source = expand_text(file, text.c_str());
   std::string path = use_cache_ ? cache_path(file, source) : std::string();
+  std::optional<CacheLock> lock;
+  if (use_cache_) lock.emplace(path);
   std::vector<unsigned char> binary;
   if (use_cache_ && read_file(path, binary)) {
     try {
