@@ -1,6 +1,7 @@
 """test_raytree.py: the Python module (host/python/raytree_python.cpp) as a NumPy user meets it: analytic hits from
 arrays, the same answers as `raytree cast` on the same rays, bad arrays with clear errors, the GIL released during a
-render, and a trimesh-style workflow (a PLY, rays from a grid, OpenCL against Embree). Run by tests/python/run.sh."""
+render, a trimesh-style workflow (a PLY, rays from a grid, OpenCL against Embree), and the README's example as it is
+written there. Run by tests/python/run.sh."""
 import os
 import subprocess
 import threading
@@ -164,3 +165,21 @@ def test_trimesh_style_workflow(tmp_path):
     assert (hit_cl != hit_em).mean() < 0.005  # silhouette rays may differ between the two triangle tests
     both = hit_cl & hit_em
     assert np.abs(cl["t"][both] - em["t"][both]).max() < 1e-4
+
+
+def test_the_readme_example_runs_as_written(capsys):
+    """The ```python block after "<!-- python example -->" in README.md, run from the repository root."""
+    source = os.path.dirname(os.path.abspath(SCENES))
+    text = open(os.path.join(source, "README.md")).read()
+    start = text.index("```python\n", text.index("<!-- python example -->")) + len("```python\n")
+    code = text[start:text.index("\n```", start)]
+    assert len(code.splitlines()) > 5, "README.md has no Python example"
+    cwd = os.getcwd()
+    os.chdir(source)
+    try:
+        exec(compile(code, "README.md (python example)", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    out = capsys.readouterr().out
+    assert "'selector'" in out  # raytree.devices()
+    assert "'hit': True" in out  # the pick at the image centre hits the teapot
