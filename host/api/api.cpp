@@ -188,11 +188,8 @@ RenderOptions render_options(const RenderSettings& s) {
   check_choice("filter", s.filter, {"", "box", "tent", "gaussian"});
   if (s.width < 0 || s.height < 0 || s.width > 65536 || s.height > 65536)
     throw InputError("width and height: expected 1 to 65536 (or 0: the scene's)");
-  if (s.spp != 0) {
-    int k = int(std::lround(std::sqrt(double(s.spp))));
-    if (s.spp < 1 || s.spp > kMaxSpp || k * k != s.spp)
-      throw InputError("spp: " + std::to_string(s.spp) + " is not a square from 1 to 256 (1, 4, 9, 16, ...)");
-  }
+  if (s.spp != 0 && !spp_is_square(s.spp))
+    throw InputError("spp: " + std::to_string(s.spp) + " is not a square from 1 to 256 (1, 4, 9, 16, ...)");
   if (s.max_depth < -1 || s.max_depth > MAX_TREE_DEPTH)
     throw InputError("max_depth: expected 0 to " + std::to_string(MAX_TREE_DEPTH) + " (or -1: the scene's)");
   RenderOptions o;

@@ -450,8 +450,7 @@ static void add_render_options(CLI::App* render, RenderArgs& ra) {
         char rest = 0;
         if (std::sscanf(v.c_str(), "%d%c", &n, &rest) != 1 || n < 1 || n > kMaxSpp)
           return std::string("expected a square from 1 to 256");
-        int k = int(std::lround(std::sqrt(double(n))));
-        return k * k == n ? std::string() : std::string("expected a square (1, 4, 9, 16, ...)");
+        return spp_is_square(n) ? std::string() : std::string("expected a square (1, 4, 9, 16, ...)");
       });
   render
       ->add_option("--aa", ra.aa,

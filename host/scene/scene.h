@@ -57,6 +57,13 @@ struct SamplingSettings {
 };
 
 constexpr int kMaxSpp = 256;
+// Whether n camera samples per pixel are an n x n grid the renderers take: a square from 1 to kMaxSpp.
+inline bool spp_is_square(int n) {
+  if (n < 1 || n > kMaxSpp) return false;
+  int k = 1;
+  while (k * k < n) ++k;
+  return k * k == n;
+}
 
 // The shadow rays a light of `type` casts when `requested` are asked for: 1 for point, spot and directional lights;
 // the requested number (at least 1) for line lights; the nearest square n * n (at least 1) for area lights, for a

@@ -270,8 +270,7 @@ void read_sampling(const Node& n, SamplingSettings& s) {
   if (n.has("filter")) read_filter(n["filter"], s);
   if (n.has("spp")) {
     int spp = n["spp"].positive_int();
-    int k = int(std::lround(std::sqrt(double(spp))));
-    if (spp > kMaxSpp || k * k != spp) n["spp"].fail("must be a square from 1 to 256 (1, 4, 9, 16, ...)");
+    if (!spp_is_square(spp)) n["spp"].fail("must be a square from 1 to 256 (1, 4, 9, 16, ...)");
     s.spp = spp;
   }
   if (n.has("aa")) {
