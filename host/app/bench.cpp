@@ -36,8 +36,7 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
 constexpr int kTile = 4, kLanes = kTile * kTile;
-constexpr BuildQuality kQuality = BuildQuality::high;  // EmbreeScene builds at RTC_BUILD_QUALITY_HIGH too
-constexpr float kRelativeT = 1e-4f;                    // closest hits on different primitives agree within this
+constexpr float kRelativeT = 1e-4f;  // closest hits on different primitives agree within this
 
 const char* const kDefaultScenes[] = {"../shared/scenes/stanford_dragon/dragon_vrip.ply.gz",
                                       "../shared/scenes/sponza_dabrovic/sponza.obj.gz",
@@ -291,7 +290,7 @@ RenderOptions render_options(const BenchOptions& o) {
   ro.height = o.height;
   ro.device = o.device;
   ro.kernel_cache = o.kernel_cache;
-  ro.bvh_quality = kQuality;
+  ro.bvh_quality = o.bvh_quality;
   ro.count_rays = false;  // timed as `render` without --stats; one more render counts (bench_scene)
   return ro;
 }
@@ -314,7 +313,7 @@ void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& re
   CastOptions co;
   co.device = o.device;
   co.kernel_cache = o.kernel_cache;
-  co.bvh_quality = kQuality;
+  co.bvh_quality = o.bvh_quality;
   RayCaster caster(scene, co);
   EmbreeDevice device;
   EmbreeScene embree(device, scene);
@@ -405,9 +404,9 @@ json kind_json(const KindResult& k) {
   return j;
 }
 
-json build_json(const BuildResult& b) {
+json build_json(const BuildResult& b, BuildQuality quality) {
   size_t prims = b.triangles + b.spheres;
-  return {{"quality", "high"},
+  return {{"quality", build_quality_name(quality)},
           {"triangles", b.triangles},
           {"spheres", b.spheres},
           {"planes", b.planes},
@@ -440,11 +439,11 @@ json render_json(const SceneResult& s) {
           {"intersect_share", stages > 0.0 ? json(intersect / stages) : json(nullptr)}};
 }
 
-json scene_json(const SceneResult& s) {
+json scene_json(const SceneResult& s, BuildQuality quality) {
   json j;
   const char* keys[NUM_RECORDED_KINDS] = {"primary", "shadow", "reflection", "refraction"};
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k) j[keys[k]] = kind_json(s.kinds[k]);
-  j["build"] = build_json(s.build);
+  j["build"] = build_json(s.build, quality);
   j["render"] = render_json(s);
   j["variants"] = variants_json(s.variants);
   return j;
@@ -490,9 +489,9 @@ void print_replay_table(std::ostream& out, const std::vector<SceneResult>& resul
     }
 }
 
-void print_build_table(std::ostream& out, const std::vector<SceneResult>& results) {
-  out << "\nBuilds at quality high (one build each): the OpenCL BVH (rtcBuildBVH + flatten + upload) and Embree's "
-         "rtcCommitScene;\n"
+void print_build_table(std::ostream& out, const std::vector<SceneResult>& results, BuildQuality quality) {
+  out << "\nBuilds (one each): the OpenCL BVH (rtcBuildBVH at quality " << build_quality_name(quality)
+      << " + flatten + upload) and Embree's robust rtcCommitScene (binned SAH, no spatial splits);\n"
          "device memory of the BVH and the primitives, per primitive (per triangle in triangle-only scenes).\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-22s %9s %7s %9s %9s %9s %10s %8s %11s\n", "scene", "triangles", "spheres",
@@ -609,7 +608,7 @@ json run_bench(const BenchOptions& o, std::ostream& out, std::ostream& log) {
               {"scenes", json::object()}};
   out << "OpenCL: " << doc["device"].get<std::string>() << ", driver " << dev.driver << "\n"
       << "Embree: " << RTC_VERSION_STRING << ", " << tbb::this_task_arena::max_concurrency() << " TBB threads on "
-      << cpu_name() << " (robust mode, build quality high)\n"
+      << cpu_name() << " (robust mode: binned SAH, no spatial splits)\n"
       << "commit: " << doc["commit"].get<std::string>() << std::endl;
   std::vector<SceneResult> results;
   for (const std::string& path : paths) {
@@ -617,11 +616,11 @@ json run_bench(const BenchOptions& o, std::ostream& out, std::ostream& log) {
     if (!scene) continue;
     std::string key = scene_key(path, doc["scenes"]);
     results.push_back(bench_scene(*scene, key, o, log));
-    doc["scenes"][key] = scene_json(results.back());
+    doc["scenes"][key] = scene_json(results.back(), o.bvh_quality);
   }
   if (results.empty()) throw InputError("bench: no scene could be loaded");
   print_replay_table(out, results, o.runs);
-  print_build_table(out, results);
+  print_build_table(out, results, o.bvh_quality);
   print_render_table(out, results, o.runs);
   std::vector<std::pair<std::string, VariantResult>> variants;
   for (const SceneResult& s : results) variants.emplace_back(s.name, s.variants);

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "bvh/bvh4_build.h"
+
 namespace raytree {
 
 struct BenchOptions {
@@ -21,6 +23,11 @@ struct BenchOptions {
   std::string device;  // OpenCL device selector
   int runs = 5;        // timed runs after the warm-up; the median is reported
   bool kernel_cache = true;
+  // The OpenCL BVH's quality. Medium is what Embree's rtcCommitScene builds for the Embree path: with
+  // RTC_SCENE_FLAG_ROBUST (which the path needs) Embree 3 takes its binned-SAH builder without spatial splits
+  // whatever the scene's build quality (measured on the dragon: a robust commit at high takes what one at medium
+  // does, 205-315 ms, against 816-977 ms without the flag), so medium compares like with like.
+  BuildQuality bvh_quality = BuildQuality::medium;
   std::string json_path;  // if set, where the document below is written (checked before any work)
 };
 

@@ -188,9 +188,7 @@ RenderOptions render_options(const RenderArgs& a, const Scene& scene) {
   o.naive_intersection = a.intersect == "naive";
   o.light_samples = a.light_samples;
   o.glossy_samples = a.glossy_samples;
-  o.bvh_quality = a.quality == "low"    ? BuildQuality::low
-                  : a.quality == "high" ? BuildQuality::high
-                                        : BuildQuality::medium;
+  o.bvh_quality = parse_build_quality(a.quality);
   return o;
 }
 
@@ -642,6 +640,11 @@ int main(int argc, char** argv) {
   bench->add_option("--runs", bo.runs, "timed runs after the warm-up (default 5); the median is reported")
       ->check(CLI::Range(1, 1000));
   bench->add_flag("--no-kernel-cache", bench_no_cache, "do not read or write the program-binary cache");
+  std::string bench_quality = "medium";
+  bench
+      ->add_option("--bvh-quality", bench_quality,
+                   "the OpenCL BVH's build quality: low, medium (default: what Embree's robust commit builds) or high")
+      ->check(CLI::IsMember({"low", "medium", "high"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -662,6 +665,7 @@ int main(int argc, char** argv) {
     if (*info) return cmd_info(info_scene, info_depth);
     if (*bench) {
       bo.kernel_cache = !bench_no_cache;
+      bo.bvh_quality = parse_build_quality(bench_quality);
       return cmd_bench(bo);
     }
   } catch (const InputError& e) {

@@ -4,6 +4,7 @@
 // arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "bvh/embree_device.h"
@@ -12,6 +13,14 @@
 namespace raytree {
 
 enum class BuildQuality { low, medium, high };  // RTC_BUILD_QUALITY_*; high adds spatial splits
+
+// "low", "medium" or "high", as the command line spells them.
+inline const char* build_quality_name(BuildQuality q) {
+  return q == BuildQuality::low ? "low" : q == BuildQuality::high ? "high" : "medium";
+}
+inline BuildQuality parse_build_quality(const std::string& name) {
+  return name == "low" ? BuildQuality::low : name == "high" ? BuildQuality::high : BuildQuality::medium;
+}
 
 struct Bvh4 {
   std::vector<Bvh4Node> nodes;  // nodes[0] is the root; empty for a scene without bounded primitives
