@@ -140,6 +140,7 @@ inline float3 exp(float3 a) { return make_float3(std::exp(a.x), std::exp(a.y), s
 using std::asin;
 using std::atan2;
 using std::cos;
+using std::exp2;
 using std::fabs;
 using std::floor;
 using std::fmax;

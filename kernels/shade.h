@@ -80,6 +80,11 @@ INLINE float3 light_sample_point(GLOBAL const Light* L, uint k, uint n, float u1
   return o + s * e1 + t * e2;
 }
 
+/* x^y for x >= 0 (0^0 = 1), as exp2(y log2 x): a few ulps of x^y where the exponent y log2 x is small, which
+ * highlights and spot falloffs are. pow() is several times slower on PoCL (an extended-precision log and exp,
+ * 38% of shade_surface's time on whitted.json; bench/TRAVERSAL.md, "Shading"). */
+INLINE float pow_nonnegative(float x, float y) { return x > 0.0f ? exp2(y * log2(x)) : (y == 0.0f ? 1.0f : 0.0f); }
+
 /* The direction from p to light L's point q (light_sample_point), its distance (infinite for directional
  * lights) and the intensity arriving at p: attenuated (point, spot, line) or the form-factor share of one
  * sample (area lights). Returns 0 when the light cannot reach p (outside a spot cone, behind an area light). */
@@ -109,7 +114,7 @@ INLINE int light_incidence(GLOBAL const Light* L, float3 q, float3 p, float3* l,
     float cos_a = -dot(*l, to_float3(L->direction));
     if (cos_a <= L->cos_outer) return 0;
     float f = clamp((cos_a - L->cos_outer) / fmax(L->cos_inner - L->cos_outer, 1e-8f), 0.0f, 1.0f);
-    scale *= pow(f, L->falloff);
+    scale *= pow_nonnegative(f, L->falloff);
   }
   *ip = to_float3(L->intensity) * scale;
   return 1;
@@ -124,7 +129,7 @@ INLINE float specular_term(uint model, float shininess, float3 n, float3 l, floa
     float3 r = (2.0f * dot(n, l)) * n - l;
     s = dot(r, v);
   }
-  return s > 0.0f ? pow(s, shininess) : 0.0f;
+  return s > 0.0f ? pow_nonnegative(s, shininess) : 0.0f;
 }
 
 /* Diffuse plus specular reflection of intensity ip arriving from l, seen from v (all unit vectors). */

@@ -133,6 +133,12 @@ INLINE float sdf_surface_curvature(SceneGeometry g, uint index, SurfacePoint sp,
   return sp.front ? c : -c;
 }
 
+/* Whether shading m reads the point's texture coordinates (a sphere computes them only then: atan2 and asin are
+ * a tenth of shade_surface's time on PoCL). */
+INLINE int material_reads_uv(GLOBAL const Material* m) {
+  return m->texture != NO_INDEX || m->pbr_texture != NO_INDEX || m->normal_texture != NO_INDEX;
+}
+
 INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit hit) {
   SurfacePoint sp;
   uint kind = prim_kind(hit.prim), index = prim_index(hit.prim);
@@ -153,7 +159,7 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
     sp.ng = normalize(o + hit.t * d - c);
     sp.p = c + s->center_radius.w * sp.ng; /* re-projected onto the sphere */
     sp.n = sp.ng;
-    if (FEATURE(FEATURE_SURFACE_DETAIL)) {
+    if (FEATURE(FEATURE_SURFACE_DETAIL) && material_reads_uv(&sd.materials[s->material])) {
       sp.u = 0.5f + atan2(sp.ng.z, sp.ng.x) * (0.5f / M_PI_F);
       sp.v = 0.5f + asin(clamp(sp.ng.y, -1.0f, 1.0f)) * (1.0f / M_PI_F);
       /* du/ds = 1 / (2 pi R cos(latitude)), dv/ds = 1 / (pi R): their geometric mean */
