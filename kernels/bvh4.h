@@ -23,13 +23,13 @@
 
 /* The members of SceneGeometry, written once, in the order of the kernels' parameters: a parameter list of
  * kernels/params.h whose KIND(row of RT_PRIM_KINDS) entries stand for the buffer of each primitive kind (types.h),
- * after prim_refs. The struct, SCENE_GEOMETRY_PARAMS and _ARGS, scene_geometry() and the host's upload and binding
+ * after leaf_prims. The struct, SCENE_GEOMETRY_PARAMS and _ARGS, scene_geometry() and the host's upload and binding
  * (host/opencl/device_scene.h: DeviceGeometry) are all made from it, so they cannot disagree. */
 /* clang-format off */
 #define SCENE_GEOMETRY_LIST(VALUE, BUFFER, KIND)                                                           \
   BUFFER(const Bvh4Node, nodes)                                                                            \
   VALUE(uint, num_nodes)                                                                                   \
-  BUFFER(const uint, prim_refs)                                                                            \
+  BUFFER(const LeafPrim, leaf_prims)                                                                       \
   RT_PRIM_KINDS(KIND)                                                                                      \
   VALUE(uint, num_planes)                                                                                  \
   BUFFER(const SdfNode, sdf_nodes)                                                                         \
@@ -73,6 +73,20 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
  * report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the largest). */
 INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tmax || ref < prim; }
 
+/* Where `found` (a hit at t, barycentrics u, v on primitive ref) is closer than *hit (hit_is_closer), makes it *hit
+ * and *tmax; returns whether it did. */
+INLINE int record_hit(int found, uint ref, real t, real u, real v, real* tmax, Hit* hit) {
+  found = found && hit_is_closer(t, ref, *tmax, hit->prim);
+  if (found) {
+    *tmax = t;
+    hit->t = (float)t;
+    hit->prim = ref;
+    hit->u = (float)u;
+    hit->v = (float)v;
+  }
+  return found;
+}
+
 /* Tests one primitive; on a hit inside [tmin, *tmax] that is closer (hit_is_closer) updates *tmax and *hit. s: the
  * ray's triangle_ray(d). */
 INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
@@ -93,15 +107,18 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
     found = m.hit;
     t = (real)m.t;
   }
-  found = found && hit_is_closer(t, ref, *tmax, hit->prim);
-  if (found) {
-    *tmax = t;
-    hit->t = (float)t;
-    hit->prim = ref;
-    hit->u = (float)u;
-    hit->v = (float)v;
-  }
-  return found;
+  return record_hit(found, ref, t, u, v, tmax, hit);
+}
+
+/* intersect_prim for the primitive of a leaf: a triangle from the leaf's own copy of its vertices. */
+INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3 o, real3 d, TriangleRay s, real tmin,
+                               real* tmax, Hit* hit) {
+  uint ref = leaf_prim_ref(lp);
+  if (!(FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE))
+    return intersect_prim(g, ref, o, d, s, tmin, tmax, hit);
+  real t = 0, u = 0, v = 0;
+  int found = ray_triangle_with(o, d, s, tmin, *tmax, to_real3(lp->v0), to_real3(lp->v1), to_real3(lp->v2), &t, &u, &v);
+  return record_hit(found, ref, t, u, v, tmax, hit);
 }
 
 /* Tests the planes; on a closer hit inside [tmin, *tmax] (hit_is_closer) updates *tmax and *hit. Returns whether any
@@ -166,13 +183,22 @@ INLINE real4 bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, 
     ca = c_;                                      \
   }
 
-/* Pushes the children the ray enters, farthest first, so the nearest is popped next. The four entries are sorted
- * by a five-comparator network in registers (no per-work-item arrays besides the stack: on a GPU a dynamically
- * indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former insertion sort
- * over arrays wrongly, README.md "Devices"); the order is the stable descending one. */
-INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top) {
+/* Pushes the children the ray enters, farthest first, so the nearest is popped next; in child order for any-hit
+ * rays, which stop at any hit and gain nothing from the order (the dragon's shadow rays: 10% faster unsorted). The four
+ * entries are sorted by a five-comparator network in registers (no per-work-item arrays besides the stack: on a GPU a
+ * dynamically indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former
+ * insertion sort over arrays wrongly, README.md "Devices"); the order is the stable descending one. */
+INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top, int any_hit) {
   real t0 = e.x, t1 = e.y, t2 = e.z, t3 = e.w;
   int c0 = 0, c1 = 1, c2 = 2, c3 = 3;
+  if (any_hit) {
+    real inf = (real)RT_INFINITY;
+    if (t3 != inf) stack[top] = bvh4_child(n, 3), dist[top++] = t3;
+    if (t2 != inf) stack[top] = bvh4_child(n, 2), dist[top++] = t2;
+    if (t1 != inf) stack[top] = bvh4_child(n, 1), dist[top++] = t1;
+    if (t0 != inf) stack[top] = bvh4_child(n, 0), dist[top++] = t0;
+    return top;
+  }
   BVH4_ORDER_(t0, c0, t1, c1)
   BVH4_ORDER_(t2, c2, t3, c3)
   BVH4_ORDER_(t0, c0, t2, c2)
@@ -202,12 +228,12 @@ INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv
     uint ref = stack[top];
     if (!bvh4_is_leaf(ref)) {
       GLOBAL const Bvh4Node* n = &g.nodes[ref];
-      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, *tmax), stack, dist, top);
+      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, *tmax), stack, dist, top, any_hit);
       continue;
     }
     uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
     for (uint i = 0; i < count; ++i)
-      if (intersect_prim(g, g.prim_refs[first + i], o, d, s, tmin, tmax, hit) && any_hit) return 1;
+      if (intersect_leaf_prim(g, &g.leaf_prims[first + i], o, d, s, tmin, tmax, hit) && any_hit) return 1;
   }
   return 0;
 }

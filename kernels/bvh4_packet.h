@@ -165,7 +165,7 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   return mask & (*t >= p->tmin) & (*t <= p->tmax);
 }
 
-INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Triangle* tri) {
+INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const LeafPrim* tri) {
   float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
   int16 found = (int16)(0);
   for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {
@@ -209,10 +209,10 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
   return vload16(0, found);
 }
 
-/* The packet form of intersect_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
-INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
-  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
-    return packet_triangle(p, lanes, ref, &g.triangles[prim_index(ref)]);
+/* The packet form of intersect_leaf_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
+INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOBAL const LeafPrim* lp) {
+  uint ref = leaf_prim_ref(lp);
+  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) return packet_triangle(p, lanes, ref, lp);
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 
@@ -226,9 +226,9 @@ INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) {
 }
 
 /* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest
- * entry of a lane) first. */
+ * entry of a lane) first; in child order for any-hit rays, which stop at any hit. */
 INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4Node* n, uint* stack, float* dist,
-                                uint* bits, int top) {
+                                uint* bits, int top, int any_hit) {
   float t[4];
   uint b[4];
   int order[4], hits = 0;
@@ -241,7 +241,7 @@ INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4N
     t[c] = hmin16(select((float16)(INFINITY), entry, m));
     b[c] = mask_bits(m);
     int j = hits++;
-    for (; j > 0 && t[order[j - 1]] < t[c]; --j) order[j] = order[j - 1]; /* descending */
+    for (; !any_hit && j > 0 && t[order[j - 1]] < t[c]; --j) order[j] = order[j - 1]; /* descending */
     order[j] = c;
   }
   for (int i = 0; i < hits; ++i) {
@@ -299,13 +299,13 @@ INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int 
     if (popcount(lane_bits) < PACKET_MIN_LANES) {
       found = packet_lanes_alone(g, &p, ref, lane_bits, any_hit);
     } else if (!bvh4_is_leaf(ref)) {
-      top = packet_push_children(&p, lanes, &g.nodes[ref], stack, dist, bits, top);
+      top = packet_push_children(&p, lanes, &g.nodes[ref], stack, dist, bits, top, any_hit);
       continue;
     } else {
       uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
       found = (int16)(0);
       for (uint i = 0; i < count; ++i)
-        found |= intersect_prim_packet(g, &p, any_hit ? lanes & ~found : lanes, g.prim_refs[first + i]);
+        found |= intersect_prim_packet(g, &p, any_hit ? lanes & ~found : lanes, &g.leaf_prims[first + i]);
     }
     if (any_hit) {
       p.live &= ~found;

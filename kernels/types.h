@@ -151,7 +151,7 @@ typedef struct ShadowRay {
 /* A node of the 4-wide BVH (layout "Bvh4"): the boxes of its four children side by side (lane c of each
  * float4 is child c, so one float4 operation tests a ray against all four), and their references.
  * A reference is NO_INDEX (no child: its box is all zeros and is never tested), an inner node's index, or a
- * leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming prim_refs[first .. first + count). */
+ * leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming leaf_prims[first .. first + count) (LeafPrim). */
 typedef struct Bvh4Node {
   float4 lo_x, lo_y, lo_z;
   float4 hi_x, hi_y, hi_z;
@@ -174,6 +174,16 @@ typedef struct Triangle {
   uint shading;    /* SHADING_*; flat unless the triangle has attributes */
   uint attributes; /* index into the TriangleAttributes buffer, or NO_INDEX */
 } Triangle;
+
+/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle's vertices
+ * copied out of the scene's triangles, so that a leaf's triangles lie side by side in memory instead of wherever the
+ * mesh put them (the dragon's traversal waited on those scattered loads), and in v2.w the bits of the primitive's
+ * reference (prim_ref, any kind; the vertices are unused for other kinds). */
+typedef struct LeafPrim {
+  float4 v0, v1, v2;
+} LeafPrim;
+
+INLINE uint leaf_prim_ref(GLOBAL const LeafPrim* p) { return as_uint(p->v2.w); }
 
 /* Per-vertex data of a triangle that has it: unit vertex normals and texture coordinates. */
 typedef struct TriangleAttributes {
@@ -427,7 +437,7 @@ typedef struct SceneConstants {
 /* clang-format off */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
-  SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
+  SIZE(LeafPrim) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
   SIZE(FrameWindow)                                                                                         \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
   OFFSET(Ray, dir)                                                                                          \
@@ -499,6 +509,7 @@ RT_CHECK_LAYOUT(ShadowRay, 48);
 RT_CHECK_LAYOUT(Bvh4Node, 112);
 static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96, "Bvh4Node fields");
 RT_CHECK_LAYOUT(Triangle, 64);
+RT_CHECK_LAYOUT(LeafPrim, 48);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(Plane, 32);
 RT_CHECK_LAYOUT(Material, 208);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "kernels/bvh4.h"
 #include "util/errors.h"
@@ -129,6 +130,23 @@ struct Flattener {
   }
 };
 
+// prim_refs with each triangle's vertices beside its reference, in leaf order (kernels/types.h: LeafPrim).
+std::vector<LeafPrim> leaf_prims(const Scene& scene, const std::vector<uint>& refs) {
+  std::vector<LeafPrim> out(refs.size());
+  for (size_t i = 0; i < refs.size(); ++i) {
+    uint ref = refs[i];
+    LeafPrim& p = out[i];
+    p = LeafPrim{};
+    if (prim_kind(ref) == PRIM_TRIANGLE) {
+      const Triangle& t = scene.triangles[prim_index(ref)];
+      p.v0 = t.v0, p.v1 = t.v1, p.v2 = t.v2;
+    }
+    p.v0.w = p.v1.w = 0.0f;
+    std::memcpy(&p.v2.w, &ref, sizeof ref);
+  }
+  return out;
+}
+
 RTCBounds root_bounds(const std::vector<RTCBuildPrimitive>& prims) {
   RTCBounds b{INFINITY, INFINITY, INFINITY, 0, -INFINITY, -INFINITY, -INFINITY, 0};
   for (const RTCBuildPrimitive& p : prims) {
@@ -185,6 +203,7 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
   rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
   if (out.depth > BVH4_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
+  out.leaf_prims = leaf_prims(scene, out.prim_refs);
   auto t2 = std::chrono::steady_clock::now();
   out.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.flatten_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

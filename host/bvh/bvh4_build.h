@@ -1,7 +1,8 @@
 // bvh4_build.h: the "Bvh4" layout (kernels/types.h: Bvh4Node) built with Embree's rtcBuildBVH (SAH) over
 // every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
 // tested beside the BVH), four children per node (maxBranchingFactor 4), then flattened depth-first into plain
-// arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs.
+// arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
+// copies each reference with a triangle's vertices in leaf order for the kernels' traversal.
 #pragma once
 
 #include <string>
@@ -23,9 +24,10 @@ inline BuildQuality parse_build_quality(const std::string& name) {
 }
 
 struct Bvh4 {
-  std::vector<Bvh4Node> nodes;  // nodes[0] is the root; empty for a scene without bounded primitives
-  std::vector<uint> prim_refs;  // prim_ref(kind, index), referenced by leaves
-  int depth = 0;                // the longest root-to-leaf path, in edges
+  std::vector<Bvh4Node> nodes;       // nodes[0] is the root; empty for a scene without bounded primitives
+  std::vector<uint> prim_refs;       // prim_ref(kind, index), referenced by leaves
+  std::vector<LeafPrim> leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's vertices
+  int depth = 0;                     // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;
 };
 

@@ -39,10 +39,10 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, c
   const double mib = 1048576.0;
   char msg[512];
   std::snprintf(msg, sizeof msg,
-                "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, primitive references %.3g, "
+                "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives %.3g, "
                 "triangles %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of global memory",
                 cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
-                double(bvh.prim_refs.size() * sizeof(uint)) / mib,
+                double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
                 double(scene.triangles.size() * sizeof(Triangle)) / mib,
                 double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
@@ -96,13 +96,13 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
-  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.prim_refs.size() * sizeof(uint) +
+  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
             scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind&, const auto& prims) { g.bytes += prims.size() * sizeof(prims[0]); });
   check_fits(cl, g.bytes, bvh, scene);
   auto t0 = std::chrono::steady_clock::now();
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
-  g.prim_refs = upload_buffer(cl, bvh.prim_refs, "BVH primitive references");
+  g.leaf_prims = upload_buffer(cl, bvh.leaf_prims, "BVH leaf primitives");
 #define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) g.field = upload_buffer(cl, scene.field, what);
   RT_PRIM_KINDS(UPLOAD_KIND)
 #undef UPLOAD_KIND

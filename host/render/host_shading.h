@@ -21,7 +21,7 @@ inline SceneGeometry host_geometry(const Scene& s, const Bvh4* bvh = nullptr) {
   if (bvh) {
     g.nodes = bvh->nodes.data();
     g.num_nodes = uint(bvh->nodes.size());
-    g.prim_refs = bvh->prim_refs.data();
+    g.leaf_prims = bvh->leaf_prims.data();
   }
   return g;
 }
