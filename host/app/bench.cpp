@@ -296,19 +296,19 @@ RenderOptions render_options(const BenchOptions& o) {
 }
 
 // The recording must hold the rays the render counted (the packets index it by pixel).
-void check_recording(const RayRecorder& rec, const RenderStats& st, size_t lights) {
+void check_recording(const RayRecorder& rec, const RenderStats& st, size_t shadow_slots) {
   unsigned long long want[NUM_RECORDED_KINDS] = {st.primary_rays, st.shadow_rays, st.reflection_rays,
                                                  st.refraction_rays};
   for (int k = 0; k < NUM_RECORDED_KINDS; ++k)
     if (rec.kind[k].size() != want[k])
       throw RuntimeError("bench: recorded " + std::to_string(rec.kind[k].size()) + " rays of kind " +
                          std::to_string(k) + ", but the render counted " + std::to_string(want[k]));
-  if (rec.camera_shadow.size() != st.primary_rays * lights)
+  if (rec.camera_shadow.size() != st.primary_rays * shadow_slots)
     throw RuntimeError("bench: recorded " + std::to_string(rec.camera_shadow.size()) +
-                       " shadow rays of camera hits, expected " + std::to_string(st.primary_rays * lights));
+                       " shadow rays of camera hits, expected " + std::to_string(st.primary_rays * shadow_slots));
 }
 
-void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& rec, SceneResult& res,
+void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& rec, uint shadow_slots, SceneResult& res,
                 std::ostream& log) {
   CastOptions co;
   co.device = o.device;
@@ -325,7 +325,7 @@ void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& re
 
   Replayers r{caster, embree, o.runs, log};
   Packets primary = tile_packets(rec.kind[RECORDED_PRIMARY], 1, res.width, res.height);
-  Packets shadow = tile_packets(rec.camera_shadow, scene.lights.size(), res.width, res.height);
+  Packets shadow = tile_packets(rec.camera_shadow, shadow_slots, res.width, res.height);
   std::vector<Hit> primary_hits;
   res.kinds[RECORDED_PRIMARY] =
       replay(r, "primary", live(primary, primary.lanes), false, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, &primary_hits);
@@ -353,12 +353,15 @@ SceneResult bench_scene(const Scene& scene, const std::string& name, const Bench
   RenderOptions recording = ro;
   recording.recorder = &rec;
   recording.count_rays = true;  // checked against the recording
+  recording.spp = 1;            // one camera ray per pixel, whatever the scene's sampling: the packets are its tiles
+  recording.adaptive.on = false;
   RenderStats rec_stats;
-  render_embree(scene, recording, &rec_stats);  // also the Embree render's warm-up
-  check_recording(rec, rec_stats, scene.lights.size());
+  render_embree(scene, recording, &rec_stats);                   // also the Embree render's warm-up
+  uint slots = render_constants(scene, recording).shadow_slots;  // shadow rays per camera hit (sampled lights: more)
+  check_recording(rec, rec_stats, slots);
 
   log << "bench: " << name << ": replaying\n";
-  replay_all(scene, o, rec, res, log);
+  replay_all(scene, o, rec, slots, res, log);
 
   log << "bench: " << name << ": rendering\n";
   res.opencl = time_renders(o.runs, true, [&] {
