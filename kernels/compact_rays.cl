@@ -1,9 +1,11 @@
 /* compact_rays: order-preserving compaction of the child slots of a wave (live slots: tmax >= 0) into the
- * next depth's ray queue, by a prefix sum on the device. The host reads back only the total.
- *   count_tiles:      live slots per tile of SCAN_TILE slots
+ * next depth's ray queue, by a prefix sum on the device. The host reads back only the total. Each item of the wave
+ * has child_slots slots, of which shade_surface counted child_counts[item] live: the counts are scanned instead of
+ * the slots, and the slots of an item without children (a miss, a matte surface) are never read, nor written.
+ *   count_tiles:      live slots per tile of SCAN_TILE items
  *   scan_tile_counts: one work-group turns the tile counts into exclusive offsets and writes the total
- *   scatter_rays:     each live slot goes to its tile's offset plus its rank within the tile (its ray, path state
- *                     and, with FEATURE_REFRACTION, its medium stack)
+ *   scatter_rays:     each live slot goes to its tile's offset plus its rank within the tile, in item and slot order
+ *                     (its ray, path state and, with FEATURE_REFRACTION, its medium stack)
  * Every kernel runs with work-groups of SCAN_GROUP items (stages.h: LAUNCH_TILES, LAUNCH_GROUP). */
 #include "stages.h"
 #include "types.h"
@@ -24,16 +26,16 @@ INLINE uint group_exclusive_scan(__local uint* s, uint lid, uint v, uint* total)
   return r;
 }
 
-INLINE uint live_in_run(uint n, __global const Ray* slots, uint begin) {
+INLINE uint live_in_run(uint n, __global const uint* child_counts, uint begin) {
   uint c = 0;
-  for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) c += ray_is_dead(slots[k]) ? 0u : 1u;
+  for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) c += child_counts[k];
   return c;
 }
 
 __kernel void count_tiles(KERNEL_PARAMS(count_tiles)) {
   __local uint s[SCAN_GROUP];
   uint lid = get_local_id(0), tile = get_group_id(0);
-  uint c = live_in_run(n, slots, tile * SCAN_TILE + lid * SCAN_PER_ITEM);
+  uint c = live_in_run(n, child_counts, tile * SCAN_TILE + lid * SCAN_PER_ITEM);
   uint total;
   group_exclusive_scan(s, lid, c, &total);
   if (lid == 0) tile_counts[tile] = total;
@@ -61,12 +63,15 @@ __kernel void scatter_rays(KERNEL_PARAMS(scatter_rays)) {
   uint lid = get_local_id(0), tile = get_group_id(0);
   uint begin = tile * SCAN_TILE + lid * SCAN_PER_ITEM;
   uint total;
-  uint dst = tile_offsets[tile] + group_exclusive_scan(s, lid, live_in_run(n, slots, begin), &total);
-  for (uint k = begin; k < begin + SCAN_PER_ITEM && k < n; ++k) {
-    if (ray_is_dead(slots[k])) continue;
-    out_rays[dst] = slots[k];
-    out_paths[dst] = slot_paths[k];
-    if (FEATURE(FEATURE_REFRACTION)) out_media[dst] = slot_media[k];
-    ++dst;
+  uint dst = tile_offsets[tile] + group_exclusive_scan(s, lid, live_in_run(n, child_counts, begin), &total);
+  for (uint i = begin; i < begin + SCAN_PER_ITEM && i < n; ++i) {
+    if (child_counts[i] == 0u) continue;
+    for (uint k = i * child_slots; k < (i + 1u) * child_slots; ++k) {
+      if (ray_is_dead(slots[k])) continue;
+      out_rays[dst] = slots[k];
+      out_paths[dst] = slot_paths[k];
+      if (FEATURE(FEATURE_REFRACTION)) out_media[dst] = slot_media[k];
+      ++dst;
+    }
   }
 }

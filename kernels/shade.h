@@ -229,22 +229,23 @@ INLINE void light_shadow_rays(SceneGeometry g, ShadingData sd, SceneConstants sc
  * sc.shadow_slots shadow rays to shadow_out (light_samples(L) per light, dead where it cannot contribute) and its
  * sc.child_slots child slots child_rays/child_paths/child_media ([0] reflection, [1] refraction or pass-through, or a
  * rough hit's glossy rays: ray_tree.h spawn_microfacet_children; dead ones have tmax < 0; child_media only with
- * FEATURE_REFRACTION). Everything is already scaled by the ray's weight and the absorption on its way. */
+ * FEATURE_REFRACTION), except at a miss, which leaves them as they were (live_children says it has none). Everything is
+ * already scaled by the ray's weight and the absorption on its way. */
 INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstants sc, Ray ray, Hit hit, PathState path,
                                   MediumStack medium, GLOBAL ShadowRay* shadow_out, GLOBAL Ray* child_rays,
                                   GLOBAL PathState* child_paths, GLOBAL MediumStack* child_media,
                                   GLOBAL uint* counters) {
   int spawns = (FEATURE(FEATURE_REFLECTION) || FEATURE(FEATURE_REFRACTION)) && sc.max_depth > 0;
-  if (spawns) /* without secondary rays the child slots do not exist */
-    for (uint k = 0; k < sc.child_slots; ++k) kill_ray(&child_rays[k]);
   COUNT(counters, COUNTER_DEPTH_BASE + min((uint)path.depth, (uint)MAX_TREE_DEPTH));
   float3 d = normalize(to_float3(ray.dir));
   float dist = hit.prim == PRIM_NONE ? RT_INFINITY : hit.t * length(to_float3(ray.dir));
   float3 weight = to_float3(path.weight) * medium_transmittance(sd.materials, medium, dist);
-  if (hit.prim == PRIM_NONE) {
+  if (hit.prim == PRIM_NONE) { /* no children: the child slots are left as they are (live_children) */
     for (uint j = 0; j < sc.shadow_slots; ++j) kill_shadow_ray(&shadow_out[j]);
     return weight * to_float3(sc.background);
   }
+  if (spawns) /* without secondary rays the child slots do not exist */
+    for (uint k = 0; k < sc.child_slots; ++k) kill_ray(&child_rays[k]);
   SurfacePoint sp = surface_point(g, sd, ray, hit);
   GLOBAL const Material* m = &sd.materials[sp.material];
   int thin = FEATURE(FEATURE_MICROFACET) && m->thin; /* thin-walled: no interface, no medium */
@@ -273,6 +274,15 @@ INLINE float3 shade_surface_point(SceneGeometry g, ShadingData sd, SceneConstant
       spawn_children(sd.materials, sc, m, od, sp, path, medium, weight, child_rays, child_paths, child_media, counters);
   }
   return weight * (to_float3(m->emission) + m->ka * to_float3(sc.ambient) * od);
+}
+
+/* How many of the child slots that shade_surface_point wrote for the ray that got `hit` are live: none at a miss,
+ * whose slots hold whatever an earlier wave left there (compact_rays.cl reads only the slots of items with children).
+ */
+INLINE uint live_children(SceneConstants sc, Hit hit, GLOBAL const Ray* child_rays) {
+  uint live = 0;
+  for (uint k = 0; hit.prim != PRIM_NONE && k < sc.child_slots; ++k) live += ray_is_dead(child_rays[k]) ? 0u : 1u;
+  return live;
 }
 
 #endif /* RAYTREE_SHADE_H */

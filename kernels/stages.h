@@ -103,6 +103,7 @@
   BUFFER(Ray, child_rays)                          \
   BUFFER(PathState, child_paths)                   \
   BUFFER(MediumStack, child_media)                 \
+  BUFFER(uint, child_counts)                       \
   BUFFER(uint, counters)                           \
   GROUP(SHADING_DATA, shading)                     \
   GROUP(SCENE_GEOMETRY, geometry)                  \
@@ -135,10 +136,11 @@
   BUFFER(const ShadowRay, shadow_rays)          \
   BUFFER(float4, frame)                         \
   VALUE(FrameWindow, window)
-/* compact_rays.cl: the live child slots (of n) counted per tile, the counts scanned, the slots scattered. */
+/* compact_rays.cl: the live child slots of n items (child_slots each, child_counts of them live) counted per tile, the
+ * counts scanned, the live slots scattered. */
 #define count_tiles_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, n)                                 \
-  BUFFER(const Ray, slots)                       \
+  BUFFER(const uint, child_counts)               \
   BUFFER(uint, tile_counts)
 #define scan_tile_counts_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, num_tiles)                              \
@@ -146,6 +148,8 @@
   BUFFER(uint, total_out)
 #define scatter_rays_PARAMS(VALUE, BUFFER, GROUP) \
   VALUE(uint, n)                                  \
+  VALUE(uint, child_slots)                        \
+  BUFFER(const uint, child_counts)                \
   BUFFER(const Ray, slots)                        \
   BUFFER(const PathState, slot_paths)             \
   BUFFER(const MediumStack, slot_media)           \

@@ -18,7 +18,9 @@ RayQueues::RayQueues(OpenClSession& cl, const QueuePlan& plan) : cl_(cl), plan_(
   child_rays = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(Ray));
   child_paths = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(PathState));
   if (plan_.media) child_media = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, slots * sizeof(MediumStack));
-  tile_counts = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, ((slots + SCAN_TILE - 1) / SCAN_TILE) * sizeof(uint));
+  size_t items = plan_.secondary ? step() : 1;  // the most items shaded at once, each with its live-children count
+  child_counts = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, items * sizeof(uint));
+  tile_counts = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, ((items + SCAN_TILE - 1) / SCAN_TILE) * sizeof(uint));
   total = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, sizeof(uint));
 }
 

@@ -47,9 +47,9 @@ class RayQueues {
   // Reads the path states [first, first + count) of wave w's queue (blocking).
   void read_paths(size_t w, size_t first, size_t count, PathState* out);
 
-  // A chunk's scratch: each ray's hit and local radiance, its shadow rays (shadow_slots each), its two child
-  // slots, and the compaction's tile counts and total.
-  cl::Buffer hits, local_radiance, shadow_rays, child_rays, child_paths, child_media, tile_counts, total;
+  // A chunk's scratch: each ray's hit and local radiance, its shadow rays (shadow_slots each), its child slots and
+  // how many of them are live, and the compaction's tile counts and total.
+  cl::Buffer hits, local_radiance, shadow_rays, child_rays, child_paths, child_media, child_counts, tile_counts, total;
 
  private:
   size_t ray_state_bytes() const;

@@ -250,7 +250,7 @@ class Wavefront {
       shade_surface(q, off, n);
       intersect_shadow(n * shadow_slots(), coherent);
       accumulate(q, off, n);
-      uint children = secondary_ ? compact_rays(sc_.child_slots * n, queues_->wave(wave + 1)) : 0;
+      uint children = secondary_ ? compact_rays(n, queues_->wave(wave + 1)) : 0;
       kernels_->collect_times(stats_);
       if (features_ & FEATURE_SDF) read_sdf_counters();
       if (children) trace_wave(wave + 1, children);
@@ -359,7 +359,8 @@ class Wavefront {
     a.first = first, a.count = count, a.rays = q.rays, a.paths = q.paths, a.media = q.media;
     a.hits = queues_->hits, a.sc = sc_, a.local_radiance = queues_->local_radiance;
     a.shadow_rays = queues_->shadow_rays, a.child_rays = queues_->child_rays, a.child_paths = queues_->child_paths;
-    a.child_media = queues_->child_media, a.counters = counters_, a.shading = &shading_, a.geometry = &geometry_;
+    a.child_media = queues_->child_media, a.child_counts = queues_->child_counts, a.counters = counters_;
+    a.shading = &shading_, a.geometry = &geometry_;
     a.gbuffer = gbuffer_;  // a null buffer without AOVs: no G-buffer writes
     a.gbuffer_sample_index = camera_gbuffer_sample(camera_);
     a.window = window_;
@@ -403,18 +404,19 @@ class Wavefront {
     kernels_->collect_times(stats_);
   }
 
-  // Compacts the live ones of `slots` child slots into `out`; returns how many (the only read-back).
-  uint compact_rays(uint slots, RayQueue& out) {
-    uint tiles = uint((slots + SCAN_TILE - 1) / SCAN_TILE);
+  // Compacts the live child slots of `items` shaded items into `out`; returns how many (the only read-back).
+  uint compact_rays(uint items, RayQueue& out) {
+    uint tiles = uint((items + SCAN_TILE - 1) / SCAN_TILE);
     RayQueues& w = *queues_;
     KernelArgs<Kernel::count_tiles> count;
-    count.n = slots, count.slots = w.child_rays, count.tile_counts = w.tile_counts;
+    count.n = items, count.child_counts = w.child_counts, count.tile_counts = w.tile_counts;
     kernels_->launch(count, tiles);
     KernelArgs<Kernel::scan_tile_counts> scan;
     scan.num_tiles = tiles, scan.tile_counts = w.tile_counts, scan.total_out = w.total;
     kernels_->launch(scan, tiles);
     KernelArgs<Kernel::scatter_rays> scatter;
-    scatter.n = slots, scatter.slots = w.child_rays, scatter.slot_paths = w.child_paths;
+    scatter.n = items, scatter.child_slots = sc_.child_slots, scatter.child_counts = w.child_counts;
+    scatter.slots = w.child_rays, scatter.slot_paths = w.child_paths;
     scatter.slot_media = w.child_media, scatter.tile_offsets = w.tile_counts;
     scatter.out_rays = out.rays, scatter.out_paths = out.paths, scatter.out_media = out.media;
     kernels_->launch(scatter, tiles);
