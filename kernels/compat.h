@@ -152,6 +152,8 @@ using std::nextafter;
 using std::pow;
 using std::sin;
 using std::sqrt;
+inline float cospi(float x) { return std::cos(M_PI_F * x); }
+inline float sinpi(float x) { return std::sin(M_PI_F * x); }
 inline float clamp(float x, float lo, float hi) { return std::fmin(std::fmax(x, lo), hi); }
 inline float mix(float a, float b, float t) { return a + (b - a) * t; }
 inline bool signbit(float x) { return std::signbit(x); }

@@ -66,16 +66,15 @@ INLINE float3 light_sample_point(GLOBAL const Light* L, uint k, uint n, float u1
     t = 1.0f - t;
   }
   if (L->type == LIGHT_DISC) {
-    float a = 2.0f * s - 1.0f, b = 2.0f * t - 1.0f, r = 0.0f, phi = 0.0f;
-    const float quarter_pi = 0.785398163397448f;
+    float a = 2.0f * s - 1.0f, b = 2.0f * t - 1.0f, r = 0.0f, turns = 0.0f; /* turns: the angle over pi */
     if (fabs(a) > fabs(b)) {
       r = a;
-      phi = quarter_pi * (b / a);
+      turns = 0.25f * (b / a);
     } else if (b != 0.0f) {
       r = b;
-      phi = 2.0f * quarter_pi - quarter_pi * (a / b);
+      turns = 0.5f - 0.25f * (a / b);
     }
-    return o + (r * cos(phi)) * e1 + (r * sin(phi)) * e2;
+    return o + (r * cospi(turns)) * e1 + (r * sinpi(turns)) * e2; /* cospi, sinpi: no argument reduction by pi */
   }
   return o + s * e1 + t * e2;
 }
