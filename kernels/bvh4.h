@@ -30,6 +30,7 @@
   BUFFER(const Bvh4Node, nodes)                                                                            \
   VALUE(uint, num_nodes)                                                                                   \
   BUFFER(const LeafPrim, leaf_prims)                                                                       \
+  BUFFER(const uint, triangle_slots) /* triangle i's copy is leaf_prims[triangle_slots[i]]; null: triangles[i] */ \
   RT_PRIM_KINDS(KIND)                                                                                      \
   VALUE(uint, num_planes)                                                                                  \
   BUFFER(const SdfNode, sdf_nodes)                                                                         \
@@ -73,6 +74,12 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
  * report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the largest). */
 INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tmax || ref < prim; }
 
+/* Triangle `index` of the scene: its copy in leaf order where the geometry has the BVH's (the device's only
+ * copy), else the scene's own. */
+INLINE GLOBAL const Triangle* triangle_at(SceneGeometry g, uint index) {
+  return g.triangle_slots ? &g.leaf_prims[g.triangle_slots[index]] : &g.triangles[index];
+}
+
 /* Where `found` (a hit at t, barycentrics u, v on primitive ref) is closer than *hit (hit_is_closer), makes it *hit
  * and *tmax; returns whether it did. */
 INLINE int record_hit(int found, uint ref, real t, real u, real v, real* tmax, Hit* hit) {
@@ -94,7 +101,7 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
-    GLOBAL const Triangle* tri = &g.triangles[index];
+    GLOBAL const Triangle* tri = triangle_at(g, index);
     found =
         ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {

@@ -78,7 +78,7 @@ INLINE float3 normal_mapped(ShadingData sd, uint texture, float scale, float3 n,
 }
 
 INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hit, SurfacePoint* sp) {
-  GLOBAL const Triangle* tri = &g.triangles[index];
+  GLOBAL const Triangle* tri = triangle_at(g, index);
   float3 p0 = to_float3(tri->v0), p1 = to_float3(tri->v1), p2 = to_float3(tri->v2);
   sp->bary = make_float3(1.0f - hit.u - hit.v, hit.u, hit.v);
   sp->p = sp->bary.x * p0 + sp->bary.y * p1 + sp->bary.z * p2;

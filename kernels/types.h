@@ -168,20 +168,19 @@ typedef struct Bvh4Node {
 #define SHADING_PHONG 2u   /* vertex normals interpolated, the local model at the hit */
 
 typedef struct Triangle {
-  float4 v0, v1, v2; /* w unused */
+  float4 v0, v1, v2; /* w unused (in a LeafPrim, v2.w is the reference) */
   uint material;
   uint object;
   uint shading;    /* SHADING_*; flat unless the triangle has attributes */
   uint attributes; /* index into the TriangleAttributes buffer, or NO_INDEX */
 } Triangle;
 
-/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle's vertices
- * copied out of the scene's triangles, so that a leaf's triangles lie side by side in memory instead of wherever the
- * mesh put them (the dragon's traversal waited on those scattered loads), and in v2.w the bits of the primitive's
- * reference (prim_ref, any kind; the vertices are unused for other kinds). */
-typedef struct LeafPrim {
-  float4 v0, v1, v2;
-} LeafPrim;
+/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle copied out
+ * of the scene's triangles, so that a leaf's triangles lie side by side in memory, a cache line each, instead of
+ * wherever the mesh put them (the dragon's traversal waited on those scattered loads), and in v2.w the bits of the
+ * primitive's reference (prim_ref, any kind; the rest is unused for other kinds). On the device these copies are the
+ * only triangles: shading finds a triangle's copy through SceneGeometry's triangle_slots (bvh4.h: triangle_at). */
+typedef Triangle LeafPrim;
 
 INLINE uint leaf_prim_ref(GLOBAL const LeafPrim* p) { return as_uint(p->v2.w); }
 
@@ -437,7 +436,7 @@ typedef struct SceneConstants {
 /* clang-format off */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
-  SIZE(LeafPrim) SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
+  SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
   SIZE(FrameWindow)                                                                                         \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
   OFFSET(Ray, dir)                                                                                          \
@@ -509,7 +508,6 @@ RT_CHECK_LAYOUT(ShadowRay, 48);
 RT_CHECK_LAYOUT(Bvh4Node, 112);
 static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96, "Bvh4Node fields");
 RT_CHECK_LAYOUT(Triangle, 64);
-RT_CHECK_LAYOUT(LeafPrim, 48);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(Plane, 32);
 RT_CHECK_LAYOUT(Material, 208);

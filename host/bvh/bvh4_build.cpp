@@ -130,21 +130,21 @@ struct Flattener {
   }
 };
 
-// prim_refs with each triangle's vertices beside its reference, in leaf order (kernels/types.h: LeafPrim).
-std::vector<LeafPrim> leaf_prims(const Scene& scene, const std::vector<uint>& refs) {
-  std::vector<LeafPrim> out(refs.size());
-  for (size_t i = 0; i < refs.size(); ++i) {
-    uint ref = refs[i];
-    LeafPrim& p = out[i];
-    p = LeafPrim{};
+// prim_refs in leaf order with each triangle copied beside its reference (kernels/types.h: LeafPrim), and where each
+// triangle's copy is (with spatial splits a triangle is in several leaves: its first).
+void leaf_prims(const Scene& scene, Bvh4& out) {
+  out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
+  out.triangle_slots.assign(scene.triangles.size(), NO_INDEX);
+  for (size_t i = 0; i < out.prim_refs.size(); ++i) {
+    uint ref = out.prim_refs[i];
+    LeafPrim& p = out.leaf_prims[i];
     if (prim_kind(ref) == PRIM_TRIANGLE) {
-      const Triangle& t = scene.triangles[prim_index(ref)];
-      p.v0 = t.v0, p.v1 = t.v1, p.v2 = t.v2;
+      p = scene.triangles[prim_index(ref)];
+      if (out.triangle_slots[prim_index(ref)] == NO_INDEX) out.triangle_slots[prim_index(ref)] = uint(i);
     }
     p.v0.w = p.v1.w = 0.0f;
     std::memcpy(&p.v2.w, &ref, sizeof ref);
   }
-  return out;
 }
 
 RTCBounds root_bounds(const std::vector<RTCBuildPrimitive>& prims) {
@@ -203,7 +203,7 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
   rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
   if (out.depth > BVH4_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
-  out.leaf_prims = leaf_prims(scene, out.prim_refs);
+  leaf_prims(scene, out);
   auto t2 = std::chrono::steady_clock::now();
   out.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.flatten_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();

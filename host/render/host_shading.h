@@ -22,6 +22,7 @@ inline SceneGeometry host_geometry(const Scene& s, const Bvh4* bvh = nullptr) {
     g.nodes = bvh->nodes.data();
     g.num_nodes = uint(bvh->nodes.size());
     g.leaf_prims = bvh->leaf_prims.data();
+    g.triangle_slots = bvh->triangle_slots.data();
   }
   return g;
 }
