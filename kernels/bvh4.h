@@ -31,6 +31,7 @@
   VALUE(uint, num_nodes)                                                                                   \
   BUFFER(const LeafPrim, leaf_prims)                                                                       \
   BUFFER(const uint, triangle_slots) /* triangle i's copy is leaf_prims[triangle_slots[i]]; null: triangles[i] */ \
+  BUFFER(const uint, sphere_slots)   /* the same for the spheres */                                           \
   RT_PRIM_KINDS(KIND)                                                                                      \
   VALUE(uint, num_planes)                                                                                  \
   BUFFER(const SdfNode, sdf_nodes)                                                                         \
@@ -77,7 +78,10 @@ INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tm
 /* Triangle `index` of the scene: its copy in leaf order where the geometry has the BVH's (the device's only
  * copy), else the scene's own. */
 INLINE GLOBAL const Triangle* triangle_at(SceneGeometry g, uint index) {
-  return g.triangle_slots ? &g.leaf_prims[g.triangle_slots[index]] : &g.triangles[index];
+  return g.triangle_slots ? &g.leaf_prims[g.triangle_slots[index]].triangle : &g.triangles[index];
+}
+INLINE GLOBAL const Sphere* sphere_at(SceneGeometry g, uint index) {
+  return g.sphere_slots ? &g.leaf_prims[g.sphere_slots[index]].sphere : &g.spheres[index];
 }
 
 /* Where `found` (a hit at t, barycentrics u, v on primitive ref) is closer than *hit (hit_is_closer), makes it *hit
@@ -105,7 +109,7 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
     found =
         ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
-    float4 s = g.spheres[index].center_radius;
+    float4 s = sphere_at(g, index)->center_radius;
     found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);
   } else if (FEATURE(FEATURE_SDF) && kind == PRIM_SDF) {
     SdfMarch m = sdf_march(g.sdf_nodes, &g.sdf_objects[index], real3_to_float3(o), real3_to_float3(d), (float)tmin,
@@ -117,14 +121,22 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
   return record_hit(found, ref, t, u, v, tmax, hit);
 }
 
-/* intersect_prim for the primitive of a leaf: a triangle from the leaf's own copy of its vertices. */
+/* intersect_prim for the primitive of a leaf: a triangle or a sphere from the leaf's own copy. */
 INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3 o, real3 d, TriangleRay s, real tmin,
                                real* tmax, Hit* hit) {
   uint ref = leaf_prim_ref(lp);
-  if (!(FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE))
-    return intersect_prim(g, ref, o, d, s, tmin, tmax, hit);
   real t = 0, u = 0, v = 0;
-  int found = ray_triangle_with(o, d, s, tmin, *tmax, to_real3(lp->v0), to_real3(lp->v1), to_real3(lp->v2), &t, &u, &v);
+  int found = 0;
+  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) {
+    GLOBAL const Triangle* tri = &lp->triangle;
+    found =
+        ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
+  } else if (FEATURE(FEATURE_SPHERES) && prim_kind(ref) == PRIM_SPHERE) {
+    float4 c = lp->sphere.center_radius;
+    found = ray_sphere(o, d, tmin, *tmax, to_real3(c), (real)c.w, &t);
+  } else {
+    return intersect_prim(g, ref, o, d, s, tmin, tmax, hit);
+  }
   return record_hit(found, ref, t, u, v, tmax, hit);
 }
 
@@ -191,9 +203,9 @@ INLINE real4 bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, 
   }
 
 /* Pushes the children the ray enters, farthest first, so the nearest is popped next; in child order for any-hit
- * rays, which stop at any hit and gain nothing from the order (the dragon's shadow rays: 10% faster unsorted). The four
- * entries are sorted by a five-comparator network in registers (no per-work-item arrays besides the stack: on a GPU a
- * dynamically indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former
+ * rays, which stop at any hit and gain nothing from the order (the dragon's shadow rays: 10-17% faster unsorted). The
+ * four entries are sorted by a five-comparator network in registers (no per-work-item arrays besides the stack: on a
+ * GPU a dynamically indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former
  * insertion sort over arrays wrongly, README.md "Devices"); the order is the stable descending one. */
 INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top, int any_hit) {
   real t0 = e.x, t1 = e.y, t2 = e.z, t3 = e.w;

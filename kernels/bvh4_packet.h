@@ -165,7 +165,7 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   return mask & (*t >= p->tmin) & (*t <= p->tmax);
 }
 
-INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const LeafPrim* tri) {
+INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Triangle* tri) {
   float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
   int16 found = (int16)(0);
   for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {
@@ -212,7 +212,8 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
 /* The packet form of intersect_leaf_prim, for the lanes `lanes`: triangles in lanes, any other kind lane by lane. */
 INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOBAL const LeafPrim* lp) {
   uint ref = leaf_prim_ref(lp);
-  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) return packet_triangle(p, lanes, ref, lp);
+  if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
+    return packet_triangle(p, lanes, ref, &lp->triangle);
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 

@@ -11,7 +11,9 @@
   if (kind == PRIM_##KIND) return g.field[index].material;
 INLINE uint prim_material(SceneGeometry g, uint ref) {
   uint kind = prim_kind(ref), index = prim_index(ref);
-  if (kind == PRIM_TRIANGLE) return triangle_at(g, index)->material; /* the device holds leaf-order copies only */
+  /* the device holds only the leaf-order copies of these */
+  if (kind == PRIM_TRIANGLE) return triangle_at(g, index)->material;
+  if (kind == PRIM_SPHERE) return sphere_at(g, index)->material;
   RT_PRIM_KINDS(PRIM_MATERIAL_OF_KIND)
   return NO_INDEX;
 }

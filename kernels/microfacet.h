@@ -142,7 +142,7 @@ INLINE float3 ggx_sample_visible_normal(float3 n, float3 v, float alpha, float u
   float3 t1 = lensq > 0.0f ? make_float3(-vh.y, vh.x, 0.0f) * (1.0f / sqrt(lensq)) : make_float3(1.0f, 0.0f, 0.0f);
   float3 t2 = cross(vh, t1);
   float r = sqrt(u1);
-  float p1 = r * cospi(2.0f * u2), p2 = r * sinpi(2.0f * u2); /* the angle 2 pi u2; cos and sin of it: 17% slower */
+  float p1 = r * cospi(2.0f * u2), p2 = r * sinpi(2.0f * u2); /* the angle 2 pi u2 (cos, sin: 17% slower on PoCL) */
   float s = 0.5f * (1.0f + vh.z);
   p2 = (1.0f - s) * sqrt(fmax(0.0f, 1.0f - p1 * p1)) + s * p2;
   float3 nh = p1 * t1 + p2 * t2 + sqrt(fmax(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;

@@ -81,7 +81,7 @@ INLINE float3 light_sample_point(GLOBAL const Light* L, uint k, uint n, float u1
 
 /* x^y for x >= 0 (0^0 = 1), as exp2(y log2 x): a few ulps of x^y where the exponent y log2 x is small, which
  * highlights and spot falloffs are. pow() is several times slower on PoCL (an extended-precision log and exp,
- * 38% of shade_surface's time on whitted.json; bench/TRAVERSAL.md, "Shading"). */
+ * 38% of shade_surface's time on whitted.json; bench/TRAVERSAL.md, round two, step 2). */
 INLINE float pow_nonnegative(float x, float y) { return x > 0.0f ? exp2(y * log2(x)) : (y == 0.0f ? 1.0f : 0.0f); }
 
 /* The direction from p to light L's point q (light_sample_point), its distance (infinite for directional

@@ -154,7 +154,7 @@ INLINE SurfacePoint surface_point(SceneGeometry g, ShadingData sd, Ray ray, Hit 
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
     triangle_surface(g, sd, index, hit, &sp);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
-    GLOBAL const Sphere* s = &g.spheres[index];
+    GLOBAL const Sphere* s = sphere_at(g, index);
     float3 c = to_float3(s->center_radius);
     sp.ng = normalize(o + hit.t * d - c);
     sp.p = c + s->center_radius.w * sp.ng; /* re-projected onto the sphere */

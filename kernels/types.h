@@ -175,15 +175,6 @@ typedef struct Triangle {
   uint attributes; /* index into the TriangleAttributes buffer, or NO_INDEX */
 } Triangle;
 
-/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle copied out
- * of the scene's triangles, so that a leaf's triangles lie side by side in memory, a cache line each, instead of
- * wherever the mesh put them (the dragon's traversal waited on those scattered loads), and in v2.w the bits of the
- * primitive's reference (prim_ref, any kind; the rest is unused for other kinds). On the device these copies are the
- * only triangles: shading finds a triangle's copy through SceneGeometry's triangle_slots (bvh4.h: triangle_at). */
-typedef Triangle LeafPrim;
-
-INLINE uint leaf_prim_ref(GLOBAL const LeafPrim* p) { return as_uint(p->v2.w); }
-
 /* Per-vertex data of a triangle that has it: unit vertex normals and texture coordinates. */
 typedef struct TriangleAttributes {
   float4 n0, n1, n2; /* xyz unit normals; w unused */
@@ -197,6 +188,19 @@ typedef struct Sphere {
   uint object;
   uint pad0, pad1;
 } Sphere;
+
+/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle or a sphere
+ * copied out of the scene, so that a leaf's primitives lie side by side in memory, a cache line each, instead of
+ * wherever the scene put them (the dragon's traversal waited on those scattered loads), and in triangle.v2.w (beyond a
+ * sphere's 32 bytes) the bits of the primitive's reference (prim_ref, any kind; the rest is unused for other kinds).
+ * On the device these copies are the only triangles and spheres: shading finds them through SceneGeometry's
+ * triangle_slots and sphere_slots (bvh4.h: triangle_at, sphere_at). */
+typedef union LeafPrim {
+  Triangle triangle;
+  Sphere sphere;
+} LeafPrim;
+
+INLINE uint leaf_prim_ref(GLOBAL const LeafPrim* p) { return as_uint(p->triangle.v2.w); }
 
 /* An infinite plane {p : dot(normal, p) == d}; tested beside the BVH, which holds only bounded primitives. */
 typedef struct Plane {
@@ -436,7 +440,7 @@ typedef struct SceneConstants {
 /* clang-format off */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
-  SIZE(TriangleAttributes) SIZE(Sphere) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
+  SIZE(TriangleAttributes) SIZE(Sphere) SIZE(LeafPrim) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
   SIZE(FrameWindow)                                                                                         \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
   OFFSET(Ray, dir)                                                                                          \
@@ -509,6 +513,7 @@ RT_CHECK_LAYOUT(Bvh4Node, 112);
 static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96, "Bvh4Node fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
+RT_CHECK_LAYOUT(LeafPrim, 64);
 RT_CHECK_LAYOUT(Plane, 32);
 RT_CHECK_LAYOUT(Material, 208);
 RT_CHECK_LAYOUT(TriangleAttributes, 80);

@@ -130,20 +130,24 @@ struct Flattener {
   }
 };
 
-// prim_refs in leaf order with each triangle copied beside its reference (kernels/types.h: LeafPrim), and where each
-// triangle's copy is (with spatial splits a triangle is in several leaves: its first).
+// prim_refs in leaf order with each triangle and sphere copied beside its reference (kernels/types.h: LeafPrim), and
+// where each one's copy is (with spatial splits a primitive is in several leaves: its first).
 void leaf_prims(const Scene& scene, Bvh4& out) {
   out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
   out.triangle_slots.assign(scene.triangles.size(), NO_INDEX);
+  out.sphere_slots.assign(scene.spheres.size(), NO_INDEX);
   for (size_t i = 0; i < out.prim_refs.size(); ++i) {
-    uint ref = out.prim_refs[i];
+    uint ref = out.prim_refs[i], index = prim_index(ref);
     LeafPrim& p = out.leaf_prims[i];
     if (prim_kind(ref) == PRIM_TRIANGLE) {
-      p = scene.triangles[prim_index(ref)];
-      if (out.triangle_slots[prim_index(ref)] == NO_INDEX) out.triangle_slots[prim_index(ref)] = uint(i);
+      p.triangle = scene.triangles[index];
+      p.triangle.v0.w = p.triangle.v1.w = 0.0f;
+      if (out.triangle_slots[index] == NO_INDEX) out.triangle_slots[index] = uint(i);
+    } else if (prim_kind(ref) == PRIM_SPHERE) {
+      p.sphere = scene.spheres[index];
+      if (out.sphere_slots[index] == NO_INDEX) out.sphere_slots[index] = uint(i);
     }
-    p.v0.w = p.v1.w = 0.0f;
-    std::memcpy(&p.v2.w, &ref, sizeof ref);
+    std::memcpy(&p.triangle.v2.w, &ref, sizeof ref);
   }
 }
 

@@ -2,7 +2,7 @@
 // every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
 // tested beside the BVH), four children per node (maxBranchingFactor 4), then flattened depth-first into plain
 // arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
-// copies each reference with its triangle in leaf order, the kernels' only copy of the triangles on the device.
+// copies each reference with its triangle or sphere in leaf order, the kernels' only copy of those on the device.
 #pragma once
 
 #include <string>
@@ -24,11 +24,13 @@ inline BuildQuality parse_build_quality(const std::string& name) {
 }
 
 struct Bvh4 {
-  std::vector<Bvh4Node> nodes;       // nodes[0] is the root; empty for a scene without bounded primitives
-  std::vector<uint> prim_refs;       // prim_ref(kind, index), referenced by leaves
-  std::vector<LeafPrim> leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's copy
-  // triangle_slots[t]: where triangle t's copy is in leaf_prims (NO_INDEX: in no leaf, a degenerate one)
-  std::vector<uint> triangle_slots;
+  std::vector<Bvh4Node> nodes;  // nodes[0] is the root; empty for a scene without bounded primitives
+  std::vector<uint> prim_refs;  // prim_ref(kind, index), referenced by leaves
+  std::vector<LeafPrim>
+      leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's or sphere's copy
+  // triangle_slots[t]: where triangle t's copy is in leaf_prims (NO_INDEX: in no leaf, a degenerate one); the same
+  // for the spheres
+  std::vector<uint> triangle_slots, sphere_slots;
   int depth = 0;  // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;
 };

@@ -33,19 +33,22 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   throw RuntimeError(msg);
 }
 
+// The kinds whose primitives the BVH's leaves hold themselves (kernels/types.h: LeafPrim), not uploaded on their own.
+static bool in_leaves(uint kind) { return kind == PRIM_TRIANGLE || kind == PRIM_SPHERE; }
+
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
-static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh, const Scene& scene) {
+static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh) {
   if (bytes <= cl.device.global_mem / 2) return;
   const double mib = 1048576.0;
   char msg[512];
   std::snprintf(msg, sizeof msg,
                 "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives (the "
-                "triangles) %.3g, triangle slots %.3g, spheres %.3g MiB), more than half of the device's %.3g MiB of "
+                "triangles and spheres) %.3g, their slots %.3g MiB), more than half of the device's %.3g MiB of "
                 "global memory",
                 cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
                 double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
-                double(bvh.triangle_slots.size() * sizeof(uint)) / mib,
-                double(scene.spheres.size() * sizeof(Sphere)) / mib, double(cl.device.global_mem) / mib);
+                double((bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint)) / mib,
+                double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }
 
@@ -98,18 +101,20 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
   g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
-            bvh.triangle_slots.size() * sizeof(uint) + scene.sdf_nodes.size() * sizeof(SdfNode);
+            (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
+            scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
-    if (k.kind != PRIM_TRIANGLE) g.bytes += prims.size() * sizeof(prims[0]);  // triangles: only their leaf copies
+    if (!in_leaves(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
   });
-  check_fits(cl, g.bytes, bvh, scene);
+  check_fits(cl, g.bytes, bvh);
   auto t0 = std::chrono::steady_clock::now();
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
   g.leaf_prims = upload_buffer(cl, bvh.leaf_prims, "BVH leaf primitives");
   g.triangle_slots = upload_buffer(cl, bvh.triangle_slots, "triangle slots");
-  // Every kind's buffer but the triangles': the kernels read their leaf copies (kernels/bvh4.h: triangle_at).
+  g.sphere_slots = upload_buffer(cl, bvh.sphere_slots, "sphere slots");
+  // Every kind's buffer but those the leaves hold: the kernels read their leaf copies (kernels/bvh4.h: triangle_at).
 #define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) \
-  if (PRIM_##KIND != PRIM_TRIANGLE) g.field = upload_buffer(cl, scene.field, what);
+  if (!in_leaves(PRIM_##KIND)) g.field = upload_buffer(cl, scene.field, what);
   RT_PRIM_KINDS(UPLOAD_KIND)
 #undef UPLOAD_KIND
   g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
