@@ -201,6 +201,8 @@ typedef union LeafPrim {
 } LeafPrim;
 
 INLINE uint leaf_prim_ref(GLOBAL const LeafPrim* p) { return as_uint(p->triangle.v2.w); }
+/* The kinds a LeafPrim holds itself (the union's members); any other kind is its reference alone. */
+INLINE int leaf_holds_kind(uint kind) { return kind == PRIM_TRIANGLE || kind == PRIM_SPHERE; }
 
 /* An infinite plane {p : dot(normal, p) == d}; tested beside the BVH, which holds only bounded primitives. */
 typedef struct Plane {

@@ -33,9 +33,6 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   throw RuntimeError(msg);
 }
 
-// The kinds whose primitives the BVH's leaves hold themselves (kernels/types.h: LeafPrim), not uploaded on their own.
-static bool in_leaves(uint kind) { return kind == PRIM_TRIANGLE || kind == PRIM_SPHERE; }
-
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
 static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh) {
   if (bytes <= cl.device.global_mem / 2) return;
@@ -104,7 +101,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
             (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
             scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
-    if (!in_leaves(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
+    if (!leaf_holds_kind(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
   });
   check_fits(cl, g.bytes, bvh);
   auto t0 = std::chrono::steady_clock::now();
@@ -112,9 +109,10 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.leaf_prims = upload_buffer(cl, bvh.leaf_prims, "BVH leaf primitives");
   g.triangle_slots = upload_buffer(cl, bvh.triangle_slots, "triangle slots");
   g.sphere_slots = upload_buffer(cl, bvh.sphere_slots, "sphere slots");
-  // Every kind's buffer but those the leaves hold: the kernels read their leaf copies (kernels/bvh4.h: triangle_at).
+  // Every kind's buffer but those the leaves hold (leaf_holds_kind): the kernels read their leaf copies
+  // (kernels/bvh4.h: triangle_at, sphere_at).
 #define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) \
-  if (!in_leaves(PRIM_##KIND)) g.field = upload_buffer(cl, scene.field, what);
+  if (!leaf_holds_kind(PRIM_##KIND)) g.field = upload_buffer(cl, scene.field, what);
   RT_PRIM_KINDS(UPLOAD_KIND)
 #undef UPLOAD_KIND
   g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
