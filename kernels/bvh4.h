@@ -2,10 +2,11 @@
  * ray through the "Bvh4" layout (types.h: Bvh4Node), plus the infinite planes that live beside it, and intersect_prim,
  * the one per-primitive test every leaf calls (bvh4_packet.h's packets and the Embree path's user geometries too).
  * Stages trace with scene_intersect, under which the host may put Embree.
- * Iterative, with a fixed-size private stack: an inner node pushes at most three children, and the host builder
- * refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot overflow. The four child boxes of a node are tested
- * at once with the slab test of intersect.h's ray_box in real4 lanes (the same operations in the same order, so the
- * same answers). Rays with non-finite or zero directions are answered as misses before any node is touched.
+ * Iterative, with a fixed-size private stack: an inner node replaces itself by at most BVH_WIDTH children, and the
+ * host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot overflow. The BVH_WIDTH (8) child boxes
+ * of a node are tested at once with the slab test of intersect.h's ray_box in float8 lanes (one AVX register; the same
+ * operations in the same order, so the same answers; the host runs them lane by lane). Rays with non-finite or zero
+ * directions are answered as misses before any node is touched.
  *
  * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
  * primitives are hit at exactly the same distance (a shared edge, coplanar faces), the smaller reference wins,
@@ -18,8 +19,13 @@
 #include "sdf.h"
 #include "stages.h"
 
-#define BVH4_MAX_DEPTH 32
-#define BVH4_STACK_SIZE (3 * BVH4_MAX_DEPTH + 1)
+/* An 8-wide tree is about half as deep as a 4-wide one (the dragon: 10 levels against 15); the builder stops
+ * splitting 8 levels above this (bvh4_build.cpp). */
+#define BVH4_MAX_DEPTH 24
+#define BVH4_STACK_SIZE ((BVH_WIDTH - 1) * BVH4_MAX_DEPTH + 1)
+#if BVH_WIDTH != 8
+#error "bvh4.h and bvh4_packet.h test a node's children in one float8 (vload8, lanes s0 to s7)"
+#endif
 
 /* The members of SceneGeometry, written once, in the order of the kernels' parameters: a parameter list of
  * kernels/params.h whose KIND(row of RT_PRIM_KINDS) entries stand for the buffer of each primitive kind (types.h),
@@ -159,75 +165,97 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
   return found;
 }
 
-INLINE uint bvh4_child(GLOBAL const Bvh4Node* n, int c) { return ((GLOBAL const uint*)&n->child)[c]; }
+INLINE uint bvh4_child(GLOBAL const Bvh4Node* n, int c) { return n->child[c]; }
 INLINE uint bvh4_leaf_first(uint ref) { return ref & BVH4_FIRST_MASK; }
 INLINE uint bvh4_leaf_count(uint ref) { return ((ref >> BVH4_COUNT_SHIFT) & 7u) + 1u; }
 INLINE int bvh4_is_leaf(uint ref) { return (ref & BVH4_LEAF) != 0u; }
 
-/* Entry distances of the ray into the four child boxes; a child whose box the ray misses within
- * [tmin, tmax] (or an empty slot) gets +infinity. */
-INLINE real4 bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
-  real4 t0x = (to_real4(n->lo_x) - splat_real4(o.x)) * splat_real4(inv_d.x);
-  real4 t1x = (to_real4(n->hi_x) - splat_real4(o.x)) * splat_real4(inv_d.x);
-  real4 t0y = (to_real4(n->lo_y) - splat_real4(o.y)) * splat_real4(inv_d.y);
-  real4 t1y = (to_real4(n->hi_y) - splat_real4(o.y)) * splat_real4(inv_d.y);
-  real4 t0z = (to_real4(n->lo_z) - splat_real4(o.z)) * splat_real4(inv_d.z);
-  real4 t1z = (to_real4(n->hi_z) - splat_real4(o.z)) * splat_real4(inv_d.z);
-  real4 tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), splat_real4(tmin)));
-#ifdef RT_NAIVE_INTERSECT
-  real4 tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));
+#ifdef __OPENCL_C_VERSION__
+#ifdef RT_DOUBLE
+typedef double8 realw;
+#define load_realw(p) convert_double8(vload8(0, p))
 #else
-  real4 tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * splat_real4((real)1.0000003576f);
+typedef float8 realw;
+#define load_realw(p) vload8(0, p)
 #endif
-  tfar = fmin(tfar, splat_real4(tmax));
-  real inf = (real)RT_INFINITY;
-  real4 e;
-  e.x = tnear.x <= tfar.x && bvh4_child(n, 0) != NO_INDEX ? tnear.x : inf;
-  e.y = tnear.y <= tfar.y && bvh4_child(n, 1) != NO_INDEX ? tnear.y : inf;
-  e.z = tnear.z <= tfar.z && bvh4_child(n, 2) != NO_INDEX ? tnear.z : inf;
-  e.w = tnear.w <= tfar.w && bvh4_child(n, 3) != NO_INDEX ? tnear.w : inf;
+#define splat_realw(x) ((realw)(x))
+
+/* Entry distances of the ray into the child boxes; a child whose box the ray misses within
+ * [tmin, tmax] (or an empty slot) gets +infinity. */
+INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
+  realw t0x = (load_realw(n->lo_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
+  realw t1x = (load_realw(n->hi_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
+  realw t0y = (load_realw(n->lo_y) - splat_realw(o.y)) * splat_realw(inv_d.y);
+  realw t1y = (load_realw(n->hi_y) - splat_realw(o.y)) * splat_realw(inv_d.y);
+  realw t0z = (load_realw(n->lo_z) - splat_realw(o.z)) * splat_realw(inv_d.z);
+  realw t1z = (load_realw(n->hi_z) - splat_realw(o.z)) * splat_realw(inv_d.z);
+  realw tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), splat_realw(tmin)));
+#ifdef RT_NAIVE_INTERSECT
+  realw tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));
+#else
+  realw tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * splat_realw((real)1.0000003576f);
+#endif
+  tfar = fmin(tfar, splat_realw(tmax));
+  uint8 child = vload8(0, n->child);
+  realw inf = splat_realw((real)RT_INFINITY);
+#ifdef RT_DOUBLE
+  return select(inf, tnear, (tnear <= tfar) & convert_long8(child != (uint8)(NO_INDEX)));
+#else
+  return select(inf, tnear, (tnear <= tfar) & (child != (uint8)(NO_INDEX)));
+#endif
+}
+#define BVH_LANE_(e, c) ((e).s##c)
+#else
+typedef struct realw {
+  real s[BVH_WIDTH];
+} realw;
+INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
+  realw e;
+  for (int c = 0; c < BVH_WIDTH; ++c) {
+    real t0x = (n->lo_x[c] - o.x) * inv_d.x, t1x = (n->hi_x[c] - o.x) * inv_d.x;
+    real t0y = (n->lo_y[c] - o.y) * inv_d.y, t1y = (n->hi_y[c] - o.y) * inv_d.y;
+    real t0z = (n->lo_z[c] - o.z) * inv_d.z, t1z = (n->hi_z[c] - o.z) * inv_d.z;
+    real tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
+#ifdef RT_NAIVE_INTERSECT
+    real tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));
+#else
+    real tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * (real)1.0000003576f;
+#endif
+    tfar = fmin(tfar, tmax);
+    e.s[c] = tnear <= tfar && n->child[c] != NO_INDEX ? tnear : (real)RT_INFINITY;
+  }
   return e;
 }
-
-/* Puts (ta, ca) before (tb, cb) unless b goes first: farther entry first, and on equal entries the lower child
- * first (a total order, so any sorting network gives the order of a stable sort). */
-#define BVH4_ORDER_(ta, ca, tb, cb)               \
-  {                                               \
-    int swap_ = tb > ta || (tb == ta && cb < ca); \
-    real t_ = swap_ ? tb : ta;                    \
-    int c_ = swap_ ? cb : ca;                     \
-    tb = swap_ ? ta : tb;                         \
-    cb = swap_ ? ca : cb;                         \
-    ta = t_;                                      \
-    ca = c_;                                      \
-  }
+#define BVH_LANE_(e, c) ((e).s[c])
+#endif
 
 /* Pushes the children the ray enters, farthest first, so the nearest is popped next; in child order for any-hit
- * rays, which stop at any hit and gain nothing from the order (the dragon's shadow rays: 10-17% faster unsorted). The
- * four entries are sorted by a five-comparator network in registers (no per-work-item arrays besides the stack: on a
- * GPU a dynamically indexed private array lives in slow local memory, and Intel's CPU compiler vectorized the former
- * insertion sort over arrays wrongly, README.md "Devices"); the order is the stable descending one. */
-INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, real4 e, uint* stack, real* dist, int top, int any_hit) {
-  real t0 = e.x, t1 = e.y, t2 = e.z, t3 = e.w;
-  int c0 = 0, c1 = 1, c2 = 2, c3 = 3;
-  if (any_hit) {
-    real inf = (real)RT_INFINITY;
-    if (t3 != inf) stack[top] = bvh4_child(n, 3), dist[top++] = t3;
-    if (t2 != inf) stack[top] = bvh4_child(n, 2), dist[top++] = t2;
-    if (t1 != inf) stack[top] = bvh4_child(n, 1), dist[top++] = t1;
-    if (t0 != inf) stack[top] = bvh4_child(n, 0), dist[top++] = t0;
-    return top;
-  }
-  BVH4_ORDER_(t0, c0, t1, c1)
-  BVH4_ORDER_(t2, c2, t3, c3)
-  BVH4_ORDER_(t0, c0, t2, c2)
-  BVH4_ORDER_(t1, c1, t3, c3)
-  BVH4_ORDER_(t1, c1, t2, c2)
+ * rays, which stop at any hit and gain nothing from the order. The entries go onto the stack in reverse child order
+ * and the pushed run is then sorted in place (stable insertion sort, descending distance). */
+INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, realw e, uint* stack, real* dist, int top, int any_hit) {
   real inf = (real)RT_INFINITY;
-  if (t0 != inf) stack[top] = bvh4_child(n, c0), dist[top++] = t0;
-  if (t1 != inf) stack[top] = bvh4_child(n, c1), dist[top++] = t1;
-  if (t2 != inf) stack[top] = bvh4_child(n, c2), dist[top++] = t2;
-  if (t3 != inf) stack[top] = bvh4_child(n, c3), dist[top++] = t3;
+  int base = top;
+#define BVH_PUSH_(c)                                                                     \
+  do {                                                                                   \
+    if (BVH_LANE_(e, c) != inf) stack[top] = n->child[c], dist[top++] = BVH_LANE_(e, c); \
+  } while (0)
+  BVH_PUSH_(7);
+  BVH_PUSH_(6);
+  BVH_PUSH_(5);
+  BVH_PUSH_(4);
+  BVH_PUSH_(3);
+  BVH_PUSH_(2);
+  BVH_PUSH_(1);
+  BVH_PUSH_(0);
+#undef BVH_PUSH_
+  if (any_hit) return top;
+  for (int i = base + 1; i < top; ++i) {
+    uint s = stack[i];
+    real d = dist[i];
+    int j = i;
+    for (; j > base && dist[j - 1] < d; --j) stack[j] = stack[j - 1], dist[j] = dist[j - 1];
+    stack[j] = s, dist[j] = d;
+  }
   return top;
 }
 

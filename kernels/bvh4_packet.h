@@ -33,6 +33,10 @@ typedef struct Packet {
   uint keys;          /* bit k set: some live lane has permutation k */
   float16 t, u, v;    /* the hit reported so far */
   uint16 prim;
+  /* Over the live lanes at load: the smallest and largest origin and inverse direction per axis, and the smallest
+   * tmin, the intervals packet_children_entered tests a node's boxes with. */
+  float3 o_lo, o_hi, i_lo, i_hi;
+  float tmin_lo;
 } Packet;
 
 INLINE float16 lanes_f(const float* a) { return vload16(0, a); }
@@ -70,6 +74,9 @@ INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit)
   uint prim[PACKET_SIZE];
   Packet p;
   p.keys = 0u;
+  p.o_lo = p.i_lo = (float3)(INFINITY);
+  p.o_hi = p.i_hi = (float3)(-INFINITY);
+  p.tmin_lo = INFINITY;
   for (uint k = 0; k < PACKET_SIZE; ++k) {
     Ray r = rays[k < n ? k : 0];
     Hit h;
@@ -86,7 +93,12 @@ INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit)
     float v[17] = {o.x, o.y, o.z, d.x, d.y, d.z, inv.x, inv.y, inv.z, tmin, tmax, s.sx, s.sy, s.sz, h.t, h.u, h.v};
     for (int c = 0; c < 17; ++c) f[c][k] = v[c];
     live[k] = ok ? -1 : 0;
-    if (ok) p.keys |= 1u << key[k];
+    if (ok) {
+      p.keys |= 1u << key[k];
+      p.o_lo = fmin(p.o_lo, o), p.o_hi = fmax(p.o_hi, o);
+      p.i_lo = fmin(p.i_lo, inv), p.i_hi = fmax(p.i_hi, inv);
+      p.tmin_lo = fmin(p.tmin_lo, tmin);
+    }
     prim[k] = h.prim;
   }
   p.ox = lanes_f(f[0]), p.oy = lanes_f(f[1]), p.oz = lanes_f(f[2]);
@@ -217,25 +229,49 @@ INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOB
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 
-INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) {
-  return (float3)(((GLOBAL const float*)&n->lo_x)[c], ((GLOBAL const float*)&n->lo_y)[c],
-                  ((GLOBAL const float*)&n->lo_z)[c]);
+INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) { return (float3)(n->lo_x[c], n->lo_y[c], n->lo_z[c]); }
+INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) { return (float3)(n->hi_x[c], n->hi_y[c], n->hi_z[c]); }
+
+/* The interval [lo, hi] of (b - o) * inv over o in [o_lo, o_hi] and inv in [i_lo, i_hi], as floats: the extremes of
+ * a product lie at the corners, and rounding is monotonic, so every lane's own rounded (b - o) * inv lies inside. */
+INLINE void slab_interval(float8 b, float o_lo, float o_hi, float i_lo, float i_hi, float8* lo, float8* hi) {
+  float8 a0 = b - (float8)(o_hi), a1 = b - (float8)(o_lo);
+  float8 p00 = a0 * (float8)(i_lo), p01 = a0 * (float8)(i_hi), p10 = a1 * (float8)(i_lo), p11 = a1 * (float8)(i_hi);
+  *lo = fmin(fmin(p00, p01), fmin(p10, p11));
+  *hi = fmax(fmax(p00, p01), fmax(p10, p11));
 }
-INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) {
-  return (float3)(((GLOBAL const float*)&n->hi_x)[c], ((GLOBAL const float*)&n->hi_y)[c],
-                  ((GLOBAL const float*)&n->hi_z)[c]);
+
+/* The children of n that some lane of the packet may enter, as a lane mask: the slab test of packet_box run on the
+ * packet's intervals (Packet: o_lo ...), lower bounds for the entry and upper bounds for the exit, every operation
+ * monotonic, so a child it rules out is one that packet_box would find no lane entering. tmax_hi: the largest tmax
+ * among the lanes. One float8 pass over all eight boxes, where packet_box takes one float16 pass per box. */
+INLINE int8 packet_children_entered(const Packet* p, GLOBAL const Bvh4Node* n, float tmax_hi) {
+  float8 t0x_lo, t0x_hi, t1x_lo, t1x_hi, t0y_lo, t0y_hi, t1y_lo, t1y_hi, t0z_lo, t0z_hi, t1z_lo, t1z_hi;
+  slab_interval(vload8(0, n->lo_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t0x_lo, &t0x_hi);
+  slab_interval(vload8(0, n->hi_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t1x_lo, &t1x_hi);
+  slab_interval(vload8(0, n->lo_y), p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t0y_lo, &t0y_hi);
+  slab_interval(vload8(0, n->hi_y), p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t1y_lo, &t1y_hi);
+  slab_interval(vload8(0, n->lo_z), p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t0z_lo, &t0z_hi);
+  slab_interval(vload8(0, n->hi_z), p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t1z_lo, &t1z_hi);
+  float8 tnear_lo =
+      fmax(fmax(fmin(t0x_lo, t1x_lo), fmin(t0y_lo, t1y_lo)), fmax(fmin(t0z_lo, t1z_lo), (float8)(p->tmin_lo)));
+  float8 tfar_hi =
+      fmin(fmin(fmax(t0x_hi, t1x_hi), fmax(t0y_hi, t1y_hi)), fmax(t0z_hi, t1z_hi)) * (float8)(1.0000003576f);
+  tfar_hi = fmin(tfar_hi, (float8)(tmax_hi));
+  return (tnear_lo <= tfar_hi) & (vload8(0, n->child) != (uint8)(NO_INDEX));
 }
 
 /* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest
  * entry of a lane) first; in child order for any-hit rays, which stop at any hit. */
-INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4Node* n, uint* stack, float* dist,
-                                uint* bits, int top, int any_hit) {
-  float t[4];
-  uint b[4];
-  int order[4], hits = 0;
-  for (int c = 0; c < 4; ++c) {
-    uint ref = bvh4_child(n, c);
-    if (ref == NO_INDEX) break;
+INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4Node* n, float tmax_hi, uint* stack,
+                                float* dist, uint* bits, int top, int any_hit) {
+  float t[BVH_WIDTH];
+  uint b[BVH_WIDTH];
+  int order[BVH_WIDTH], hits = 0;
+  int entered[BVH_WIDTH];
+  vstore8(packet_children_entered(p, n, tmax_hi), 0, entered);
+  for (int c = 0; c < BVH_WIDTH; ++c) {
+    if (!entered[c]) continue;
     float16 entry;
     int16 m = packet_box(p, bvh4_lo(n, c), bvh4_hi(n, c), &entry) & lanes;
     if (!any(m)) continue;
@@ -294,13 +330,14 @@ INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int 
   while (top > 0) {
     --top;
     int16 lanes = bits_mask(bits[top]) & p.live;
-    if (!any(lanes) || dist[top] > hmax16(select((float16)(-INFINITY), p.tmax, lanes))) continue;
+    float tmax_hi = hmax16(select((float16)(-INFINITY), p.tmax, lanes));
+    if (!any(lanes) || dist[top] > tmax_hi) continue;
     uint ref = stack[top], lane_bits = mask_bits(lanes);
     int16 found;
     if (popcount(lane_bits) < PACKET_MIN_LANES) {
       found = packet_lanes_alone(g, &p, ref, lane_bits, any_hit);
     } else if (!bvh4_is_leaf(ref)) {
-      top = packet_push_children(&p, lanes, &g.nodes[ref], stack, dist, bits, top, any_hit);
+      top = packet_push_children(&p, lanes, &g.nodes[ref], tmax_hi, stack, dist, bits, top, any_hit);
       continue;
     } else {
       uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);

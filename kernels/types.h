@@ -148,14 +148,17 @@ typedef struct ShadowRay {
   float4 radiance; /* rgb, already multiplied by the path weight; w unused */
 } ShadowRay;
 
-/* A node of the 4-wide BVH (layout "Bvh4"): the boxes of its four children side by side (lane c of each
- * float4 is child c, so one float4 operation tests a ray against all four), and their references.
- * A reference is NO_INDEX (no child: its box is all zeros and is never tested), an inner node's index, or a
- * leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming leaf_prims[first .. first + count) (LeafPrim). */
+/* A node of the 8-wide BVH (layout "Bvh4", named for its first width): the boxes of its BVH_WIDTH children side by
+ * side (element c of each array is child c, so one float8 operation tests a ray against all of them), and their
+ * references. Children fill the slots from 0; a reference is NO_INDEX (no child: its box is all zeros and is never
+ * tested), an inner node's index, or a leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming
+ * leaf_prims[first .. first + count) (LeafPrim). Eight lanes, not four: on the dragon the tree has two thirds of the
+ * nodes and 10 levels instead of 15, and one ray's traversal on PoCL is 13-24% faster (bench/TRAVERSAL.md). */
+#define BVH_WIDTH 8
 typedef struct Bvh4Node {
-  float4 lo_x, lo_y, lo_z;
-  float4 hi_x, hi_y, hi_z;
-  uint4 child;
+  float lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];
+  float hi_x[BVH_WIDTH], hi_y[BVH_WIDTH], hi_z[BVH_WIDTH];
+  uint child[BVH_WIDTH];
 } Bvh4Node;
 
 #define BVH4_LEAF 0x80000000u
@@ -511,8 +514,9 @@ RT_CHECK_LAYOUT(Hit, 16);
 RT_CHECK_LAYOUT(PathState, 32);
 RT_CHECK_LAYOUT(MediumStack, 24);
 RT_CHECK_LAYOUT(ShadowRay, 48);
-RT_CHECK_LAYOUT(Bvh4Node, 112);
-static_assert(offsetof(Bvh4Node, hi_x) == 48 && offsetof(Bvh4Node, child) == 96, "Bvh4Node fields");
+RT_CHECK_LAYOUT(Bvh4Node, 24 * BVH_WIDTH + 4 * BVH_WIDTH);
+static_assert(offsetof(Bvh4Node, hi_x) == 12 * BVH_WIDTH && offsetof(Bvh4Node, child) == 24 * BVH_WIDTH,
+              "Bvh4Node fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(LeafPrim, 64);

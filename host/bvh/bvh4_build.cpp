@@ -1,6 +1,6 @@
 // bvh4_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
 // callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
-// Embree builds the 4-wide tree itself (maxBranchingFactor 4). Then a depth-first flatten into Bvh4Node /
+// Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a depth-first flatten into Bvh4Node /
 // prim_refs, each leaf folded into its parent's child reference.
 #include "bvh/bvh4_build.h"
 
@@ -20,8 +20,8 @@ struct BuildNode {
 };
 struct InnerNode : BuildNode {
   unsigned count;
-  RTCBounds bounds[4];
-  BuildNode* children[4];
+  RTCBounds bounds[BVH_WIDTH];
+  BuildNode* children[BVH_WIDTH];
 };
 struct LeafNode : BuildNode {
   unsigned count;
@@ -37,12 +37,12 @@ void* create_node(RTCThreadLocalAllocator alloc, unsigned int, void*) {
 
 void set_children(void* node, void** children, unsigned int count, void*) {
   auto* n = static_cast<InnerNode*>(node);
-  n->count = std::min(count, 4u);
+  n->count = std::min(count, unsigned(BVH_WIDTH));
   for (unsigned i = 0; i < n->count; ++i) n->children[i] = static_cast<BuildNode*>(children[i]);
 }
 
 void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
-  for (unsigned i = 0; i < count && i < 4; ++i) static_cast<InnerNode*>(node)->bounds[i] = *bounds[i];
+  for (unsigned i = 0; i < count && i < BVH_WIDTH; ++i) static_cast<InnerNode*>(node)->bounds[i] = *bounds[i];
 }
 
 void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
@@ -83,11 +83,9 @@ std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
   return prims;
 }
 
-void set_lane(float4& v, int c, float x) { (&v.x)[c] = x; }
-
 void set_child_bounds(Bvh4Node& dst, int c, const RTCBounds& b) {
-  set_lane(dst.lo_x, c, b.lower_x), set_lane(dst.lo_y, c, b.lower_y), set_lane(dst.lo_z, c, b.lower_z);
-  set_lane(dst.hi_x, c, b.upper_x), set_lane(dst.hi_y, c, b.upper_y), set_lane(dst.hi_z, c, b.upper_z);
+  dst.lo_x[c] = b.lower_x, dst.lo_y[c] = b.lower_y, dst.lo_z[c] = b.lower_z;
+  dst.hi_x[c] = b.upper_x, dst.hi_y[c] = b.upper_y, dst.hi_z[c] = b.upper_z;
 }
 
 struct Flattener {
@@ -108,12 +106,12 @@ struct Flattener {
   uint node(const InnerNode* n, int depth) {
     uint index = uint(out.nodes.size());
     out.nodes.push_back(Bvh4Node{});
-    uint child[4] = {NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[index].child[c] = NO_INDEX;
     for (unsigned c = 0; c < n->count; ++c) {
-      child[c] = reference(n->children[c], depth + 1);
+      uint child = reference(n->children[c], depth + 1);
+      out.nodes[index].child[c] = child;
       set_child_bounds(out.nodes[index], int(c), n->bounds[c]);
     }
-    out.nodes[index].child = uint4{child[0], child[1], child[2], child[3]};
     return index;
   }
   // The root is always an inner node (node 0), even when the whole tree is one leaf.
@@ -123,9 +121,9 @@ struct Flattener {
       return;
     }
     out.nodes.push_back(Bvh4Node{});
-    out.nodes[0].child = uint4{NO_INDEX, NO_INDEX, NO_INDEX, NO_INDEX};
+    for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[0].child[c] = NO_INDEX;
     uint leaf = reference(n, 1);
-    out.nodes[0].child.x = leaf;
+    out.nodes[0].child[0] = leaf;
     set_child_bounds(out.nodes[0], 0, bounds);
   }
 };
@@ -179,13 +177,16 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   args.buildQuality = quality == BuildQuality::low    ? RTC_BUILD_QUALITY_LOW
                       : quality == BuildQuality::high ? RTC_BUILD_QUALITY_HIGH
                                                       : RTC_BUILD_QUALITY_MEDIUM;
-  args.maxBranchingFactor = 4;
-  args.maxDepth = BVH4_MAX_DEPTH - 8;
+  args.maxBranchingFactor = BVH_WIDTH;
+  args.maxDepth = BVH4_MAX_DEPTH - 8;  // Embree's large leaves (over maxLeafSize at the depth limit) add up to 8
   args.sahBlockSize = 1;
   args.minLeafSize = 1;
   args.maxLeafSize = 4;
   args.traversalCost = 1.0f;
-  args.intersectionCost = 1.0f;
+  // One triangle test costs about half an 8-wide node test here: at 1.0 the dragon's leaves held 1.14 triangles on
+  // average and its tree 163k nodes; at 0.5, 1.36 and 109k nodes, 96 instead of 110 B per triangle, and one ray's
+  // traversal 3-9% faster on PoCL (bench/TRAVERSAL.md).
+  args.intersectionCost = 0.5f;
   args.bvh = bvh;
   args.primitives = prims.data();
   args.primitiveCount = count;

@@ -1,7 +1,7 @@
 // bvh4_build.h: the "Bvh4" layout (kernels/types.h: Bvh4Node) built with Embree's rtcBuildBVH (SAH) over
 // every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
-// tested beside the BVH), four children per node (maxBranchingFactor 4), then flattened depth-first into plain
-// arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
+// tested beside the BVH), up to eight children per node (maxBranchingFactor BVH_WIDTH), then flattened depth-first into
+// plain arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
 // copies each reference with its triangle or sphere in leaf order, the kernels' only copy of those on the device.
 #pragma once
 
