@@ -115,7 +115,7 @@ fi
   echo "Rendered by \`bash bench/gallery.sh\` on $(date -u '+%Y-%m-%d %H:%M UTC'), commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown),"
   echo "$(nproc) cores ($(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1)). Each image is the scene's own size"
   echo "scaled down to fit $max_size. Times in ms from \`raytree render --stats\`: load (reading and parsing the files,"
-  echo "computed normals), BVH build (Embree's rtcBuildBVH into raytree's Bvh4 for OpenCL; Embree's own scene build for"
+  echo "computed normals), BVH build (Embree's rtcBuildBVH into raytree's Bvh for OpenCL; Embree's own scene build for"
   echo "Embree) and render (the render loop, without kernel builds). Geometry MiB: the OpenCL device memory of the BVH and"
   echo "the primitives. Scenes under \`bench/gallery/\` are raytree's framings of the shared meshes (cameras, lights and"
   echo "materials chosen for this gallery), not their authors'."

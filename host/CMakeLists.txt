@@ -59,7 +59,7 @@ if(RAYTREE_FUZZ)
   return()
 endif()
 
-raytree_module(bvh SOURCES bvh/bvh4_build.cpp bvh/embree_device.cpp DEPS scene LIBS embree TBB::tbb)
+raytree_module(bvh SOURCES bvh/bvh_build.cpp bvh/embree_device.cpp DEPS scene LIBS embree TBB::tbb)
 raytree_module(render
   SOURCES render/adaptive.cpp render/gbuffer.cpp render/image_io.cpp render/part.cpp render/ray_query.cpp
           render/region.cpp render/render_common.cpp

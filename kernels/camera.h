@@ -99,7 +99,7 @@ INLINE PathState camera_grid_path(Camera cam, uint x, uint y, uint s) {
 
 /* Camera rays may go in CAMERA_TILE x CAMERA_TILE pixel tiles: bands of CAMERA_TILE rows top to bottom,
  * tiles left to right in a band, pixels row by row in a tile (tiles at the right and bottom edges are
- * narrower or shorter), so that PACKET_SIZE consecutive one-sample rays cover one tile (bvh4_packet.h).
+ * narrower or shorter), so that PACKET_SIZE consecutive one-sample rays cover one tile (bvh_packet.h).
  * Returns the index (y * width + x) of the i-th pixel in that order. */
 #define CAMERA_TILE 4u
 INLINE uint tile_order_pixel(uint i, uint width, uint height) {

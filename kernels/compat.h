@@ -28,7 +28,7 @@
 #define COUNT_MAX(counters, k, n) ((void)(counters), (void)(n))
 #endif
 #define RT_UINT_ENUM enum /* OpenCL C: int constants, converted where they meet a uint */
-#define HOST_ONLY(...)    /* what only the host has (C++): kernels/bvh4.h's host traversal */
+#define HOST_ONLY(...)    /* what only the host has (C++): kernels/bvh.h's host traversal */
 
 /* The real-type switch: intersection and traversal compute in `real`, float unless the program is built
  * with -DRT_DOUBLE (raytree cast --precision double, on devices with cl_khr_fp64). Stored data stays float. */

@@ -3,7 +3,7 @@
  * intersect_shadow_packet: the same for opaque shadows (no transmissive shadows) of coherent rays, in packets
  * of PACKET_SIZE rays toward the same light: the shadow rays of `slots` per item are interleaved
  * (ray j of item i at i * slots + j), so packet p holds slot p % slots of PACKET_SIZE consecutive items. */
-#include "bvh4_packet.h"
+#include "bvh_packet.h"
 #include "intersect_shadow.h"
 #include "stages.h"
 
@@ -13,7 +13,7 @@ TRAVERSAL_KERNEL void intersect_shadow(KERNEL_PARAMS(intersect_shadow)) {
   intersect_shadow_ray(scene_geometry(SCENE_GEOMETRY_ARGS), materials, transmissive, &shadow_rays[i], counters);
 }
 
-#ifdef RT_PACKETS /* float32, robust intersection only (bvh4_packet.h) */
+#ifdef RT_PACKETS /* float32, robust intersection only (bvh_packet.h) */
 __kernel void intersect_shadow_packet(KERNEL_PARAMS(intersect_shadow_packet)) {
   uint p = get_global_id(0), items = count / slots;
   uint base = (p / slots) * PACKET_SIZE, slot = p % slots;
@@ -27,7 +27,7 @@ __kernel void intersect_shadow_packet(KERNEL_PARAMS(intersect_shadow_packet)) {
   }
   if (live == 0) return;
   COUNT_ADD(counters, COUNTER_SHADOW, live);
-  intersect_bvh4_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
+  intersect_bvh_packet(scene_geometry(SCENE_GEOMETRY_ARGS), r, n, 1, h);
   for (uint k = 0; k < n; ++k) /* as intersect_shadow: scaled by (1, 1, 1, 0) when unblocked, by 0 when blocked */
     if (!ray_is_dead(r[k]))
       shadow_rays[(base + k) * slots + slot].radiance *=

@@ -1,6 +1,6 @@
 /* intersect_shadow.h: the intersect_shadow stage, written once for the kernels (kernels/intersect_shadow.cl) and the
  * Embree path (host/embree/render_embree.cpp): what of a shadow ray's radiance reaches its light. Both trace through
- * scene_intersect (bvh4.h), the BVH in the kernels and Embree under it on the host, so only traversal differs. */
+ * scene_intersect (bvh.h), the BVH in the kernels and Embree under it on the host, so only traversal differs. */
 #ifndef RAYTREE_INTERSECT_SHADOW_H
 #define RAYTREE_INTERSECT_SHADOW_H
 

@@ -10,7 +10,7 @@
 #include "params.h"
 #include "types.h"
 
-#define PACKET_SIZE 16 /* rays per packet of bvh4_packet.h */
+#define PACKET_SIZE 16 /* rays per packet of bvh_packet.h */
 
 /* Launch shapes (the host sizes each launch by its kernel's shape). */
 #define LAUNCH_ITEMS 0   /* one work-item per item, work-groups of STAGE_GROUP_SIZE */
@@ -44,7 +44,7 @@
   STAGE(cast_rays)
 
 /* KERNEL(name, stage, shape): every kernel; its parameters are name_PARAMS below. Packet kernels exist only in
- * float32 programs with the robust intersection (bvh4_packet.h: RT_PACKETS). */
+ * float32 programs with the robust intersection (bvh_packet.h: RT_PACKETS). */
 #define RT_KERNELS(KERNEL)                                            \
   KERNEL(generate_camera_rays, generate_camera_rays, LAUNCH_ITEMS)    \
   KERNEL(generate_point_rays, generate_camera_rays, LAUNCH_ITEMS)     \

@@ -9,7 +9,7 @@
 #ifndef RAYTREE_SURFACE_H
 #define RAYTREE_SURFACE_H
 
-#include "bvh4.h"
+#include "bvh.h"
 #include "cone.h"
 #include "microfacet.h"
 #include "params.h"

@@ -42,12 +42,12 @@ RT_UINT_ENUM{RT_FEATURE_LIST(RT_FEATURE_MASK) FEATURE_ALL = (1u << NUM_FEATURES)
 /* The primitive kinds, one row each, in the order of their numbers (PRIM_KIND):
  *   X(KIND, name, Type, field, feature, bounded, what)
  * name: what `raytree pick` and the tests call it (prim_kind_name); Type: its struct below; field: the vector of
- * them in the host's Scene and the buffer of them in SceneGeometry (kernels/bvh4.h); feature: the FEATURE_* bit of
+ * them in the host's Scene and the buffer of them in SceneGeometry (kernels/bvh.h); feature: the FEATURE_* bit of
  * scenes that have one; bounded: 1 for kinds in the BVH, 0 for kinds tested beside it (planes); what: how messages
  * name a list of them. Everything that goes by kind without knowing its geometry is made from this table: the
  * geometry buffers, their upload and binding, the owner and material of a hit, `raytree cast`'s primitive numbering
  * (kinds in this order), the feature bits of a scene, the BVH's and Embree's primitive lists (host/scene/kinds.h).
- * What a kind's geometry is stays written out: its intersection (bvh4.h intersect_prim), its surface (surface.h
+ * What a kind's geometry is stays written out: its intersection (bvh.h intersect_prim), its surface (surface.h
  * surface_point), its bounds (host/scene/kinds.h prim_bounds) and its loader. */
 /* clang-format off */
 #define RT_PRIM_KINDS(X)                                                           \
@@ -148,23 +148,23 @@ typedef struct ShadowRay {
   float4 radiance; /* rgb, already multiplied by the path weight; w unused */
 } ShadowRay;
 
-/* A node of the 8-wide BVH (layout "Bvh4", named for its first width): the boxes of its BVH_WIDTH children side by
+/* A node of the 8-wide BVH (layout "Bvh"): the boxes of its BVH_WIDTH children side by
  * side (element c of each array is child c, so one float8 operation tests a ray against all of them), and their
  * references. Children fill the slots from 0; a reference is NO_INDEX (no child: its box is all zeros and is never
- * tested), an inner node's index, or a leaf: BVH4_LEAF | (count - 1) << BVH4_COUNT_SHIFT | first, naming
+ * tested), an inner node's index, or a leaf: BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming
  * leaf_prims[first .. first + count) (LeafPrim). Eight lanes, not four: on the dragon the tree has two thirds of the
  * nodes and 10 levels instead of 15, and one ray's traversal on PoCL is 13-24% faster (bench/TRAVERSAL.md). */
 #define BVH_WIDTH 8
-typedef struct Bvh4Node {
+typedef struct BvhNode {
   float lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];
   float hi_x[BVH_WIDTH], hi_y[BVH_WIDTH], hi_z[BVH_WIDTH];
   uint child[BVH_WIDTH];
-} Bvh4Node;
+} BvhNode;
 
-#define BVH4_LEAF 0x80000000u
-#define BVH4_COUNT_SHIFT 28
-#define BVH4_MAX_LEAF 8u /* prims per leaf: count - 1 fits 3 bits */
-#define BVH4_FIRST_MASK 0x0fffffffu
+#define BVH_LEAF 0x80000000u
+#define BVH_COUNT_SHIFT 28
+#define BVH_MAX_LEAF 8u /* prims per leaf: count - 1 fits 3 bits */
+#define BVH_FIRST_MASK 0x0fffffffu
 
 #define SHADING_FLAT 0u    /* the face normal */
 #define SHADING_GOURAUD 1u /* the local model at the vertices, intensities interpolated */
@@ -192,12 +192,12 @@ typedef struct Sphere {
   uint pad0, pad1;
 } Sphere;
 
-/* A leaf's primitive as traversal reads it, in leaf order (a Bvh4 leaf names a range of them): a triangle or a sphere
+/* A leaf's primitive as traversal reads it, in leaf order (a Bvh leaf names a range of them): a triangle or a sphere
  * copied out of the scene, so that a leaf's primitives lie side by side in memory, a cache line each, instead of
  * wherever the scene put them (the dragon's traversal waited on those scattered loads), and in triangle.v2.w (beyond a
  * sphere's 32 bytes) the bits of the primitive's reference (prim_ref, any kind; the rest is unused for other kinds).
  * On the device these copies are the only triangles and spheres: shading finds them through SceneGeometry's
- * triangle_slots and sphere_slots (bvh4.h: triangle_at, sphere_at). */
+ * triangle_slots and sphere_slots (bvh.h: triangle_at, sphere_at). */
 typedef union LeafPrim {
   Triangle triangle;
   Sphere sphere;
@@ -444,7 +444,7 @@ typedef struct SceneConstants {
  * with static_asserts (below); kernels/layout_probe.cl reports the device's view to tests/kernels/layout_test.cpp. */
 /* clang-format off */
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
-  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(Bvh4Node) SIZE(Triangle)       \
+  SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(BvhNode) SIZE(Triangle)       \
   SIZE(TriangleAttributes) SIZE(Sphere) SIZE(LeafPrim) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
   SIZE(FrameWindow)                                                                                         \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
@@ -453,7 +453,7 @@ typedef struct SceneConstants {
   OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(PathState, sample)  \
   OFFSET(MediumStack, count) OFFSET(MediumStack, passes)                                                    \
   OFFSET(ShadowRay, radiance)                                                                               \
-  OFFSET(Bvh4Node, hi_x) OFFSET(Bvh4Node, child)                                                            \
+  OFFSET(BvhNode, hi_x) OFFSET(BvhNode, child)                                                            \
   OFFSET(Triangle, material) OFFSET(Triangle, attributes)                                                   \
   OFFSET(TriangleAttributes, uv2)                                                                           \
   OFFSET(Sphere, material)                                                                                  \
@@ -514,9 +514,9 @@ RT_CHECK_LAYOUT(Hit, 16);
 RT_CHECK_LAYOUT(PathState, 32);
 RT_CHECK_LAYOUT(MediumStack, 24);
 RT_CHECK_LAYOUT(ShadowRay, 48);
-RT_CHECK_LAYOUT(Bvh4Node, 24 * BVH_WIDTH + 4 * BVH_WIDTH);
-static_assert(offsetof(Bvh4Node, hi_x) == 12 * BVH_WIDTH && offsetof(Bvh4Node, child) == 24 * BVH_WIDTH,
-              "Bvh4Node fields");
+RT_CHECK_LAYOUT(BvhNode, 24 * BVH_WIDTH + 4 * BVH_WIDTH);
+static_assert(offsetof(BvhNode, hi_x) == 12 * BVH_WIDTH && offsetof(BvhNode, child) == 24 * BVH_WIDTH,
+              "BvhNode fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
 RT_CHECK_LAYOUT(LeafPrim, 64);

@@ -8,7 +8,7 @@ add_executable(raytree_tests
   offset_scenes.cpp
   robustness_cases.cpp
   kernels/accumulate_test.cpp
-  kernels/bvh4_packet_test.cpp
+  kernels/bvh_packet_test.cpp
   kernels/camera_test.cpp
   kernels/cone_test.cpp
   kernels/intersect_shadow_test.cpp

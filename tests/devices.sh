@@ -53,7 +53,7 @@ oclgrind=$(command -v oclgrind || true)
 export OCL_ICD_VENDORS=$icd
 
 scenes=(scenes/*.json scenes/*.nff scenes/*.obj scenes/gltf/*/*.gltf scenes/gltf/*/*.glb)
-filter='Backends/AnalyticPixels.*/0:Stats.*:Robustness.*:Bvh4Packet.*:-Robustness.NoNanOrInfinityInAnyScene'
+filter='Backends/AnalyticPixels.*/0:Stats.*:Robustness.*:BvhPacket.*:-Robustness.NoNanOrInfinityInAnyScene'
 failed=()
 pass=0
 

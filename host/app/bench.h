@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 
 namespace raytree {
 

@@ -1,6 +1,6 @@
 // embree_scene.h: a raytree Scene in Embree, set up as Embree's tutorials do, and the traversal that the kernels'
 // stages run over on the host: EmbreeScene::geometry() hands them a SceneGeometry whose scene_intersect
-// (kernels/bvh4.h) is Embree's, as Cycles puts Embree under its scene_intersect.
+// (kernels/bvh.h) is Embree's, as Cycles puts Embree under its scene_intersect.
 // Triangles are an Embree triangle mesh; every other bounded primitive kind (RT_PRIM_KINDS: spheres, SDF objects) is a
 // user geometry whose callbacks run the kernels' own per-primitive test, intersect_prim, so a new kind needs nothing
 // here. Robust mode (no optimisation that gives up watertightness). Planes are tested beside it with the kernels'
@@ -15,7 +15,7 @@
 #include <embree3/rtcore.h>
 
 #include "bvh/embree_device.h"
-#include "kernels/bvh4.h"
+#include "kernels/bvh.h"
 #include "scene/scene.h"
 
 namespace raytree {

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 #include "embree/render_embree.h"
 #include "opencl/opencl.h"
 #include "opencl/render_opencl.h"
@@ -116,10 +116,10 @@ Image render_on_devices(const Scene& scene, const RenderOptions& options, const 
   RenderStats local;
   RenderStats& total = stats ? *stats : local;
   bool opencl = std::any_of(workers.begin(), workers.end(), [](const std::string& w) { return w != "embree"; });
-  Bvh4 bvh;  // built once, uploaded to each OpenCL device
+  Bvh bvh;  // built once, uploaded to each OpenCL device
   if (opencl) {
     EmbreeDevice embree;
-    bvh = build_bvh4(embree, scene, options.bvh_quality);
+    bvh = build_bvh(embree, scene, options.bvh_quality);
     total.bvh_build_ms = bvh.build_ms, total.bvh_flatten_ms = bvh.flatten_ms;
     total.bvh_depth = bvh.depth, total.bvh_nodes = bvh.nodes.size();
   }

@@ -10,7 +10,7 @@
 //   preferred multiple and caps it at the kernel's largest work-group. Packet launches keep 8 packets per group.
 // - Batch. At most 2^20 rays per chunk: four times what an H100 holds resident (132 SMs x 2048 threads), far more
 //   than a CPU needs; RayQueues fits it to the device's memory.
-// - Stack. The traversal stack is private (kernels/bvh4.h): BVH4_STACK_SIZE entries of a node reference and its
+// - Stack. The traversal stack is private (kernels/bvh.h): BVH_STACK_SIZE entries of a node reference and its
 //   entry distance, bounded by the builder's depth limit, so it cannot overflow.
 #include "opencl/device_profile.h"
 
@@ -27,7 +27,7 @@
 
 #include <unistd.h>
 
-#include "kernels/bvh4.h"
+#include "kernels/bvh.h"
 #include "kernels/camera.h"
 #include "opencl/kernels.h"
 #include "opencl/program_loader.h"
@@ -294,8 +294,8 @@ bool known_fault_allowed() {
 
 std::vector<std::string> DeviceProfile::lines() const {
   char stack[160];
-  std::snprintf(stack, sizeof stack, "private, %d entries of a node reference and its entry distance (kernels/bvh4.h)",
-                BVH4_STACK_SIZE);
+  std::snprintf(stack, sizeof stack, "private, %d entries of a node reference and its entry distance (kernels/bvh.h)",
+                BVH_STACK_SIZE);
   std::string group = "work-group: " + std::to_string(item_group) + " items (" + group_from +
                       (gpu_shape ? "; rounded up to each kernel's preferred multiple" : "") + "), " +
                       std::to_string(packet_group) + " packets";

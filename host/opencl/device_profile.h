@@ -1,5 +1,5 @@
 // device_profile.h: what raytree chooses per OpenCL device, and why. The traversal of coherent rays (packets
-// of 16 in float16 lanes, kernels/bvh4_packet.h, or one ray per work-item, kernels/bvh4.h), the work-group sizes
+// of 16 in float16 lanes, kernels/bvh_packet.h, or one ray per work-item, kernels/bvh.h), the work-group sizes
 // of the one-item and one-packet launches, the most rays of a wavefront chunk, and where the traversal stack
 // lives. Each choice comes from the device's properties where the answer is known (a GPU runs one ray per SIMT
 // lane), else from a short measurement on a small built-in mesh (a few ms once the calibration kernel is built),

@@ -34,7 +34,7 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
 }
 
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
-static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh) {
+static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
   if (bytes <= cl.device.global_mem / 2) return;
   const double mib = 1048576.0;
   char msg[512];
@@ -42,7 +42,7 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh4& bvh) {
                 "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives (the "
                 "triangles and spheres) %.3g, their slots %.3g MiB), more than half of the device's %.3g MiB of "
                 "global memory",
-                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(Bvh4Node)) / mib,
+                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(BvhNode)) / mib,
                 double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
                 double((bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint)) / mib,
                 double(cl.device.global_mem) / mib);
@@ -84,20 +84,20 @@ void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uin
   cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
 }
 
-DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh4* built) {
-  Bvh4 own;
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh* built) {
+  Bvh own;
   if (!built) {
     EmbreeDevice embree;
-    own = build_bvh4(embree, scene, quality);
+    own = build_bvh(embree, scene, quality);
   }
-  const Bvh4& bvh = built ? *built : own;
+  const Bvh& bvh = built ? *built : own;
   DeviceGeometry g;
   g.build_ms = built ? 0.0 : bvh.build_ms;
   g.flatten_ms = built ? 0.0 : bvh.flatten_ms;
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
-  g.bytes = bvh.nodes.size() * sizeof(Bvh4Node) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
+  g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
             (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
             scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
@@ -110,7 +110,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.triangle_slots = upload_buffer(cl, bvh.triangle_slots, "triangle slots");
   g.sphere_slots = upload_buffer(cl, bvh.sphere_slots, "sphere slots");
   // Every kind's buffer but those the leaves hold (leaf_holds_kind): the kernels read their leaf copies
-  // (kernels/bvh4.h: triangle_at, sphere_at).
+  // (kernels/bvh.h: triangle_at, sphere_at).
 #define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) \
   if (!leaf_holds_kind(PRIM_##KIND)) g.field = upload_buffer(cl, scene.field, what);
   RT_PRIM_KINDS(UPLOAD_KIND)

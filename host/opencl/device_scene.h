@@ -1,13 +1,13 @@
 // device_scene.h: what every OpenCL user of a scene needs: the selected device with its context and
 // profiling queue, buffers uploaded from host vectors, and the scene's geometry on the device (the BVH
-// built by build_bvh4 and the primitives), ready to bind as the kernels' SCENE_GEOMETRY_PARAMS.
+// built by build_bvh and the primitives), ready to bind as the kernels' SCENE_GEOMETRY_PARAMS.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "bvh/bvh4_build.h"
-#include "kernels/bvh4.h"
+#include "bvh/bvh_build.h"
+#include "kernels/bvh.h"
 #include "kernels/surface.h"
 #include "opencl/opencl.h"
 
@@ -38,7 +38,7 @@ cl::Buffer upload_buffer(OpenClSession& cl, const std::vector<T>& v, const char*
   return b;
 }
 
-// The members of SceneGeometry (kernels/bvh4.h: SCENE_GEOMETRY_LIST) on the device: a cl::Buffer for each buffer,
+// The members of SceneGeometry (kernels/bvh.h: SCENE_GEOMETRY_LIST) on the device: a cl::Buffer for each buffer,
 // one per primitive kind among them; sdf_counters is zeroed at upload (kernels/types.h: COUNTER_SDF_*).
 #define DEVICE_GEOMETRY_BUFFER(type, name) cl::Buffer name;
 #define DEVICE_GEOMETRY_VALUE(type, name) type name = 0;
@@ -48,7 +48,7 @@ struct DeviceGeometry {
   int bvh_depth = 0;
   double build_ms = 0.0, flatten_ms = 0.0, upload_ms = 0.0;
   size_t bytes = 0;  // device memory of the geometry
-  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh4.h) of k from argument index `first` on; returns the
+  // Sets the SCENE_GEOMETRY_PARAMS arguments (kernels/bvh.h) of k from argument index `first` on; returns the
   // index of the argument after them.
   cl_uint set_args(cl::Kernel& k, cl_uint first) const;
 };
@@ -71,8 +71,7 @@ DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, con
 // Builds the BVH (unless `built` gives one already built for the scene: several devices of one render share it) and
 // uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size if they exceed the
 // device's global memory or one of them its largest allocation.
-DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality,
-                               const Bvh4* built = nullptr);
+DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh* built = nullptr);
 
 // Reads the geometry's sphere-tracing counters into c[NUM_SDF_COUNTERS] and zeroes them on the device.
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c);

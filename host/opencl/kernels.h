@@ -67,7 +67,7 @@ struct KernelVariant {
   bool no_auto_vectorize = false;   // -DRT_NO_AUTO_VECTORIZE (kernels/stages.h: TRAVERSAL_KERNEL; Intel's CPU runtime)
   bool count_rays = false;          // -DRT_COUNT_RAYS: the stages keep the --stats counters (kernels/compat.h: COUNT)
   std::string extra;                // appended (benchmarks: a nonce that misses every cache)
-  // Packet kernels exist only in float32 programs with the robust intersection (kernels/bvh4_packet.h).
+  // Packet kernels exist only in float32 programs with the robust intersection (kernels/bvh_packet.h).
   bool has_packets() const { return packets && !double_precision && !naive_intersection; }
 };
 

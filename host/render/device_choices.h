@@ -7,7 +7,7 @@
 namespace raytree {
 
 // How coherent rays (camera rays and their shadow rays) are traced on OpenCL: as the device profile chooses, in
-// packets of 16 per work-item (kernels/bvh4_packet.h), or one ray per work-item like every other ray.
+// packets of 16 per work-item (kernels/bvh_packet.h), or one ray per work-item like every other ray.
 enum class Traversal { profile, packets, single };
 
 struct DeviceChoices {

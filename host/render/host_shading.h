@@ -11,7 +11,7 @@ namespace raytree {
 
 // The scene's primitives as the kernels read them, one buffer per primitive kind (RT_PRIM_KINDS), with the BVH if
 // given (without one, only the Embree traversal can trace; marches are not counted: sdf_counters is 0).
-inline SceneGeometry host_geometry(const Scene& s, const Bvh4* bvh = nullptr) {
+inline SceneGeometry host_geometry(const Scene& s, const Bvh* bvh = nullptr) {
   SceneGeometry g{};
 #define HOST_GEOMETRY_KIND(KIND, name, Type, field, feature, bounded, what) g.field = s.field.data();
   RT_PRIM_KINDS(HOST_GEOMETRY_KIND)

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 #include "render/device_choices.h"
 #include "scene/scene.h"
 

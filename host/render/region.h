@@ -1,7 +1,7 @@
 // region.h: rendering part of an image (`raytree render --region`, `--tile I/N`). A region render has the camera of
 // the whole image and gives each of its pixels exactly the value the whole render gives it: every random number is
 // keyed on the pixel's index in the whole image (kernels/random.h), a closest hit does not depend on which rays share
-// a packet (kernels/bvh4.h: hit_is_closer), and a pixel's sum does not depend on where batches fall (the wavefront
+// a packet (kernels/bvh.h: hit_is_closer), and a pixel's sum does not depend on where batches fall (the wavefront
 // splits its chunks between pixels). What a pixel reads beyond itself is rendered as a margin around the region and
 // dropped: the samples of its neighbours within a wide filter's radius, and for adaptive supersampling with
 // --aa-neighbours the contrast of its 8 neighbours. Tiles cut the image into N rectangles of about the same estimated

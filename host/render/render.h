@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 #include "render/device_choices.h"
 #include "scene/scene.h"
 
@@ -72,7 +72,7 @@ struct RenderOptions {
   // The pixels to render (render/region.h): empty for the whole image. Each is the same, bit for bit, as in the
   // whole image's render; the image (and G-buffer) holds only them.
   PixelRect region;
-  const Bvh4* bvh =
+  const Bvh* bvh =
       nullptr;  // OpenCL: a BVH already built for the scene at bvh_quality (devices of one render share it)
   // A progressive pass (raytree view): trace only camera sample `sample_index` of each pixel's spp grid, with the
   // ray, weight (1 / spp) and random numbers the whole render gives it, box-filtered. The passes 0 .. spp - 1 of

@@ -47,7 +47,7 @@ void expect_radiance(const ShadowRay& s, float r, float g, float b, const char* 
 TEST(IntersectShadow, SameAnswersOverTheBvhAndOverEmbree) {
   Scene s = two_balls();
   EmbreeDevice device;
-  Bvh4 bvh = build_bvh4(device, s);
+  Bvh bvh = build_bvh(device, s);
   EmbreeScene rtc(device, s);
   struct Traversal {
     const char* name;

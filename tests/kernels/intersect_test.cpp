@@ -1,9 +1,9 @@
-// intersect_test.cpp: the ray/primitive tests of kernels/intersect.h and the traversal of kernels/bvh4.h,
+// intersect_test.cpp: the ray/primitive tests of kernels/intersect.h and the traversal of kernels/bvh.h,
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
-#include "bvh/bvh4_build.h"
-#include "kernels/bvh4.h"
+#include "bvh/bvh_build.h"
+#include "kernels/bvh.h"
 #include "render/host_shading.h"
 #include "test_util.h"
 
@@ -92,8 +92,8 @@ TEST(Intersect, OffsetRayLeavesTheSurfaceAtAnyScale) {
   }
 }
 
-// The flattened Bvh4 finds the same closest hit as testing every primitive.
-TEST(Bvh4, TraversalMatchesBruteForce) {
+// The flattened Bvh finds the same closest hit as testing every primitive.
+TEST(Bvh, TraversalMatchesBruteForce) {
   Scene s;
   uint m = test::add_material(s, default_material(), "m");
   unsigned seed = 1;
@@ -106,12 +106,12 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
   }
   EmbreeDevice dev;
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
-    Bvh4 bvh = build_bvh4(dev, s, q);
+    Bvh bvh = build_bvh(dev, s, q);
     SceneGeometry g = host_geometry(s, &bvh);
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
-      Hit hit = intersect_bvh4(g, ray, 0);
+      Hit hit = intersect_bvh(g, ray, 0);
       float best = INFINITY;
       uint best_ref = PRIM_NONE;
       for (uint i = 0; i < s.triangles.size() + s.spheres.size(); ++i) {
@@ -126,23 +126,23 @@ TEST(Bvh4, TraversalMatchesBruteForce) {
       if (best_ref != PRIM_NONE) {
         EXPECT_EQ(hit.t, best);
       }
-      Hit any = intersect_bvh4(g, ray, 1);
+      Hit any = intersect_bvh(g, ray, 1);
       EXPECT_EQ(any.prim == PRIM_NONE, best_ref == PRIM_NONE);
     }
   }
 }
 
-TEST(Bvh4, RaysWithNanOrInfinityAreMisses) {
+TEST(Bvh, RaysWithNanOrInfinityAreMisses) {
   Scene s;
   test::add_sphere(s, {0, 0, 0}, 1.0f, test::add_material(s, default_material(), "m"));
   EmbreeDevice dev;
-  Bvh4 bvh = build_bvh4(dev, s);
+  Bvh bvh = build_bvh(dev, s);
   SceneGeometry g = host_geometry(s, &bvh);
   float nan = std::nanf("");
-  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_EQ(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, 0, INFINITY)}, 0).prim, PRIM_NONE);
-  EXPECT_NE(intersect_bvh4(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh(g, Ray{make_float4(0, 0, 5, 0), make_float4(nan, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh(g, Ray{make_float4(INFINITY, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_EQ(intersect_bvh(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, 0, INFINITY)}, 0).prim, PRIM_NONE);
+  EXPECT_NE(intersect_bvh(g, Ray{make_float4(0, 0, 5, 0), make_float4(0, 0, -1, INFINITY)}, 0).prim, PRIM_NONE);
 }
 
 }  // namespace

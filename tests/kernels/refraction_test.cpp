@@ -2,7 +2,7 @@
 // analytic answers (kernels/refraction.h, kernels/ray_tree.h, kernels/shade.h), on the host.
 #include <gtest/gtest.h>
 
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 #include "kernels/shade.h"
 #include "render/host_shading.h"
 #include "test_util.h"
@@ -94,17 +94,17 @@ struct TreeStep {
 
 struct HostTracer {
   Scene scene;
-  Bvh4 bvh;
+  Bvh bvh;
   uint counters[NUM_COUNTERS] = {};
 
   void build() {
     EmbreeDevice dev;
-    bvh = build_bvh4(dev, scene);
+    bvh = build_bvh(dev, scene);
   }
   SceneGeometry geometry() const { return host_geometry(scene, &bvh); }
   TreeStep step(Ray ray, PathState path, MediumStack medium = air_medium()) {
     TreeStep s;
-    s.hit = intersect_bvh4(geometry(), ray, 0);
+    s.hit = intersect_bvh(geometry(), ray, 0);
     ShadowRay shadow[1];
     SceneConstants sc = scene_constants(scene);
     sc.max_depth = 16;

@@ -21,7 +21,7 @@ TEST(EmbreeScene, SdfObjectIsTracedAndCountedAsTheKernelsDo) {
   s.object_names.push_back("ball");
   append_sdf_object(s, ball, test::add_material(s, default_material(), "m"), 0, SdfSettings{});
   EmbreeDevice device;
-  Bvh4 bvh = build_bvh4(device, s);
+  Bvh bvh = build_bvh(device, s);
   EmbreeScene rtc(device, s);
   uint kernel_counts[NUM_SDF_COUNTERS] = {}, embree_counts[NUM_SDF_COUNTERS] = {};
   SceneGeometry g = host_geometry(s, &bvh);
@@ -36,7 +36,7 @@ TEST(EmbreeScene, SdfObjectIsTracedAndCountedAsTheKernelsDo) {
                                : 0.35f * glm::vec3(u(rng), u(rng), u(rng));
     if (glm::length(aim - o) < 1.0f) continue;
     Ray ray{to_float4(o, 0.0f), to_float4(glm::normalize(aim - o), INFINITY)};
-    Hit k = intersect_bvh4(g, ray, 0);
+    Hit k = intersect_bvh(g, ray, 0);
     Hit e = rtc.intersect(ray, 0, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT, embree_counts);
     ASSERT_EQ(k.prim, e.prim) << "ray " << i;
     if (k.prim != PRIM_NONE) {

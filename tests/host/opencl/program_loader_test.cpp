@@ -16,7 +16,7 @@ TEST(ProgramLoader, ExpandsIncludesOnceWithLineMarkers) {
   std::string src = loader.expand("intersect_closest.cl");
   EXPECT_NE(src.find("#pragma OPENCL FP_CONTRACT OFF"), std::string::npos);
   EXPECT_NE(src.find("#line 1 \"types.h\""), std::string::npos);
-  EXPECT_NE(src.find("#line 1 \"bvh4.h\""), std::string::npos);
+  EXPECT_NE(src.find("#line 1 \"bvh.h\""), std::string::npos);
   EXPECT_EQ(src.find("#include \""), std::string::npos);
   EXPECT_EQ(src.find("#line 1 \"compat.h\""), src.rfind("#line 1 \"compat.h\""));  // included once
 }

@@ -22,7 +22,7 @@ struct Backend {
   const char* backend;
   bool double_precision;
   bool embree_watertight;
-  bool packets;  // OpenCL: consecutive rays in packets (kernels/bvh4_packet.h)
+  bool packets;  // OpenCL: consecutive rays in packets (kernels/bvh_packet.h)
 };
 const Backend kBackends[] = {{"opencl-float32", "opencl", false, false, false},
                              {"opencl-float32-packets", "opencl", false, false, true},

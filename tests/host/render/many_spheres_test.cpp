@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "embree/render_embree.h"
-#include "kernels/bvh4.h"
+#include "kernels/bvh.h"
 #include "opencl/render_opencl.h"
 #include "test_util.h"
 
@@ -60,14 +60,14 @@ TEST(ManySpheres, TheBvhHoldsEverySphereOnceWithinTheTraversalStack) {
   Scene s = many_spheres_scene();
   ASSERT_EQ(s.spheres.size(), 100000u);
   EmbreeDevice device;
-  Bvh4 bvh = build_bvh4(device, s);
+  Bvh bvh = build_bvh(device, s);
   ASSERT_EQ(bvh.prim_refs.size(), s.spheres.size());  // medium quality: no spatial splits, so no duplicates
   std::vector<uint> refs = bvh.prim_refs;
   std::sort(refs.begin(), refs.end());
   std::vector<uint> expected(s.spheres.size());
   std::iota(expected.begin(), expected.end(), prim_ref(PRIM_SPHERE, 0u));
   EXPECT_EQ(refs, expected);
-  EXPECT_LE(bvh.depth, BVH4_MAX_DEPTH);
+  EXPECT_LE(bvh.depth, BVH_MAX_DEPTH);
   std::cout << "100000 spheres: " << bvh.nodes.size() << " BVH nodes, depth " << bvh.depth << "\n";
 }
 

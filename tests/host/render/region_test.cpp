@@ -168,7 +168,7 @@ TEST(Region, ChunksEndBetweenPixels) {
   }
 }
 
-// A closest hit is the smallest (distance, primitive) pair (kernels/bvh4.h: hit_is_closer), so packets and single
+// A closest hit is the smallest (distance, primitive) pair (kernels/bvh.h: hit_is_closer), so packets and single
 // rays shade the same primitive even on exact ties: the same image, bit for bit.
 TEST(Region, PacketsAndSingleRaysGiveTheSameImage) {
   for (const char* name : {"cornell.json", "teapot.json", "whitted.json", "gltf/Box/Box.glb"}) {

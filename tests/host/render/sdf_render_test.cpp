@@ -95,7 +95,7 @@ TEST(SdfRender, ShowcaseMatchesBetweenBackendsAndCountsMarchesAlike) {
   EXPECT_LE(share, 0.001);  // the metric of Parity.OpenClMatchesEmbreeOnEveryScene
   ASSERT_GT(sc.sdf_marches, 0u);
   // Marches depend on the traversal order (a closer hit found first shortens later rays): Embree's BVH and the
-  // kernels' Bvh4 visit the same primitives in different orders, and measure 3% apart here.
+  // kernels' Bvh visit the same primitives in different orders, and measure 3% apart here.
   EXPECT_NEAR(double(sc.sdf_marches), double(se.sdf_marches), 0.1 * double(se.sdf_marches));
   EXPECT_NEAR(double(sc.sdf_steps), double(se.sdf_steps), 0.1 * double(se.sdf_steps));
   EXPECT_LE(sc.sdf_max_steps, uint(SDF_MAX_STEPS));

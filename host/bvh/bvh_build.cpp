@@ -1,15 +1,15 @@
-// bvh4_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
+// bvh_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
 // callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
-// Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a depth-first flatten into Bvh4Node /
+// Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a depth-first flatten into BvhNode /
 // prim_refs, each leaf folded into its parent's child reference.
-#include "bvh/bvh4_build.h"
+#include "bvh/bvh_build.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 
-#include "kernels/bvh4.h"
+#include "kernels/bvh.h"
 #include "util/errors.h"
 
 namespace raytree {
@@ -83,29 +83,29 @@ std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
   return prims;
 }
 
-void set_child_bounds(Bvh4Node& dst, int c, const RTCBounds& b) {
+void set_child_bounds(BvhNode& dst, int c, const RTCBounds& b) {
   dst.lo_x[c] = b.lower_x, dst.lo_y[c] = b.lower_y, dst.lo_z[c] = b.lower_z;
   dst.hi_x[c] = b.upper_x, dst.hi_y[c] = b.upper_y, dst.hi_z[c] = b.upper_z;
 }
 
 struct Flattener {
-  Bvh4& out;
+  Bvh& out;
   // A child reference to the subtree n (a leaf: its references appended to prim_refs).
   uint reference(const BuildNode* n, int depth) {
     out.depth = std::max(out.depth, depth);
     if (!n->leaf) return node(static_cast<const InnerNode*>(n), depth);
     auto* leaf = static_cast<const LeafNode*>(n);
-    if (leaf->count == 0 || leaf->count > BVH4_MAX_LEAF)
+    if (leaf->count == 0 || leaf->count > BVH_MAX_LEAF)
       throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
     uint first = uint(out.prim_refs.size());
-    if (first + leaf->count > BVH4_FIRST_MASK)
-      throw RuntimeError("too many BVH primitive references for the Bvh4 layout");
+    if (first + leaf->count > BVH_FIRST_MASK)
+      throw RuntimeError("too many BVH primitive references for the Bvh layout");
     out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
-    return BVH4_LEAF | ((leaf->count - 1) << BVH4_COUNT_SHIFT) | first;
+    return BVH_LEAF | ((leaf->count - 1) << BVH_COUNT_SHIFT) | first;
   }
   uint node(const InnerNode* n, int depth) {
     uint index = uint(out.nodes.size());
-    out.nodes.push_back(Bvh4Node{});
+    out.nodes.push_back(BvhNode{});
     for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[index].child[c] = NO_INDEX;
     for (unsigned c = 0; c < n->count; ++c) {
       uint child = reference(n->children[c], depth + 1);
@@ -120,7 +120,7 @@ struct Flattener {
       node(static_cast<const InnerNode*>(n), 0);
       return;
     }
-    out.nodes.push_back(Bvh4Node{});
+    out.nodes.push_back(BvhNode{});
     for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[0].child[c] = NO_INDEX;
     uint leaf = reference(n, 1);
     out.nodes[0].child[0] = leaf;
@@ -130,7 +130,7 @@ struct Flattener {
 
 // prim_refs in leaf order with each triangle and sphere copied beside its reference (kernels/types.h: LeafPrim), and
 // where each one's copy is (with spatial splits a primitive is in several leaves: its first).
-void leaf_prims(const Scene& scene, Bvh4& out) {
+void leaf_prims(const Scene& scene, Bvh& out) {
   out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
   out.triangle_slots.assign(scene.triangles.size(), NO_INDEX);
   out.sphere_slots.assign(scene.spheres.size(), NO_INDEX);
@@ -161,8 +161,8 @@ RTCBounds root_bounds(const std::vector<RTCBuildPrimitive>& prims) {
 
 }  // namespace
 
-Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality) {
-  Bvh4 out;
+Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quality) {
+  Bvh out;
   auto t0 = std::chrono::steady_clock::now();
   std::vector<RTCBuildPrimitive> prims = scene_primitives(scene);
   if (prims.empty()) return out;
@@ -178,7 +178,7 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
                       : quality == BuildQuality::high ? RTC_BUILD_QUALITY_HIGH
                                                       : RTC_BUILD_QUALITY_MEDIUM;
   args.maxBranchingFactor = BVH_WIDTH;
-  args.maxDepth = BVH4_MAX_DEPTH - 8;  // Embree's large leaves (over maxLeafSize at the depth limit) add up to 8
+  args.maxDepth = BVH_MAX_DEPTH - 8;  // Embree's large leaves (over maxLeafSize at the depth limit) add up to 8
   args.sahBlockSize = 1;
   args.minLeafSize = 1;
   args.maxLeafSize = 4;
@@ -207,7 +207,7 @@ Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality qua
   out.nodes.reserve(count / 2 + 1);
   Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
   rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
-  if (out.depth > BVH4_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
+  if (out.depth > BVH_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
   leaf_prims(scene, out);
   auto t2 = std::chrono::steady_clock::now();
   out.build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();

@@ -1,4 +1,4 @@
-// bvh4_build.h: the "Bvh4" layout (kernels/types.h: Bvh4Node) built with Embree's rtcBuildBVH (SAH) over
+// bvh_build.h: the "Bvh" layout (kernels/types.h: BvhNode) built with Embree's rtcBuildBVH (SAH) over
 // every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
 // tested beside the BVH), up to eight children per node (maxBranchingFactor BVH_WIDTH), then flattened depth-first into
 // plain arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
@@ -23,8 +23,8 @@ inline BuildQuality parse_build_quality(const std::string& name) {
   return name == "low" ? BuildQuality::low : name == "high" ? BuildQuality::high : BuildQuality::medium;
 }
 
-struct Bvh4 {
-  std::vector<Bvh4Node> nodes;  // nodes[0] is the root; empty for a scene without bounded primitives
+struct Bvh {
+  std::vector<BvhNode> nodes;   // nodes[0] is the root; empty for a scene without bounded primitives
   std::vector<uint> prim_refs;  // prim_ref(kind, index), referenced by leaves
   std::vector<LeafPrim>
       leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's or sphere's copy
@@ -35,6 +35,6 @@ struct Bvh4 {
   double build_ms = 0.0, flatten_ms = 0.0;
 };
 
-Bvh4 build_bvh4(const EmbreeDevice& device, const Scene& scene, BuildQuality quality = BuildQuality::medium);
+Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quality = BuildQuality::medium);
 
 }  // namespace raytree

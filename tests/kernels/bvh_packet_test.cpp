@@ -1,5 +1,5 @@
-// bvh4_packet_test.cpp: the packet traversal of kernels/bvh4_packet.h (on the OpenCL device, through
-// cast_rays_packet) against the one-ray traversal of kernels/bvh4.h (cast_rays) on every shipped scene:
+// bvh_packet_test.cpp: the packet traversal of kernels/bvh_packet.h (on the OpenCL device, through
+// cast_rays_packet) against the one-ray traversal of kernels/bvh.h (cast_rays) on every shipped scene:
 // coherent camera packets, packets whose lanes point every way (several watertight axis permutations in one
 // packet), partial packets and any-hit rays. The metric: each ray's hit or miss is the same, with the same t
 // bit for bit; on a different primitive only at an exact tie of t.
@@ -49,7 +49,7 @@ void expect_same_hits(const std::vector<Hit>& one, const std::vector<Hit>& packe
   std::cout << what << ": " << hits << " of " << one.size() << " rays hit, the same in packets\n";
 }
 
-TEST(Bvh4Packet, SameHitsAsOneRayAtATimeOnEveryShippedScene) {
+TEST(BvhPacket, SameHitsAsOneRayAtATimeOnEveryShippedScene) {
   std::string fault = known_fault_allowed() ? "" : known_driver_fault(select_device(""), 0, false, true);
   if (!fault.empty()) GTEST_SKIP() << "skipped: packets refused on this device: " << fault;
   for (const std::string& path : test::scene_files()) {

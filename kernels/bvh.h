@@ -1,30 +1,30 @@
-/* bvh4.h: the scene's geometry as the kernels read it (SceneGeometry), and closest-hit and any-hit traversal of one
- * ray through the "Bvh4" layout (types.h: Bvh4Node), plus the infinite planes that live beside it, and intersect_prim,
- * the one per-primitive test every leaf calls (bvh4_packet.h's packets and the Embree path's user geometries too).
+/* bvh.h: the scene's geometry as the kernels read it (SceneGeometry), and closest-hit and any-hit traversal of one
+ * ray through the "Bvh" layout (types.h: BvhNode), plus the infinite planes that live beside it, and intersect_prim,
+ * the one per-primitive test every leaf calls (bvh_packet.h's packets and the Embree path's user geometries too).
  * Stages trace with scene_intersect, under which the host may put Embree.
  * Iterative, with a fixed-size private stack: an inner node replaces itself by at most BVH_WIDTH children, and the
- * host builder refuses a tree deeper than BVH4_MAX_DEPTH, so the stack cannot overflow. The BVH_WIDTH (8) child boxes
+ * host builder refuses a tree deeper than BVH_MAX_DEPTH, so the stack cannot overflow. The BVH_WIDTH (8) child boxes
  * of a node are tested at once with the slab test of intersect.h's ray_box in float8 lanes (one AVX register; the same
  * operations in the same order, so the same answers; the host runs them lane by lane). Rays with non-finite or zero
  * directions are answered as misses before any node is touched.
  *
  * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
  * primitives are hit at exactly the same distance (a shared edge, coplanar faces), the smaller reference wins,
- * whatever order the tree is walked in, so one ray gets the same hit alone, in any packet (bvh4_packet.h), in a render
+ * whatever order the tree is walked in, so one ray gets the same hit alone, in any packet (bvh_packet.h), in a render
  * of the whole image or of a region of it. */
-#ifndef RAYTREE_BVH4_H
-#define RAYTREE_BVH4_H
+#ifndef RAYTREE_BVH_H
+#define RAYTREE_BVH_H
 
 #include "params.h"
 #include "sdf.h"
 #include "stages.h"
 
 /* An 8-wide tree is about half as deep as a 4-wide one (the dragon: 10 levels against 15); the builder stops
- * splitting 8 levels above this (bvh4_build.cpp). */
-#define BVH4_MAX_DEPTH 24
-#define BVH4_STACK_SIZE ((BVH_WIDTH - 1) * BVH4_MAX_DEPTH + 1)
+ * splitting 8 levels above this (bvh_build.cpp). */
+#define BVH_MAX_DEPTH 24
+#define BVH_STACK_SIZE ((BVH_WIDTH - 1) * BVH_MAX_DEPTH + 1)
 #if BVH_WIDTH != 8
-#error "bvh4.h and bvh4_packet.h test a node's children in one float8 (vload8, lanes s0 to s7)"
+#error "bvh.h and bvh_packet.h test a node's children in one float8 (vload8, lanes s0 to s7)"
 #endif
 
 /* The members of SceneGeometry, written once, in the order of the kernels' parameters: a parameter list of
@@ -33,7 +33,7 @@
  * (host/opencl/device_scene.h: DeviceGeometry) are all made from it, so they cannot disagree. */
 /* clang-format off */
 #define SCENE_GEOMETRY_LIST(VALUE, BUFFER, KIND)                                                           \
-  BUFFER(const Bvh4Node, nodes)                                                                            \
+  BUFFER(const BvhNode, nodes)                                                                            \
   VALUE(uint, num_nodes)                                                                                   \
   BUFFER(const LeafPrim, leaf_prims)                                                                       \
   BUFFER(const uint, triangle_slots) /* triangle i's copy is leaf_prims[triangle_slots[i]]; null: triangles[i] */ \
@@ -165,10 +165,10 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
   return found;
 }
 
-INLINE uint bvh4_child(GLOBAL const Bvh4Node* n, int c) { return n->child[c]; }
-INLINE uint bvh4_leaf_first(uint ref) { return ref & BVH4_FIRST_MASK; }
-INLINE uint bvh4_leaf_count(uint ref) { return ((ref >> BVH4_COUNT_SHIFT) & 7u) + 1u; }
-INLINE int bvh4_is_leaf(uint ref) { return (ref & BVH4_LEAF) != 0u; }
+INLINE uint bvh_child(GLOBAL const BvhNode* n, int c) { return n->child[c]; }
+INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }
+INLINE uint bvh_leaf_count(uint ref) { return ((ref >> BVH_COUNT_SHIFT) & 7u) + 1u; }
+INLINE int bvh_is_leaf(uint ref) { return (ref & BVH_LEAF) != 0u; }
 
 #ifdef __OPENCL_C_VERSION__
 #ifdef RT_DOUBLE
@@ -182,7 +182,7 @@ typedef float8 realw;
 
 /* Entry distances of the ray into the child boxes; a child whose box the ray misses within
  * [tmin, tmax] (or an empty slot) gets +infinity. */
-INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
+INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, real tmin, real tmax) {
   realw t0x = (load_realw(n->lo_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
   realw t1x = (load_realw(n->hi_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
   realw t0y = (load_realw(n->lo_y) - splat_realw(o.y)) * splat_realw(inv_d.y);
@@ -209,7 +209,7 @@ INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, 
 typedef struct realw {
   real s[BVH_WIDTH];
 } realw;
-INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, real tmin, real tmax) {
+INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, real tmin, real tmax) {
   realw e;
   for (int c = 0; c < BVH_WIDTH; ++c) {
     real t0x = (n->lo_x[c] - o.x) * inv_d.x, t1x = (n->hi_x[c] - o.x) * inv_d.x;
@@ -232,7 +232,7 @@ INLINE realw bvh4_child_entries(GLOBAL const Bvh4Node* n, real3 o, real3 inv_d, 
 /* Pushes the children the ray enters, farthest first, so the nearest is popped next; in child order for any-hit
  * rays, which stop at any hit and gain nothing from the order. The entries go onto the stack in reverse child order
  * and the pushed run is then sorted in place (stable insertion sort, descending distance). */
-INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, realw e, uint* stack, real* dist, int top, int any_hit) {
+INLINE int bvh_push_children(GLOBAL const BvhNode* n, realw e, uint* stack, real* dist, int top, int any_hit) {
   real inf = (real)RT_INFINITY;
   int base = top;
 #define BVH_PUSH_(c)                                                                     \
@@ -261,11 +261,11 @@ INLINE int bvh4_push_children(GLOBAL const Bvh4Node* n, realw e, uint* stack, re
 
 /* Traverses the subtree at reference `root` (an inner node or a leaf); on hits inside [tmin, *tmax] updates
  * *tmax and *hit. Returns 1 if any_hit and something was hit. */
-INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv_d, real tmin, real* tmax, Hit* hit,
-                         int any_hit) {
+INLINE int bvh_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv_d, real tmin, real* tmax, Hit* hit,
+                        int any_hit) {
   TriangleRay s = triangle_ray(d);
-  uint stack[BVH4_STACK_SIZE];
-  real dist[BVH4_STACK_SIZE];
+  uint stack[BVH_STACK_SIZE];
+  real dist[BVH_STACK_SIZE];
   int top = 0;
   stack[top] = root;
   dist[top++] = tmin;
@@ -273,12 +273,12 @@ INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv
     --top;
     if (dist[top] > *tmax) continue; /* entered beyond the closest hit so far */
     uint ref = stack[top];
-    if (!bvh4_is_leaf(ref)) {
-      GLOBAL const Bvh4Node* n = &g.nodes[ref];
-      top = bvh4_push_children(n, bvh4_child_entries(n, o, inv_d, tmin, *tmax), stack, dist, top, any_hit);
+    if (!bvh_is_leaf(ref)) {
+      GLOBAL const BvhNode* n = &g.nodes[ref];
+      top = bvh_push_children(n, bvh_child_entries(n, o, inv_d, tmin, *tmax), stack, dist, top, any_hit);
       continue;
     }
-    uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+    uint first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
     for (uint i = 0; i < count; ++i)
       if (intersect_leaf_prim(g, &g.leaf_prims[first + i], o, d, s, tmin, tmax, hit) && any_hit) return 1;
   }
@@ -286,7 +286,7 @@ INLINE int bvh4_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv
 }
 
 /* Traverses the BVH and the planes. any_hit: stop at the first hit (shadow rays). */
-INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
+INLINE Hit intersect_bvh(SceneGeometry g, Ray ray, int any_hit) {
   Hit hit;
   hit.t = ray.dir.w;
   hit.prim = PRIM_NONE;
@@ -296,7 +296,7 @@ INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
   /* Hits are reported in float: a hit beyond the largest float (a float64 build can find one) is a miss. */
   real tmin = ray.org.w, tmax = fmin((real)ray.dir.w, (real)FLT_MAX);
   if (intersect_planes(g, o, d, tmin, &tmax, &hit, any_hit) && any_hit) return hit;
-  if (g.num_nodes != 0) bvh4_traverse(g, 0, o, d, safe_inverse3(d), tmin, &tmax, &hit, any_hit);
+  if (g.num_nodes != 0) bvh_traverse(g, 0, o, d, safe_inverse3(d), tmin, &tmax, &hit, any_hit);
   return hit;
 }
 
@@ -304,7 +304,7 @@ INLINE Hit intersect_bvh4(SceneGeometry g, Ray ray, int any_hit) {
  * the BVH, or on the host the traversal the geometry carries (SceneGeometry.traversal: Embree). */
 INLINE Hit scene_intersect(SceneGeometry g, Ray ray, int any_hit) {
   HOST_ONLY(if (g.traversal) return g.traversal(g.traversal_scene, &g, ray, any_hit);)
-  return intersect_bvh4(g, ray, any_hit);
+  return intersect_bvh(g, ray, any_hit);
 }
 
-#endif /* RAYTREE_BVH4_H */
+#endif /* RAYTREE_BVH_H */

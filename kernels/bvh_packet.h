@@ -1,21 +1,21 @@
-/* bvh4_packet.h: closest-hit and any-hit traversal of a packet of PACKET_SIZE coherent rays through the
- * "Bvh4" layout, one ray per float16 lane (OpenCL C, float32 only: PoCL runs each work-item as scalar code,
+/* bvh_packet.h: closest-hit and any-hit traversal of a packet of PACKET_SIZE coherent rays through the
+ * "Bvh" layout, one ray per float16 lane (OpenCL C, float32 only: PoCL runs each work-item as scalar code,
  * so the SIMD has to be written out). The packet shares one stack whose entries carry the lanes that entered
  * the box: a child is visited when one of its lanes enters it, nearest entry first; a child entered beyond
  * every such lane's closest hit is skipped; any-hit packets stop when every lane has hit. A subtree that
- * fewer than PACKET_MIN_LANES lanes reach is traced by each of them alone (bvh4.h: bvh4_traverse), as
+ * fewer than PACKET_MIN_LANES lanes reach is traced by each of them alone (bvh.h: bvh_traverse), as
  * Embree's hybrid traversal does: packets pay only while their rays stay together.
  *
- * Every lane finds the closest hit intersect_bvh4 finds for its ray alone, distance and primitive (an exact tie goes to
- * the smaller reference, bvh4.h: hit_is_closer, whatever the visiting order): the slab test is ray_box's and the
+ * Every lane finds the closest hit intersect_bvh finds for its ray alone, distance and primitive (an exact tie goes to
+ * the smaller reference, bvh.h: hit_is_closer, whatever the visiting order): the slab test is ray_box's and the
  * triangle test is ray_triangle's (watertight), operation for operation, in lanes. The watertight test permutes the
  * axes by each ray's dominant direction; the packet runs it once per permutation present among its live
  * lanes (almost always one), each lane taking the run of its own permutation. Other primitive kinds go lane
  * by lane through intersect_prim, the one per-primitive dispatch. Rays that ray_is_valid refuses are misses. */
-#ifndef RAYTREE_BVH4_PACKET_H
-#define RAYTREE_BVH4_PACKET_H
+#ifndef RAYTREE_BVH_PACKET_H
+#define RAYTREE_BVH_PACKET_H
 
-#include "bvh4.h"
+#include "bvh.h"
 
 /* Packets exist in float32 kernels with the robust (watertight) triangle test only, and not in builds for a device
  * that traces single rays (-DRT_NO_PACKETS, the device profile's choice: smaller programs): RT_PACKETS says so. */
@@ -184,7 +184,7 @@ INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Tria
     int key = (int)(31 - clz(keys & (0u - keys))); /* the lowest set bit */
     float16 u, v, t;
     int16 m = packet_triangle_axes(p, lanes & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
-    m &= (t < p->tmax) | ((uint16)(ref) < p->prim); /* bvh4.h: hit_is_closer */
+    m &= (t < p->tmax) | ((uint16)(ref) < p->prim); /* bvh.h: hit_is_closer */
     if (!any(m)) continue;
     p->tmax = select(p->tmax, t, m);
     p->t = select(p->t, t, m);
@@ -229,8 +229,8 @@ INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOB
   return packet_prim_by_lane(g, p, lanes, ref);
 }
 
-INLINE float3 bvh4_lo(GLOBAL const Bvh4Node* n, int c) { return (float3)(n->lo_x[c], n->lo_y[c], n->lo_z[c]); }
-INLINE float3 bvh4_hi(GLOBAL const Bvh4Node* n, int c) { return (float3)(n->hi_x[c], n->hi_y[c], n->hi_z[c]); }
+INLINE float3 bvh_lo(GLOBAL const BvhNode* n, int c) { return (float3)(n->lo_x[c], n->lo_y[c], n->lo_z[c]); }
+INLINE float3 bvh_hi(GLOBAL const BvhNode* n, int c) { return (float3)(n->hi_x[c], n->hi_y[c], n->hi_z[c]); }
 
 /* The interval [lo, hi] of (b - o) * inv over o in [o_lo, o_hi] and inv in [i_lo, i_hi], as floats: the extremes of
  * a product lie at the corners, and rounding is monotonic, so every lane's own rounded (b - o) * inv lies inside. */
@@ -245,7 +245,7 @@ INLINE void slab_interval(float8 b, float o_lo, float o_hi, float i_lo, float i_
  * packet's intervals (Packet: o_lo ...), lower bounds for the entry and upper bounds for the exit, every operation
  * monotonic, so a child it rules out is one that packet_box would find no lane entering. tmax_hi: the largest tmax
  * among the lanes. One float8 pass over all eight boxes, where packet_box takes one float16 pass per box. */
-INLINE int8 packet_children_entered(const Packet* p, GLOBAL const Bvh4Node* n, float tmax_hi) {
+INLINE int8 packet_children_entered(const Packet* p, GLOBAL const BvhNode* n, float tmax_hi) {
   float8 t0x_lo, t0x_hi, t1x_lo, t1x_hi, t0y_lo, t0y_hi, t1y_lo, t1y_hi, t0z_lo, t0z_hi, t1z_lo, t1z_hi;
   slab_interval(vload8(0, n->lo_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t0x_lo, &t0x_hi);
   slab_interval(vload8(0, n->hi_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t1x_lo, &t1x_hi);
@@ -263,7 +263,7 @@ INLINE int8 packet_children_entered(const Packet* p, GLOBAL const Bvh4Node* n, f
 
 /* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest
  * entry of a lane) first; in child order for any-hit rays, which stop at any hit. */
-INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4Node* n, float tmax_hi, uint* stack,
+INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const BvhNode* n, float tmax_hi, uint* stack,
                                 float* dist, uint* bits, int top, int any_hit) {
   float t[BVH_WIDTH];
   uint b[BVH_WIDTH];
@@ -273,7 +273,7 @@ INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4N
   for (int c = 0; c < BVH_WIDTH; ++c) {
     if (!entered[c]) continue;
     float16 entry;
-    int16 m = packet_box(p, bvh4_lo(n, c), bvh4_hi(n, c), &entry) & lanes;
+    int16 m = packet_box(p, bvh_lo(n, c), bvh_hi(n, c), &entry) & lanes;
     if (!any(m)) continue;
     t[c] = hmin16(select((float16)(INFINITY), entry, m));
     b[c] = mask_bits(m);
@@ -282,14 +282,14 @@ INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const Bvh4N
     order[j] = c;
   }
   for (int i = 0; i < hits; ++i) {
-    stack[top] = bvh4_child(n, order[i]);
+    stack[top] = bvh_child(n, order[i]);
     dist[top] = t[order[i]];
     bits[top++] = b[order[i]];
   }
   return top;
 }
 
-/* The subtree at `ref` for each lane of `bits` alone (bvh4_traverse): cheaper than the packet once few lanes
+/* The subtree at `ref` for each lane of `bits` alone (bvh_traverse): cheaper than the packet once few lanes
  * are left in it. Returns the lanes that hit something (any-hit). */
 INLINE int16 packet_lanes_alone(SceneGeometry g, Packet* p, uint ref, uint bits, int any_hit) {
   float f[14][PACKET_SIZE];
@@ -303,8 +303,8 @@ INLINE int16 packet_lanes_alone(SceneGeometry g, Packet* p, uint ref, uint bits,
     Hit h;
     h.t = f[11][k], h.prim = prim[k], h.u = f[12][k], h.v = f[13][k];
     float tmax = f[10][k];
-    if (bvh4_traverse(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), (float3)(f[3][k], f[4][k], f[5][k]),
-                      (float3)(f[6][k], f[7][k], f[8][k]), f[9][k], &tmax, &h, any_hit))
+    if (bvh_traverse(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), (float3)(f[3][k], f[4][k], f[5][k]),
+                     (float3)(f[6][k], f[7][k], f[8][k]), f[9][k], &tmax, &h, any_hit))
       found |= 1u << k;
     f[10][k] = tmax, f[11][k] = h.t, f[12][k] = h.u, f[13][k] = h.v, prim[k] = h.prim;
   }
@@ -316,11 +316,11 @@ INLINE int16 packet_lanes_alone(SceneGeometry g, Packet* p, uint ref, uint bits,
 /* Below this many lanes in a subtree, they go on alone (incoherent rays, or geometry finer than their spacing). */
 #define PACKET_MIN_LANES 8
 
-/* Traces rays[0, n) (n <= PACKET_SIZE) into hits[0, n), as intersect_bvh4 would one by one. */
-INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int any_hit, Hit* hits) {
+/* Traces rays[0, n) (n <= PACKET_SIZE) into hits[0, n), as intersect_bvh would one by one. */
+INLINE void intersect_bvh_packet(SceneGeometry g, const Ray* rays, uint n, int any_hit, Hit* hits) {
   Packet p = packet_load(g, rays, n, any_hit);
-  uint stack[BVH4_STACK_SIZE], bits[BVH4_STACK_SIZE];
-  float dist[BVH4_STACK_SIZE];
+  uint stack[BVH_STACK_SIZE], bits[BVH_STACK_SIZE];
+  float dist[BVH_STACK_SIZE];
   int top = 0;
   if (g.num_nodes != 0 && any(p.live)) {
     stack[top] = 0;
@@ -336,11 +336,11 @@ INLINE void intersect_bvh4_packet(SceneGeometry g, const Ray* rays, uint n, int 
     int16 found;
     if (popcount(lane_bits) < PACKET_MIN_LANES) {
       found = packet_lanes_alone(g, &p, ref, lane_bits, any_hit);
-    } else if (!bvh4_is_leaf(ref)) {
+    } else if (!bvh_is_leaf(ref)) {
       top = packet_push_children(&p, lanes, &g.nodes[ref], tmax_hi, stack, dist, bits, top, any_hit);
       continue;
     } else {
-      uint first = bvh4_leaf_first(ref), count = bvh4_leaf_count(ref);
+      uint first = bvh_leaf_first(ref), count = bvh_leaf_count(ref);
       found = (int16)(0);
       for (uint i = 0; i < count; ++i)
         found |= intersect_prim_packet(g, &p, any_hit ? lanes & ~found : lanes, &g.leaf_prims[first + i]);
@@ -362,9 +362,9 @@ INLINE void intersect_packet_item(SceneGeometry g, GLOBAL const Ray* rays, GLOBA
   Ray r[PACKET_SIZE];
   Hit h[PACKET_SIZE];
   for (uint k = 0; k < n; ++k) r[k] = rays[base + k];
-  intersect_bvh4_packet(g, r, n, any_hit, h);
+  intersect_bvh_packet(g, r, n, any_hit, h);
   for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
 }
 
 #endif /* RT_PACKETS */
-#endif /* RAYTREE_BVH4_PACKET_H */
+#endif /* RAYTREE_BVH_PACKET_H */
