@@ -185,8 +185,12 @@ Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quali
   args.traversalCost = 1.0f;
   // One triangle test costs about half an 8-wide node test here: at 1.0 the dragon's leaves held 1.14 triangles on
   // average and its tree 163k nodes; at 0.5, 1.36 and 109k nodes, 96 instead of 110 B per triangle, and one ray's
-  // traversal 3-9% faster on PoCL (bench/TRAVERSAL.md).
-  args.intersectionCost = 0.5f;
+  // traversal 3-9% faster on PoCL (bench/TRAVERSAL.md). Any other kind costs a node test or more (a sphere in a
+  // packet is tested lane by lane, an SDF object is marched): at 0.5 soft_shadows.json's three spheres shared one
+  // leaf and its packets slowed by a third, so a scene with other bounded kinds keeps 1.0.
+  bool triangles_only = std::all_of(prims.begin(), prims.begin() + count,
+                                    [](const RTCBuildPrimitive& p) { return p.geomID == PRIM_TRIANGLE; });
+  args.intersectionCost = triangles_only ? 0.5f : 1.0f;
   args.bvh = bvh;
   args.primitives = prims.data();
   args.primitiveCount = count;
