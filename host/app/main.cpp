@@ -437,7 +437,7 @@ static void add_render_options(CLI::App* render, RenderArgs& ra) {
           "ray-tree weight cutoff: child rays of a smaller weight are not traced (default: the scene's, else 0.001)")
       ->check(CLI::Range(0.0f, 1.0f));
   render->add_option("--bvh-quality", ra.quality, "low, medium (default) or high")
-      ->check(CLI::IsMember({"low", "medium", "high"}));
+      ->check(CLI::IsMember(build_quality_names()));
   render->add_option("--kernel", ra.kernel, "specialized (default: compiled with only the scene's features) or generic")
       ->check(CLI::IsMember({"specialized", "generic"}));
   render
@@ -644,7 +644,7 @@ int main(int argc, char** argv) {
   bench
       ->add_option("--bvh-quality", bench_quality,
                    "the OpenCL BVH's build quality: low, medium (default: what Embree's robust commit builds) or high")
-      ->check(CLI::IsMember({"low", "medium", "high"}));
+      ->check(CLI::IsMember(build_quality_names()));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

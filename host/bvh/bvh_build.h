@@ -19,6 +19,11 @@ enum class BuildQuality { low, medium, high };  // RTC_BUILD_QUALITY_*; high add
 inline const char* build_quality_name(BuildQuality q) {
   return q == BuildQuality::low ? "low" : q == BuildQuality::high ? "high" : "medium";
 }
+// The command line's choices, from build_quality_name.
+inline std::vector<std::string> build_quality_names() {
+  return {build_quality_name(BuildQuality::low), build_quality_name(BuildQuality::medium),
+          build_quality_name(BuildQuality::high)};
+}
 inline BuildQuality parse_build_quality(const std::string& name) {
   return name == "low" ? BuildQuality::low : name == "high" ? BuildQuality::high : BuildQuality::medium;
 }
