@@ -11,7 +11,10 @@
  * triangle test is ray_triangle's (watertight), operation for operation, in lanes. The watertight test permutes the
  * axes by each ray's dominant direction; the packet runs it once per permutation present among its live
  * lanes (almost always one), each lane taking the run of its own permutation. Other primitive kinds go lane
- * by lane through intersect_prim, the one per-primitive dispatch. Rays that ray_is_valid refuses are misses. */
+ * by lane through intersect_leaf_prim (intersect_prim, the one per-primitive dispatch, for kinds a leaf does not
+ * copy). A node's children are first culled all at once by an interval slab test over the packet's bounds
+ * (packet_children_entered), which rules out only children no lane enters. Rays that ray_is_valid refuses are
+ * misses. */
 #ifndef RAYTREE_BVH_PACKET_H
 #define RAYTREE_BVH_PACKET_H
 
@@ -196,8 +199,8 @@ INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Tria
   return found;
 }
 
-/* intersect_prim for each of the lanes, one by one. */
-INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint ref) {
+/* intersect_leaf_prim for each of the lanes, one by one (a sphere from its leaf entry, as a single ray reads it). */
+INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, GLOBAL const LeafPrim* lp) {
   float f[12][PACKET_SIZE];
   float16 v[12] = {p->ox, p->oy, p->oz, p->dx, p->dy, p->dz, p->tmin, p->tmax, p->t, p->u, p->v, p->t};
   for (int c = 0; c < 12; ++c) vstore16(v[c], 0, f[c]);
@@ -212,7 +215,8 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, uint r
     h.t = f[8][k], h.prim = prim[k], h.u = f[9][k], h.v = f[10][k];
     float tmax = f[7][k];
     float3 d = (float3)(f[3][k], f[4][k], f[5][k]);
-    if (!intersect_prim(g, ref, (float3)(f[0][k], f[1][k], f[2][k]), d, triangle_ray(d), f[6][k], &tmax, &h)) continue;
+    if (!intersect_leaf_prim(g, lp, (float3)(f[0][k], f[1][k], f[2][k]), d, triangle_ray(d), f[6][k], &tmax, &h))
+      continue;
     found[k] = -1;
     f[7][k] = tmax, f[8][k] = h.t, f[9][k] = h.u, f[10][k] = h.v, prim[k] = h.prim;
   }
@@ -226,7 +230,7 @@ INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOB
   uint ref = leaf_prim_ref(lp);
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
     return packet_triangle(p, lanes, ref, &lp->triangle);
-  return packet_prim_by_lane(g, p, lanes, ref);
+  return packet_prim_by_lane(g, p, lanes, lp);
 }
 
 INLINE float3 bvh_lo(GLOBAL const BvhNode* n, int c) { return (float3)(n->lo_x[c], n->lo_y[c], n->lo_z[c]); }
