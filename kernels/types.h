@@ -152,8 +152,8 @@ typedef struct ShadowRay {
  * side (element c of each array is child c, so one float8 operation tests a ray against all of them), and their
  * references. Children fill the slots from 0; a reference is NO_INDEX (no child: its box is all zeros and is never
  * tested), an inner node's index, or a leaf: BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming
- * leaf_prims[first .. first + count) (LeafPrim). Eight lanes, not four: on the dragon the tree has two thirds of the
- * nodes and 10 levels instead of 15, and one ray's traversal on PoCL is 13-24% faster (bench/TRAVERSAL.md). */
+ * leaf_prims[first .. first + count) (LeafPrim). Eight lanes, not four: on the dragon the tree has 10 levels instead
+ * of 15, and one ray's traversal on PoCL is 5-29% faster (bench/TRAVERSAL.md, round three). */
 #define BVH_WIDTH 8
 typedef struct BvhNode {
   float lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];

@@ -184,7 +184,7 @@ Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quali
   args.maxLeafSize = 4;
   args.traversalCost = 1.0f;
   // One triangle test costs about half an 8-wide node test here: at 1.0 the dragon's leaves held 1.14 triangles on
-  // average and its tree 163k nodes; at 0.5, 1.36 and 109k nodes, 96 instead of 110 B per triangle, and one ray's
+  // average and its tree 163k nodes; at 0.5, 1.36 and 109k nodes, 95.8 instead of 110 B per triangle, and one ray's
   // traversal 3-9% faster on PoCL (bench/TRAVERSAL.md). Any other kind costs a node test or more (a sphere in a
   // packet is tested lane by lane, an SDF object is marched): at 0.5 soft_shadows.json's three spheres shared one
   // leaf and its packets slowed by a third, so a scene with other bounded kinds keeps 1.0.
