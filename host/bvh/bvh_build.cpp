@@ -88,6 +88,13 @@ void set_child_bounds(BvhNode& dst, int c, const RTCBounds& b) {
   dst.hi_x[c] = b.upper_x, dst.hi_y[c] = b.upper_y, dst.hi_z[c] = b.upper_z;
 }
 
+// A node with no children yet: every reference NO_INDEX, every box zero (never tested).
+BvhNode empty_node() {
+  BvhNode n{};
+  for (unsigned c = 0; c < BVH_WIDTH; ++c) n.child[c] = NO_INDEX;
+  return n;
+}
+
 struct Flattener {
   Bvh& out;
   // A child reference to the subtree n (a leaf: its references appended to prim_refs).
@@ -105,10 +112,9 @@ struct Flattener {
   }
   uint node(const InnerNode* n, int depth) {
     uint index = uint(out.nodes.size());
-    out.nodes.push_back(BvhNode{});
-    for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[index].child[c] = NO_INDEX;
+    out.nodes.push_back(empty_node());
     for (unsigned c = 0; c < n->count; ++c) {
-      uint child = reference(n->children[c], depth + 1);
+      uint child = reference(n->children[c], depth + 1);  // may grow out.nodes: index, not a reference
       out.nodes[index].child[c] = child;
       set_child_bounds(out.nodes[index], int(c), n->bounds[c]);
     }
@@ -120,8 +126,7 @@ struct Flattener {
       node(static_cast<const InnerNode*>(n), 0);
       return;
     }
-    out.nodes.push_back(BvhNode{});
-    for (unsigned c = 0; c < BVH_WIDTH; ++c) out.nodes[0].child[c] = NO_INDEX;
+    out.nodes.push_back(empty_node());
     uint leaf = reference(n, 1);
     out.nodes[0].child[0] = leaf;
     set_child_bounds(out.nodes[0], 0, bounds);
