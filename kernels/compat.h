@@ -16,12 +16,15 @@
 #define to_float3(v) ((v).xyz)
 #define RT_INFINITY INFINITY
 #define RT_STATIC_ASSERT(cond, msg)
-/* The --stats counters (types.h: COUNTER_*): global atomics, which every work-item of a stage contends for, so
- * they are compiled in only when a render asks for them (-DRT_COUNT_RAYS: RenderOptions::count_rays). */
+/* The --stats counters (types.h: COUNTER_*): global atomics, compiled in only when a render asks for them
+ * (-DRT_COUNT_RAYS: RenderOptions::count_rays). Each work-group counts into its own copy of the set (types.h:
+ * COUNTER_COPIES): with one copy, every work-item of a stage contended for one cache line, and counting tripled
+ * shade_surface's time on PoCL. */
 #ifdef RT_COUNT_RAYS
-#define COUNT(counters, k) atomic_inc(&(counters)[k])
-#define COUNT_ADD(counters, k, n) atomic_add(&(counters)[k], (n))
-#define COUNT_MAX(counters, k, n) atomic_max(&(counters)[k], (n))
+#define COUNTER_AT_(counters, k) (&(counters)[(get_group_id(0) % COUNTER_COPIES) * COUNTER_STRIDE + (k)])
+#define COUNT(counters, k) atomic_inc(COUNTER_AT_(counters, k))
+#define COUNT_ADD(counters, k, n) atomic_add(COUNTER_AT_(counters, k), (n))
+#define COUNT_MAX(counters, k, n) atomic_max(COUNTER_AT_(counters, k), (n))
 #else
 #define COUNT(counters, k) ((void)(counters))
 #define COUNT_ADD(counters, k, n) ((void)(counters), (void)(n))

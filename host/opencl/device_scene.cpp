@@ -1,8 +1,10 @@
 // device_scene.cpp: see device_scene.h.
 #include "opencl/device_scene.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <vector>
 
 #include "render/render.h"
 #include "util/errors.h"
@@ -78,10 +80,34 @@ DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, con
   return d;
 }
 
+static_assert(NUM_COUNTERS <= COUNTER_STRIDE && NUM_SDF_COUNTERS <= COUNTER_STRIDE && COUNTER_STRIDE % 16 == 0,
+              "a counter set fits its stride, a whole number of 64-byte lines");
+
+cl::Buffer counter_buffer(OpenClSession& cl, const char* what) {
+  cl.doing = std::string("allocating the ") + what;
+  size_t bytes = COUNTER_COPIES * COUNTER_STRIDE * sizeof(uint);
+  cl::Buffer b(cl.context, CL_MEM_READ_WRITE, bytes);
+  cl.queue.enqueueFillBuffer(b, uint(0), 0, bytes);
+  return b;
+}
+
+void read_counter_copies(OpenClSession& cl, const cl::Buffer& b, const char* what, uint n, uint* c, bool reset,
+                         int max_index) {
+  cl.doing = std::string("reading the ") + what;
+  std::vector<uint> copies(COUNTER_COPIES * COUNTER_STRIDE);
+  cl.queue.enqueueReadBuffer(b, CL_TRUE, 0, copies.size() * sizeof(uint), copies.data());
+  for (uint k = 0; k < n; ++k) {
+    c[k] = 0;
+    for (uint i = 0; i < COUNTER_COPIES; ++i) {
+      uint v = copies[i * COUNTER_STRIDE + k];
+      c[k] = int(k) == max_index ? std::max(c[k], v) : c[k] + v;
+    }
+  }
+  if (reset) cl.queue.enqueueFillBuffer(b, uint(0), 0, copies.size() * sizeof(uint));
+}
+
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c) {
-  cl.doing = "reading the sphere-tracing counters";
-  cl.queue.enqueueReadBuffer(g.sdf_counters, CL_TRUE, 0, NUM_SDF_COUNTERS * sizeof(uint), c);
-  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
+  read_counter_copies(cl, g.sdf_counters, "sphere-tracing counters", NUM_SDF_COUNTERS, c, true, COUNTER_SDF_MAX_STEPS);
 }
 
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh* built) {
@@ -116,8 +142,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   RT_PRIM_KINDS(UPLOAD_KIND)
 #undef UPLOAD_KIND
   g.sdf_nodes = upload_buffer(cl, scene.sdf_nodes, "SDF nodes");
-  g.sdf_counters = cl::Buffer(cl.context, CL_MEM_READ_WRITE, NUM_SDF_COUNTERS * sizeof(uint));
-  cl.queue.enqueueFillBuffer(g.sdf_counters, uint(0), 0, NUM_SDF_COUNTERS * sizeof(uint));
+  g.sdf_counters = counter_buffer(cl, "sphere-tracing counters");
   cl.doing = "uploading the geometry";
   cl.queue.finish();
   g.upload_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -39,7 +39,7 @@ cl::Buffer upload_buffer(OpenClSession& cl, const std::vector<T>& v, const char*
 }
 
 // The members of SceneGeometry (kernels/bvh.h: SCENE_GEOMETRY_LIST) on the device: a cl::Buffer for each buffer,
-// one per primitive kind among them; sdf_counters is zeroed at upload (kernels/types.h: COUNTER_SDF_*).
+// one per primitive kind among them; sdf_counters is a zeroed counter_buffer (kernels/types.h: COUNTER_SDF_*).
 #define DEVICE_GEOMETRY_BUFFER(type, name) cl::Buffer name;
 #define DEVICE_GEOMETRY_VALUE(type, name) type name = 0;
 #define DEVICE_GEOMETRY_KIND(KIND, name, Type, field, feature, bounded, what) cl::Buffer field;
@@ -72,6 +72,14 @@ DeviceShadingData upload_shading_data(OpenClSession& cl, const Scene& scene, con
 // uploads it with the primitives. Throws RuntimeError naming the device and each buffer's size if they exceed the
 // device's global memory or one of them its largest allocation.
 DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuality quality, const Bvh* built = nullptr);
+
+// A counter set on the device, COUNTER_COPIES copies of it (kernels/types.h), zeroed; `what` names it in errors.
+cl::Buffer counter_buffer(OpenClSession& cl, const char* what);
+
+// Reads the first n counters of a counter_buffer into c, each the sum of its copies (the largest of them for
+// counter max_index, a COUNT_MAX counter), and zeroes the buffer if `reset`.
+void read_counter_copies(OpenClSession& cl, const cl::Buffer& b, const char* what, uint n, uint* c, bool reset,
+                         int max_index = -1);
 
 // Reads the geometry's sphere-tracing counters into c[NUM_SDF_COUNTERS] and zeroes them on the device.
 void read_and_reset_sdf_counters(OpenClSession& cl, const DeviceGeometry& g, uint* c);

@@ -319,9 +319,7 @@ class Wavefront {
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
     plan.batch_rays = profile_.batch_rays;
     queues_.emplace(cl_, plan);
-    cl_.doing = "allocating the ray counters";
-    counters_ = cl::Buffer(cl_.context, CL_MEM_READ_WRITE, NUM_COUNTERS * sizeof(uint));
-    cl_.queue.enqueueFillBuffer(counters_, uint(0), 0, NUM_COUNTERS * sizeof(uint));
+    counters_ = counter_buffer(cl_, "ray counters");
   }
 
   // The frame of a region's window (its pixels), and its G-buffer.
@@ -467,9 +465,8 @@ class Wavefront {
 
   void read_counters() {
     if (!options_.count_rays) return;  // the kernels kept none (kernels/compat.h: COUNT)
-    cl_.doing = "reading the ray counters";
     uint c[NUM_COUNTERS];
-    cl_.queue.enqueueReadBuffer(counters_, CL_TRUE, 0, sizeof c, c);
+    read_counter_copies(cl_, counters_, "ray counters", NUM_COUNTERS, c, false);
     stats_.add_counters(c);
   }
 
