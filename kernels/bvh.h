@@ -5,7 +5,8 @@
  * Iterative, with a fixed-size private stack: an inner node replaces itself by at most BVH_WIDTH children, and the
  * host builder refuses a tree deeper than BVH_MAX_DEPTH, so the stack cannot overflow. The BVH_WIDTH (8) child boxes
  * of a node are tested at once with the slab test of intersect.h's ray_box in float8 lanes (one AVX register; the same
- * operations in the same order, so the same answers; the host runs them lane by lane). Rays with non-finite or zero
+ * operations in the same order, so the same answers; the host runs the same code on compat.h's float8, lane by
+ * lane). Rays with non-finite or zero
  * directions are answered as misses before any node is touched.
  *
  * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
@@ -170,18 +171,39 @@ INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }
 INLINE uint bvh_leaf_count(uint ref) { return ((ref >> BVH_COUNT_SHIFT) & 7u) + 1u; }
 INLINE int bvh_is_leaf(uint ref) { return (ref & BVH_LEAF) != 0u; }
 
+/* realw: BVH_WIDTH lanes of real, loaded from a node's arrays (load_realw) or splat (splat_realw); and
+ * realw_entries, tnear where tnear <= tfar and the slot holds a child, else +infinity. */
 #ifdef __OPENCL_C_VERSION__
 #ifdef RT_DOUBLE
 typedef double8 realw;
 #define load_realw(p) convert_double8(vload8(0, p))
+#define realw_mask_(m) convert_long8(m)
 #else
 typedef float8 realw;
 #define load_realw(p) vload8(0, p)
+#define realw_mask_(m) (m)
 #endif
 #define splat_realw(x) ((realw)(x))
+INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
+  return select(splat_realw((real)RT_INFINITY), tnear,
+                (tnear <= tfar) & realw_mask_(vload8(0, child) != (uint8)(NO_INDEX)));
+}
+#define BVH_LANE_(e, c) ((e).s##c)
+#else
+typedef float8 realw;
+#define load_realw(p) vload8_host(p)
+#define splat_realw(x) splat8(x)
+INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
+  realw e;
+  for (int c = 0; c < BVH_WIDTH; ++c)
+    e.s[c] = tnear.s[c] <= tfar.s[c] && child[c] != NO_INDEX ? tnear.s[c] : (real)RT_INFINITY;
+  return e;
+}
+#define BVH_LANE_(e, c) ((e).s[c])
+#endif
 
-/* Entry distances of the ray into the child boxes; a child whose box the ray misses within
- * [tmin, tmax] (or an empty slot) gets +infinity. */
+/* Entry distances of the ray into the child boxes, ray_box's slab test in realw lanes; a child whose box the ray
+ * misses within [tmin, tmax] (or an empty slot) gets +infinity. */
 INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, real tmin, real tmax) {
   realw t0x = (load_realw(n->lo_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
   realw t1x = (load_realw(n->hi_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
@@ -195,39 +217,8 @@ INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, re
 #else
   realw tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * splat_realw((real)1.0000003576f);
 #endif
-  tfar = fmin(tfar, splat_realw(tmax));
-  uint8 child = vload8(0, n->child);
-  realw inf = splat_realw((real)RT_INFINITY);
-#ifdef RT_DOUBLE
-  return select(inf, tnear, (tnear <= tfar) & convert_long8(child != (uint8)(NO_INDEX)));
-#else
-  return select(inf, tnear, (tnear <= tfar) & (child != (uint8)(NO_INDEX)));
-#endif
+  return realw_entries(tnear, fmin(tfar, splat_realw(tmax)), n->child);
 }
-#define BVH_LANE_(e, c) ((e).s##c)
-#else
-typedef struct realw {
-  real s[BVH_WIDTH];
-} realw;
-INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, real tmin, real tmax) {
-  realw e;
-  for (int c = 0; c < BVH_WIDTH; ++c) {
-    real t0x = (n->lo_x[c] - o.x) * inv_d.x, t1x = (n->hi_x[c] - o.x) * inv_d.x;
-    real t0y = (n->lo_y[c] - o.y) * inv_d.y, t1y = (n->hi_y[c] - o.y) * inv_d.y;
-    real t0z = (n->lo_z[c] - o.z) * inv_d.z, t1z = (n->hi_z[c] - o.z) * inv_d.z;
-    real tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), tmin));
-#ifdef RT_NAIVE_INTERSECT
-    real tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));
-#else
-    real tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z)) * (real)1.0000003576f;
-#endif
-    tfar = fmin(tfar, tmax);
-    e.s[c] = tnear <= tfar && n->child[c] != NO_INDEX ? tnear : (real)RT_INFINITY;
-  }
-  return e;
-}
-#define BVH_LANE_(e, c) ((e).s[c])
-#endif
 
 /* Pushes the children the ray enters, farthest first, so the nearest is popped next; in child order for any-hit
  * rays, which stop at any hit and gain nothing from the order. The entries go onto the stack in reverse child order

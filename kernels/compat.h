@@ -136,6 +136,32 @@ inline float4 fmin(float4 a, float4 b) {
 inline float4 fmax(float4 a, float4 b) {
   return make_float4(std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z), std::fmax(a.w, b.w));
 }
+/* Eight lanes, as OpenCL C's float8 (kernels/bvh.h tests a node's eight child boxes in them): the operations it
+ * uses, lane by lane. */
+struct float8 {
+  float s[8];
+};
+inline float8 vload8_host(const float* p) {
+  float8 r;
+  for (int i = 0; i < 8; ++i) r.s[i] = p[i];
+  return r;
+}
+inline float8 splat8(float x) {
+  float8 r;
+  for (int i = 0; i < 8; ++i) r.s[i] = x;
+  return r;
+}
+#define RT_FLOAT8_OP_(name, expr)              \
+  inline float8 name(float8 a, float8 b) {     \
+    float8 r;                                  \
+    for (int i = 0; i < 8; ++i) r.s[i] = expr; \
+    return r;                                  \
+  }
+RT_FLOAT8_OP_(operator-, a.s[i] - b.s[i])
+RT_FLOAT8_OP_(operator*, a.s[i] * b.s[i])
+RT_FLOAT8_OP_(fmin, std::fmin(a.s[i], b.s[i]))
+RT_FLOAT8_OP_(fmax, std::fmax(a.s[i], b.s[i]))
+#undef RT_FLOAT8_OP_
 inline float3 sqrt(float3 a) { return make_float3(std::sqrt(a.x), std::sqrt(a.y), std::sqrt(a.z)); }
 inline float3 fabs(float3 a) { return make_float3(std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)); }
 inline float3 exp(float3 a) { return make_float3(std::exp(a.x), std::exp(a.y), std::exp(a.z)); }
