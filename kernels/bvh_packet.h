@@ -70,49 +70,78 @@ INLINE uint mask_bits(int16 m) {
 }
 INLINE int16 bits_mask(uint bits) { return as_int16(((uint16)(bits)&LANE_BITS) != (uint16)(0u)); }
 
-/* Loads rays[0, n) into lanes (lanes from n on are dead) and tests the planes, lane by lane. */
+/* Field f of the rays a[0 .. 15], in lanes. */
+#define PACKET_LANES_(a, f)                                                                                            \
+  (float16)(a[0].f, a[1].f, a[2].f, a[3].f, a[4].f, a[5].f, a[6].f, a[7].f, a[8].f, a[9].f, a[10].f, a[11].f, a[12].f, \
+            a[13].f, a[14].f, a[15].f)
+
+/* safe_inverse (intersect.h) in lanes. */
+INLINE float16 safe_inverse16(float16 x) {
+  float16 tiny = (float16)(1e-20f);
+  x = select(x, select(tiny, -tiny, signbit(x)), fabs(x) < tiny);
+  return (float16)(1.0f) / x;
+}
+
+/* Loads rays[0, n) into lanes (lanes from n on are dead). Validity and the planes are tested lane by lane, by
+ * bvh.h's own ray_is_valid and intersect_planes; the inverse direction and triangle_ray's permutation and shear are
+ * computed in lanes, with the same operations. */
 INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit) {
-  float f[17][PACKET_SIZE];
-  int key[PACKET_SIZE], live[PACKET_SIZE];
+  Ray r[PACKET_SIZE];
+  int valid[PACKET_SIZE], live[PACKET_SIZE];
+  float tmax[PACKET_SIZE], t[PACKET_SIZE];
   uint prim[PACKET_SIZE];
-  Packet p;
-  p.keys = 0u;
-  p.o_lo = p.i_lo = (float3)(INFINITY);
-  p.o_hi = p.i_hi = (float3)(-INFINITY);
-  p.tmin_lo = INFINITY;
   for (uint k = 0; k < PACKET_SIZE; ++k) {
-    Ray r = rays[k < n ? k : 0];
+    r[k] = rays[k < n ? k : 0];
     Hit h;
-    h.t = r.dir.w;
+    h.t = r[k].dir.w;
     h.prim = PRIM_NONE;
     h.u = h.v = 0.0f;
-    int ok = k < n && ray_is_valid(r.org.xyz, r.dir.xyz, r.org.w, r.dir.w);
-    float3 o = ok ? r.org.xyz : (float3)(0.0f), d = ok ? r.dir.xyz : (float3)(1.0f);
-    float tmin = ok ? r.org.w : INFINITY, tmax = ok ? fmin(r.dir.w, FLT_MAX) : -INFINITY;
-    if (ok && intersect_planes(g, o, d, tmin, &tmax, &h, any_hit) && any_hit) ok = 0;
-    float3 inv = safe_inverse3(d);
-    TriangleRay s = triangle_ray(d);
-    key[k] = 2 * s.kz + (s.sz < 0.0f ? 1 : 0);
-    float v[17] = {o.x, o.y, o.z, d.x, d.y, d.z, inv.x, inv.y, inv.z, tmin, tmax, s.sx, s.sy, s.sz, h.t, h.u, h.v};
-    for (int c = 0; c < 17; ++c) f[c][k] = v[c];
+    int ok = k < n && ray_is_valid(r[k].org.xyz, r[k].dir.xyz, r[k].org.w, r[k].dir.w);
+    float tm = ok ? fmin(r[k].dir.w, FLT_MAX) : -INFINITY;
+    valid[k] = ok ? -1 : 0;
+    if (ok && intersect_planes(g, r[k].org.xyz, r[k].dir.xyz, r[k].org.w, &tm, &h, any_hit) && any_hit) ok = 0;
     live[k] = ok ? -1 : 0;
-    if (ok) {
-      p.keys |= 1u << key[k];
-      p.o_lo = fmin(p.o_lo, o), p.o_hi = fmax(p.o_hi, o);
-      p.i_lo = fmin(p.i_lo, inv), p.i_hi = fmax(p.i_hi, inv);
-      p.tmin_lo = fmin(p.tmin_lo, tmin);
-    }
-    prim[k] = h.prim;
+    tmax[k] = tm, t[k] = h.t, prim[k] = h.prim; /* a plane hit leaves u = v = 0 */
   }
-  p.ox = lanes_f(f[0]), p.oy = lanes_f(f[1]), p.oz = lanes_f(f[2]);
-  p.dx = lanes_f(f[3]), p.dy = lanes_f(f[4]), p.dz = lanes_f(f[5]);
-  p.ix = lanes_f(f[6]), p.iy = lanes_f(f[7]), p.iz = lanes_f(f[8]);
-  p.tmin = lanes_f(f[9]), p.tmax = lanes_f(f[10]);
-  p.sx = lanes_f(f[11]), p.sy = lanes_f(f[12]), p.sz = lanes_f(f[13]);
-  p.t = lanes_f(f[14]), p.u = lanes_f(f[15]), p.v = lanes_f(f[16]);
-  p.key = vload16(0, key);
+  Packet p;
+  int16 in = vload16(0, valid);
   p.live = vload16(0, live);
+  p.ox = select((float16)(0.0f), PACKET_LANES_(r, org.x), in);
+  p.oy = select((float16)(0.0f), PACKET_LANES_(r, org.y), in);
+  p.oz = select((float16)(0.0f), PACKET_LANES_(r, org.z), in);
+  p.dx = select((float16)(1.0f), PACKET_LANES_(r, dir.x), in);
+  p.dy = select((float16)(1.0f), PACKET_LANES_(r, dir.y), in);
+  p.dz = select((float16)(1.0f), PACKET_LANES_(r, dir.z), in);
+  p.tmin = select((float16)(INFINITY), PACKET_LANES_(r, org.w), in);
+  p.tmax = vload16(0, tmax);
+  p.t = vload16(0, t);
+  p.u = p.v = (float16)(0.0f);
   p.prim = vload16(0, prim);
+  p.ix = safe_inverse16(p.dx), p.iy = safe_inverse16(p.dy), p.iz = safe_inverse16(p.dz);
+  /* triangle_ray: kz the dominant axis, (kx, ky) the next two, swapped where d[kz] < 0 */
+  float16 ax = fabs(p.dx), ay = fabs(p.dy), az = fabs(p.dz);
+  int16 kz = select(select((int16)(2), (int16)(1), ay > az), select((int16)(2), (int16)(0), ax > az), ax > ay);
+  int16 z0 = kz == (int16)(0), z1 = kz == (int16)(1);
+  float16 dkz = select(select(p.dz, p.dy, z1), p.dx, z0);
+  float16 dkx = select(select(p.dx, p.dz, z1), p.dy, z0), dky = select(select(p.dy, p.dx, z1), p.dz, z0);
+  int16 flip = dkz < (float16)(0.0f);
+  p.sx = select(dkx, dky, flip) / dkz;
+  p.sy = select(dky, dkx, flip) / dkz;
+  p.sz = (float16)(1.0f) / dkz;
+  p.key = 2 * kz - (p.sz < (float16)(0.0f)); /* a comparison's true is -1 */
+  p.keys = 0u;
+  for (int key = 0; key < 6; ++key)
+    if (any(p.live & (p.key == (int16)(key)))) p.keys |= 1u << key;
+  float16 inf = (float16)(INFINITY);
+  p.o_lo =
+      (float3)(hmin16(select(inf, p.ox, p.live)), hmin16(select(inf, p.oy, p.live)), hmin16(select(inf, p.oz, p.live)));
+  p.o_hi = (float3)(hmax16(select(-inf, p.ox, p.live)), hmax16(select(-inf, p.oy, p.live)),
+                    hmax16(select(-inf, p.oz, p.live)));
+  p.i_lo =
+      (float3)(hmin16(select(inf, p.ix, p.live)), hmin16(select(inf, p.iy, p.live)), hmin16(select(inf, p.iz, p.live)));
+  p.i_hi = (float3)(hmax16(select(-inf, p.ix, p.live)), hmax16(select(-inf, p.iy, p.live)),
+                    hmax16(select(-inf, p.iz, p.live)));
+  p.tmin_lo = hmin16(select(inf, p.tmin, p.live));
   return p;
 }
 
