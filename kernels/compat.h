@@ -11,6 +11,9 @@
 
 #define GLOBAL __global
 #define INLINE inline
+/* For the functions run per light sample: LLVM (PoCL) otherwise calls them out of line, passing the shading
+ * structs by value through the stack on every call (shade.h: light_shadow_ray). */
+#define INLINE_ALWAYS inline __attribute__((always_inline))
 #define make_float3(x, y, z) ((float3)((x), (y), (z)))
 #define make_float4(x, y, z, w) ((float4)((x), (y), (z), (w)))
 #define to_float3(v) ((v).xyz)
@@ -66,6 +69,7 @@ typedef float4 real4;
 
 #define GLOBAL
 #define INLINE inline
+#define INLINE_ALWAYS inline /* the host compiler inlines them as it is */
 #define RT_INFINITY INFINITY
 #define RT_STATIC_ASSERT(cond, msg) static_assert(cond, msg)
 #define COUNT(counters, k) (++(counters)[k]) /* C++ callers pass a per-thread array */

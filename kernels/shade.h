@@ -54,7 +54,7 @@ INLINE float light_area(GLOBAL const Light* L, float3* normal) {
 /* The point of sampled light L for sample k of n, from u1, u2 in [0, 1): cell k of a square grid over the
  * light's parameter square (a stratum of the segment for line lights), folded onto triangles and mapped
  * onto discs by Shirley and Chiu's concentric map. Other lights: their position. */
-INLINE float3 light_sample_point(GLOBAL const Light* L, uint k, uint n, float u1, float u2) {
+INLINE_ALWAYS float3 light_sample_point(GLOBAL const Light* L, uint k, uint n, float u1, float u2) {
   float3 o = to_float3(L->position);
   if (!is_sampled_light(L)) return o;
   float3 e1 = to_float3(L->edge1), e2 = to_float3(L->edge2);
@@ -87,7 +87,7 @@ INLINE float pow_nonnegative(float x, float y) { return x > 0.0f ? exp2(y * log2
 /* The direction from p to light L's point q (light_sample_point), its distance (infinite for directional
  * lights) and the intensity arriving at p: attenuated (point, spot, line) or the form-factor share of one
  * sample (area lights). Returns 0 when the light cannot reach p (outside a spot cone, behind an area light). */
-INLINE int light_incidence(GLOBAL const Light* L, float3 q, float3 p, float3* l, float* dist, float3* ip) {
+INLINE_ALWAYS int light_incidence(GLOBAL const Light* L, float3 q, float3 p, float3* l, float* dist, float3* ip) {
   if (L->type == LIGHT_DIRECTIONAL) {
     *l = -to_float3(L->direction);
     *dist = RT_INFINITY;
@@ -181,9 +181,9 @@ INLINE float3 gouraud_light(SceneGeometry g, ShadingData sd, GLOBAL const Light*
 /* Writes the shadow ray toward point q of light L (light_sample_point) for the point sp, carrying that
  * light's term (or a dead ray). Returns 1 for a live ray. Shadow rays toward sampled lights stop just short of
  * the light, so an emissive mesh placed on it does not shadow it. */
-INLINE int light_shadow_ray(SceneGeometry g, ShadingData sd, GLOBAL const Light* L, float3 q, GLOBAL const Material* m,
-                            Microfacet mf, float3 od, SurfacePoint sp, float3 eye, float3 v, float3 weight,
-                            GLOBAL ShadowRay* out) {
+INLINE_ALWAYS int light_shadow_ray(SceneGeometry g, ShadingData sd, GLOBAL const Light* L, float3 q,
+                                   GLOBAL const Material* m, Microfacet mf, float3 od, SurfacePoint sp, float3 eye,
+                                   float3 v, float3 weight, GLOBAL ShadowRay* out) {
   float3 l = make_float3(0.0f, 0.0f, 1.0f), ip = make_float3(0.0f, 0.0f, 0.0f);
   float dist = 0.0f;
   float3 c = make_float3(0.0f, 0.0f, 0.0f);
