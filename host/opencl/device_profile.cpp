@@ -41,6 +41,11 @@ namespace {
 
 constexpr int kCalibrationSize = 128;  // calibration rays: a 128 x 128 view
 constexpr size_t kBatchRays = size_t(1) << 20;
+// On a CPU a wave's step is faster where its rays, shadow rays and child slots stay near the caches from one stage
+// to the next: on the 2-core development VM (2 x 2 MiB L2), 16 MiB steps took soft_shadows.json (24 shadow rays per
+// hit) from 1411-1421 to 1081-1131 ms against whole 1M-ray chunks, and left the other scenes within their noise
+// (bench/TRAVERSAL.md, round four).
+constexpr size_t kCpuStepBytes = size_t(16) << 20;
 constexpr const char* kProfileVersion = "raytree device profile 2";
 // Single rays replace packets only when clearly faster: near a tie (PoCL, within the noise of a busy machine) the
 // choice stays where it was, so it does not flip between runs of the calibration and images stay as they were.
@@ -239,6 +244,7 @@ DeviceProfile device_profile(OpenClSession& cl, const DeviceChoices& choices) {
   const DeviceInfo& d = cl.device;
   bool simt = (d.type & (CL_DEVICE_TYPE_GPU | CL_DEVICE_TYPE_ACCELERATOR)) != 0;
   p.batch_rays = kBatchRays;
+  p.step_bytes = simt ? 0 : kCpuStepBytes;  // a GPU needs the whole chunk in flight to fill its lanes
   p.gpu_shape = simt;
   // Intel's CPU runtime (2026.2) vectorizes the single-ray traversal across work-items wrongly: neighbouring rays
   // get each other's hits (README.md, "Devices"); its kernels are built not to be vectorized so.
@@ -301,7 +307,10 @@ std::vector<std::string> DeviceProfile::lines() const {
                       std::to_string(packet_group) + " packets";
   return {std::string("traversal: ") + (packets ? "packets of 16" : "single rays") + " (" + traversal_from + ")" +
               (no_auto_vectorize ? "; not vectorized across work-items (a fault of this compiler)" : ""),
-          group, "batch: at most " + std::to_string(batch_rays) + " rays per chunk", std::string("stack: ") + stack};
+          group,
+          "batch: at most " + std::to_string(batch_rays) + " rays per chunk" +
+              (step_bytes ? ", steps of at most " + std::to_string(step_bytes >> 20) + " MiB (rule: CPU caches)" : ""),
+          std::string("stack: ") + stack};
 }
 
 std::string DeviceProfile::describe() const {

@@ -21,6 +21,7 @@ struct DeviceProfile {
   size_t item_group = 64;          // work-items per work-group of LAUNCH_ITEMS kernels
   size_t packet_group = 8;         // work-items (packets) per work-group of LAUNCH_PACKETS kernels
   size_t batch_rays = 0;           // the most rays of one wavefront chunk (RayQueues also fits it to the memory)
+  size_t step_bytes = 0;           // CPUs: the most bytes one step of a wave reads and writes (0: no such cap)
   bool gpu_shape = false;          // group sizes rounded to each kernel's preferred work-group multiple (SIMT devices)
   bool no_auto_vectorize = false;  // traversal kernels not vectorized across work-items (Intel's CPU runtime: a fault)
   std::string traversal_from, group_from;         // why: "rule: ...", "measured: ...", "cached: ...", "option"

@@ -31,14 +31,16 @@ struct QueuePlan {
   bool media = false;                   // the variant keeps medium stacks
   size_t max_batch_pixels = 0;          // a cap on the pixels per chunk (tests); 0: sized from the device's memory
   size_t batch_rays = size_t(1) << 20;  // the most rays per chunk (the device profile's batch)
+  size_t step_bytes = 0;                // the most bytes of one step (the device profile's; 0: no cap)
 };
 
 class RayQueues {
  public:
   RayQueues(OpenClSession& cl, const QueuePlan& plan);
 
-  // The most rays per chunk whose buffers fit a quarter of the device memory and its largest allocation: a whole
-  // number of pixels' camera samples, and a multiple of the work-group size when it can be.
+  // The most rays per chunk whose buffers fit a quarter of the device memory and its largest allocation, and whose
+  // steps touch at most step_bytes (CPUs): a whole number of pixels' camera samples, and a multiple of the
+  // work-group size when it can be.
   size_t chunk() const { return chunk_; }
   // The most rays shaded at once: their child_slots children each fill at most the 2 chunk() slots.
   size_t step() const { return plan_.child_slots <= 2 ? chunk_ : std::max<size_t>(1, 2 * chunk_ / plan_.child_slots); }

@@ -317,7 +317,7 @@ class Wavefront {
     plan.pixels = pixels, plan.spp = spp_, plan.shadow_slots = shadow_slots(), plan.max_depth = sc_.max_depth;
     plan.child_slots = sc_.child_slots;
     plan.secondary = secondary_, plan.media = media_, plan.max_batch_pixels = options_.max_batch_pixels;
-    plan.batch_rays = profile_.batch_rays;
+    plan.batch_rays = profile_.batch_rays, plan.step_bytes = profile_.step_bytes;
     queues_.emplace(cl_, plan);
     counters_ = counter_buffer(cl_, "ray counters");
   }
