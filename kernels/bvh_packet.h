@@ -82,41 +82,52 @@ INLINE float16 safe_inverse16(float16 x) {
   return (float16)(1.0f) / x;
 }
 
-/* Loads rays[0, n) into lanes (lanes from n on are dead). Validity and the planes are tested lane by lane, by
- * bvh.h's own ray_is_valid and intersect_planes; the inverse direction and triangle_ray's permutation and shear are
- * computed in lanes, with the same operations. */
+/* intersect_planes (bvh.h) for every live lane at once: ray_plane's operations (plane_dot) in lanes; an any-hit lane
+ * that hits a plane is done. */
+INLINE void packet_planes(SceneGeometry g, Packet* p, int any_hit) {
+  for (uint i = 0; FEATURE(FEATURE_PLANES) && i < g.num_planes; ++i) {
+    float4 nd = g.planes[i].normal_d;
+    float16 nx = (float16)(nd.x), ny = (float16)(nd.y), nz = (float16)(nd.z);
+    float16 denom = nx * p->dx + ny * p->dy + nz * p->dz;
+    float16 t = ((float16)(nd.w) - (nx * p->ox + ny * p->oy + nz * p->oz)) / denom;
+    uint16 ref = (uint16)(prim_ref(PRIM_PLANE, i));
+    int16 hit = p->live & (denom != (float16)(0.0f)) & (t >= p->tmin) & (t <= p->tmax) &
+                ((t < p->tmax) | (ref < p->prim)); /* hit_is_closer */
+    p->tmax = select(p->tmax, t, hit);
+    p->t = select(p->t, t, hit);
+    p->u = select(p->u, (float16)(0.0f), hit);
+    p->v = select(p->v, (float16)(0.0f), hit);
+    p->prim = select(p->prim, ref, hit);
+    if (any_hit) p->live &= ~hit;
+  }
+}
+
+#define PACKET_LANE_INDEX (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+
+/* Loads rays[0, n) into lanes (lanes from n on are dead) and tests the planes (packet_planes), all in lanes, with
+ * the operations of the single-ray code: ray_is_valid (a sum of squares is zero exactly where each square rounds to
+ * zero, with or without fused multiply-adds), safe_inverse, triangle_ray's permutation and shear. */
 INLINE Packet packet_load(SceneGeometry g, const Ray* rays, uint n, int any_hit) {
   Ray r[PACKET_SIZE];
-  int valid[PACKET_SIZE], live[PACKET_SIZE];
-  float tmax[PACKET_SIZE], t[PACKET_SIZE];
-  uint prim[PACKET_SIZE];
-  for (uint k = 0; k < PACKET_SIZE; ++k) {
-    r[k] = rays[k < n ? k : 0];
-    Hit h;
-    h.t = r[k].dir.w;
-    h.prim = PRIM_NONE;
-    h.u = h.v = 0.0f;
-    int ok = k < n && ray_is_valid(r[k].org.xyz, r[k].dir.xyz, r[k].org.w, r[k].dir.w);
-    float tm = ok ? fmin(r[k].dir.w, FLT_MAX) : -INFINITY;
-    valid[k] = ok ? -1 : 0;
-    if (ok && intersect_planes(g, r[k].org.xyz, r[k].dir.xyz, r[k].org.w, &tm, &h, any_hit) && any_hit) ok = 0;
-    live[k] = ok ? -1 : 0;
-    tmax[k] = tm, t[k] = h.t, prim[k] = h.prim; /* a plane hit leaves u = v = 0 */
-  }
+  for (uint k = 0; k < PACKET_SIZE; ++k) r[k] = rays[k < n ? k : 0];
+  float16 ox = PACKET_LANES_(r, org.x), oy = PACKET_LANES_(r, org.y), oz = PACKET_LANES_(r, org.z);
+  float16 dx = PACKET_LANES_(r, dir.x), dy = PACKET_LANES_(r, dir.y), dz = PACKET_LANES_(r, dir.z);
+  float16 tmin = PACKET_LANES_(r, org.w), tmax = PACKET_LANES_(r, dir.w);
+  int16 in = (PACKET_LANE_INDEX < (int16)((int)n)) & isfinite(ox) & isfinite(oy) & isfinite(oz) & isfinite(dx) &
+             isfinite(dy) & isfinite(dz) & (dx * dx + dy * dy + dz * dz > (float16)(0.0f)) & (tmin <= tmax) &
+             (tmin == tmin);
   Packet p;
-  int16 in = vload16(0, valid);
-  p.live = vload16(0, live);
-  p.ox = select((float16)(0.0f), PACKET_LANES_(r, org.x), in);
-  p.oy = select((float16)(0.0f), PACKET_LANES_(r, org.y), in);
-  p.oz = select((float16)(0.0f), PACKET_LANES_(r, org.z), in);
-  p.dx = select((float16)(1.0f), PACKET_LANES_(r, dir.x), in);
-  p.dy = select((float16)(1.0f), PACKET_LANES_(r, dir.y), in);
-  p.dz = select((float16)(1.0f), PACKET_LANES_(r, dir.z), in);
-  p.tmin = select((float16)(INFINITY), PACKET_LANES_(r, org.w), in);
-  p.tmax = vload16(0, tmax);
-  p.t = vload16(0, t);
+  p.live = in;
+  p.ox = select((float16)(0.0f), ox, in), p.oy = select((float16)(0.0f), oy, in);
+  p.oz = select((float16)(0.0f), oz, in);
+  p.dx = select((float16)(1.0f), dx, in), p.dy = select((float16)(1.0f), dy, in);
+  p.dz = select((float16)(1.0f), dz, in);
+  p.tmin = select((float16)(INFINITY), tmin, in);
+  p.tmax = select((float16)(-INFINITY), fmin(tmax, (float16)(FLT_MAX)), in);
+  p.t = tmax;
   p.u = p.v = (float16)(0.0f);
-  p.prim = vload16(0, prim);
+  p.prim = (uint16)(PRIM_NONE);
+  packet_planes(g, &p, any_hit);
   p.ix = safe_inverse16(p.dx), p.iy = safe_inverse16(p.dy), p.iz = safe_inverse16(p.dz);
   /* triangle_ray: kz the dominant axis, (kx, ky) the next two, swapped where d[kz] < 0 */
   float16 ax = fabs(p.dx), ay = fabs(p.dy), az = fabs(p.dz);

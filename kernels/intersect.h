@@ -139,11 +139,15 @@ INLINE int ray_sphere(real3 o, real3 d, real tmin, real tmax, real3 center, real
   return 0;
 }
 
+/* n . v, its products and sums written out (not the dot builtin): bvh_packet.h's packet_planes repeats them term for
+ * term in lanes, so that a ray meets a plane at the same t alone and in a packet. */
+INLINE real plane_dot(real3 n, real3 v) { return n.x * v.x + n.y * v.y + n.z * v.z; }
+
 INLINE int ray_plane(real3 o, real3 d, real tmin, real tmax, float4 normal_d, real* t) {
   real3 n = to_real3(normal_d);
-  real denom = dot(n, d);
+  real denom = plane_dot(n, d);
   if (denom == (real)0) return 0;
-  real tt = ((real)normal_d.w - dot(n, o)) / denom;
+  real tt = ((real)normal_d.w - plane_dot(n, o)) / denom;
   if (!(tt >= tmin && tt <= tmax)) return 0;
   *t = tt;
   return 1;
