@@ -65,12 +65,14 @@ size_t RayQueues::chunk_size() const {
   size_t biggest = std::max({2 * sizeof(PathState), std::max<size_t>(1, plan_.shadow_slots) * sizeof(ShadowRay)});
   size_t by_alloc = size_t(cl_.device.max_alloc) / biggest;
   size_t chunk = std::min({rays, by_memory, by_alloc, std::max<size_t>(STAGE_GROUP_SIZE, plan_.batch_rays)});
-  if (plan_.step_bytes) {  // a step's rays with their hits, radiance, shadow rays and child slots in step_bytes
+  // A step's rays with their hits, radiance, shadow rays and child slots in step_bytes. Not with glossy rays: their
+  // steps are already child_slots / 2 times shorter than the chunk, and shorter chunks cost them more waves
+  // (Suzanne.gltf, 16 glossy rays per hit: 381-404 ms whole, 457-508 with the cap).
+  if (plan_.step_bytes && plan_.child_slots <= 2) {
     size_t state = ray_state_bytes();
     size_t per_ray = sizeof(Hit) + sizeof(float4) + plan_.shadow_slots * sizeof(ShadowRay) + state +
-                     (plan_.secondary ? plan_.child_slots * state : 0);
-    size_t step = std::max<size_t>(1, plan_.step_bytes / per_ray);
-    chunk = std::min(chunk, step * std::max<uint>(2, plan_.child_slots) / 2);  // step() = 2 chunk / child_slots
+                     (plan_.secondary ? 2 * state : 0);
+    chunk = std::min(chunk, std::max<size_t>(1, plan_.step_bytes / per_ray));
   }
   chunk = std::max<size_t>({STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE, plan_.child_slots / 2});
   return std::max<size_t>(spp, chunk / spp * spp);
