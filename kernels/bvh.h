@@ -6,8 +6,7 @@
  * host builder refuses a tree deeper than BVH_MAX_DEPTH, so the stack cannot overflow. The BVH_WIDTH (8) child boxes
  * of a node are tested at once with the slab test of intersect.h's ray_box in float8 lanes (one AVX register; the same
  * operations in the same order, so the same answers; the host runs the same code on compat.h's float8, lane by
- * lane). Rays with non-finite or zero
- * directions are answered as misses before any node is touched.
+ * lane). Rays with non-finite or zero directions are answered as misses before any node is touched.
  *
  * The closest hit is the smallest (t, primitive reference) pair, compared as a pair (hit_is_closer): where two
  * primitives are hit at exactly the same distance (a shared edge, coplanar faces), the smaller reference wins,
