@@ -141,11 +141,12 @@ typedef struct MediumStack {
 #define NUM_SDF_COUNTERS 4
 
 /* Where the device keeps a counter set (the ray counters, the SDF counters): COUNTER_COPIES copies, COUNTER_STRIDE
- * uints (a multiple of 64 bytes) apart, and each work-group counts into copy (group id mod COUNTER_COPIES)
- * (kernels/compat.h: COUNT), so that the work-groups running at once rarely contend for one cache line; the host
- * sums the copies (host/opencl/device_scene.h: read_counter_copies). The host's own stages count into one set. */
+ * uints (NUM_COUNTERS, the larger set, rounded up to 64 bytes) apart, and each work-group counts into copy (group id
+ * mod COUNTER_COPIES) (kernels/compat.h: COUNT), so that the work-groups running at once rarely contend for one cache
+ * line; the host sums the copies (host/opencl/device_scene.h: read_counter_copies). The host's own stages count into
+ * one set. */
 #define COUNTER_COPIES 64
-#define COUNTER_STRIDE 112
+#define COUNTER_STRIDE ((NUM_COUNTERS + 15) / 16 * 16)
 
 /* A shadow ray toward one light, and the radiance it adds to its pixel if nothing blocks it. A shadow ray
  * with ray.dir.w (tmax) < 0 is dead: the light cannot contribute, and intersect_shadow skips it.

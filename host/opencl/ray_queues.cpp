@@ -45,12 +45,15 @@ size_t RayQueues::ray_state_bytes() const {
   return sizeof(Ray) + sizeof(PathState) + (plan_.media ? sizeof(MediumStack) : 0);
 }
 
+// Device bytes of a chunk's scratch per ray: its hit, local radiance, shadow rays and two child slots.
+size_t RayQueues::scratch_bytes_per_ray() const {
+  return sizeof(Hit) + sizeof(float4) + plan_.shadow_slots * sizeof(ShadowRay) +
+         (plan_.secondary ? 2 * ray_state_bytes() : 0);
+}
+
 // Device bytes per ray of a chunk: its scratch plus one wave queue for each level the tree may reach.
 size_t RayQueues::bytes_per_chunk_ray(size_t levels) const {
-  size_t queue = (plan_.secondary ? 2 : 1) * ray_state_bytes();
-  size_t scratch =
-      sizeof(Hit) + sizeof(float4) + plan_.shadow_slots * sizeof(ShadowRay) + (plan_.secondary ? queue : 0);
-  return scratch + levels * queue;
+  return scratch_bytes_per_ray() + levels * (plan_.secondary ? 2 : 1) * ray_state_bytes();
 }
 
 size_t RayQueues::chunk_size() const {
@@ -68,12 +71,8 @@ size_t RayQueues::chunk_size() const {
   // A step's rays with their hits, radiance, shadow rays and child slots in step_bytes. Not with glossy rays: their
   // steps are already child_slots / 2 times shorter than the chunk, and shorter chunks cost them more waves
   // (Suzanne.gltf, 16 glossy rays per hit: 381-404 ms whole, 457-508 with the cap).
-  if (plan_.step_bytes && plan_.child_slots <= 2) {
-    size_t state = ray_state_bytes();
-    size_t per_ray = sizeof(Hit) + sizeof(float4) + plan_.shadow_slots * sizeof(ShadowRay) + state +
-                     (plan_.secondary ? 2 * state : 0);
-    chunk = std::min(chunk, std::max<size_t>(1, plan_.step_bytes / per_ray));
-  }
+  if (plan_.step_bytes && plan_.child_slots <= 2)
+    chunk = std::min(chunk, std::max<size_t>(1, plan_.step_bytes / (scratch_bytes_per_ray() + ray_state_bytes())));
   chunk = std::max<size_t>({STAGE_GROUP_SIZE, chunk / STAGE_GROUP_SIZE * STAGE_GROUP_SIZE, plan_.child_slots / 2});
   return std::max<size_t>(spp, chunk / spp * spp);
 }

@@ -55,6 +55,7 @@ class RayQueues {
 
  private:
   size_t ray_state_bytes() const;
+  size_t scratch_bytes_per_ray() const;
   size_t bytes_per_chunk_ray(size_t levels) const;
   size_t chunk_size() const;
 
