@@ -170,16 +170,29 @@ INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }
 INLINE uint bvh_leaf_count(uint ref) { return ((ref >> BVH_COUNT_SHIFT) & 7u) + 1u; }
 INLINE int bvh_is_leaf(uint ref) { return (ref & BVH_LEAF) != 0u; }
 
-/* realw: BVH_WIDTH lanes of real, loaded from a node's arrays (load_realw) or splat (splat_realw); and
- * realw_entries, tnear where tnear <= tfar and the slot holds a child, else +infinity. */
+/* The step of a node's quantized planes on an axis (types.h: BvhNode): 2^(exponent - 127), a normal float. */
+INLINE float bvh_step(GLOBAL const BvhNode* n, int axis) {
+  return as_float(((n->exponents >> (8u * (uint)axis)) & 0xffu) << 23);
+}
+/* Child c's plane q on an axis as a float: origin + q * step, the product exact (BvhNode). */
+INLINE float bvh_plane(GLOBAL const BvhNode* n, GLOBAL const ushort* q, int axis, int c) {
+  return n->origin[axis] + (float)q[c] * bvh_step(n, axis);
+}
+
+/* realw: BVH_WIDTH lanes of real; load_realw(n, q, axis): the BVH_WIDTH planes of array q of node n, bvh_plane in
+ * lanes (bvh_planes); splat_realw; and realw_entries, tnear where tnear <= tfar and the slot holds a child, else
+ * +infinity. */
 #ifdef __OPENCL_C_VERSION__
+INLINE float8 bvh_planes(GLOBAL const BvhNode* n, GLOBAL const ushort* q, int axis) {
+  return (float8)(n->origin[axis]) + convert_float8(vload8(0, q)) * (float8)(bvh_step(n, axis));
+}
 #ifdef RT_DOUBLE
 typedef double8 realw;
-#define load_realw(p) convert_double8(vload8(0, p))
+#define load_realw(n, q, axis) convert_double8(bvh_planes(n, q, axis))
 #define realw_mask_(m) convert_long8(m)
 #else
 typedef float8 realw;
-#define load_realw(p) vload8(0, p)
+#define load_realw(n, q, axis) bvh_planes(n, q, axis)
 #define realw_mask_(m) (m)
 #endif
 #define splat_realw(x) ((realw)(x))
@@ -190,7 +203,12 @@ INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
 #define BVH_LANE_(e, c) ((e).s##c)
 #else
 typedef float8 realw;
-#define load_realw(p) vload8_host(p)
+inline float8 bvh_planes(const BvhNode* n, const ushort* q, int axis) {
+  float8 r;
+  for (int c = 0; c < BVH_WIDTH; ++c) r.s[c] = bvh_plane(n, q, axis, c);
+  return r;
+}
+#define load_realw(n, q, axis) bvh_planes(n, q, axis)
 #define splat_realw(x) splat8(x)
 INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
   realw e;
@@ -204,12 +222,12 @@ INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
 /* Entry distances of the ray into the child boxes, ray_box's slab test in realw lanes; a child whose box the ray
  * misses within [tmin, tmax] (or an empty slot) gets +infinity. */
 INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, real tmin, real tmax) {
-  realw t0x = (load_realw(n->lo_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
-  realw t1x = (load_realw(n->hi_x) - splat_realw(o.x)) * splat_realw(inv_d.x);
-  realw t0y = (load_realw(n->lo_y) - splat_realw(o.y)) * splat_realw(inv_d.y);
-  realw t1y = (load_realw(n->hi_y) - splat_realw(o.y)) * splat_realw(inv_d.y);
-  realw t0z = (load_realw(n->lo_z) - splat_realw(o.z)) * splat_realw(inv_d.z);
-  realw t1z = (load_realw(n->hi_z) - splat_realw(o.z)) * splat_realw(inv_d.z);
+  realw t0x = (load_realw(n, n->lo_x, 0) - splat_realw(o.x)) * splat_realw(inv_d.x);
+  realw t1x = (load_realw(n, n->hi_x, 0) - splat_realw(o.x)) * splat_realw(inv_d.x);
+  realw t0y = (load_realw(n, n->lo_y, 1) - splat_realw(o.y)) * splat_realw(inv_d.y);
+  realw t1y = (load_realw(n, n->hi_y, 1) - splat_realw(o.y)) * splat_realw(inv_d.y);
+  realw t0z = (load_realw(n, n->lo_z, 2) - splat_realw(o.z)) * splat_realw(inv_d.z);
+  realw t1z = (load_realw(n, n->hi_z, 2) - splat_realw(o.z)) * splat_realw(inv_d.z);
   realw tnear = fmax(fmax(fmin(t0x, t1x), fmin(t0y, t1y)), fmax(fmin(t0z, t1z), splat_realw(tmin)));
 #ifdef RT_NAIVE_INTERSECT
   realw tfar = fmin(fmin(fmax(t0x, t1x), fmax(t0y, t1y)), fmax(t0z, t1z));

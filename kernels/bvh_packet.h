@@ -273,8 +273,17 @@ INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOB
   return packet_prim_by_lane(g, p, lanes, lp);
 }
 
-INLINE float3 bvh_lo(GLOBAL const BvhNode* n, int c) { return (float3)(n->lo_x[c], n->lo_y[c], n->lo_z[c]); }
-INLINE float3 bvh_hi(GLOBAL const BvhNode* n, int c) { return (float3)(n->hi_x[c], n->hi_y[c], n->hi_z[c]); }
+/* A node's child boxes, dequantized once per node (bvh.h: bvh_planes) for the float8 cull and each child's test. */
+typedef struct PacketBoxes {
+  float8 lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
+} PacketBoxes;
+
+INLINE PacketBoxes packet_boxes(GLOBAL const BvhNode* n) {
+  PacketBoxes b;
+  b.lo_x = bvh_planes(n, n->lo_x, 0), b.lo_y = bvh_planes(n, n->lo_y, 1), b.lo_z = bvh_planes(n, n->lo_z, 2);
+  b.hi_x = bvh_planes(n, n->hi_x, 0), b.hi_y = bvh_planes(n, n->hi_y, 1), b.hi_z = bvh_planes(n, n->hi_z, 2);
+  return b;
+}
 
 /* The interval [lo, hi] of (b - o) * inv over o in [o_lo, o_hi] and inv in [i_lo, i_hi], as floats: the extremes of
  * a product lie at the corners, and rounding is monotonic, so every lane's own rounded (b - o) * inv lies inside. */
@@ -289,14 +298,14 @@ INLINE void slab_interval(float8 b, float o_lo, float o_hi, float i_lo, float i_
  * packet's intervals (Packet: o_lo ...), lower bounds for the entry and upper bounds for the exit, every operation
  * monotonic, so a child it rules out is one that packet_box would find no lane entering. tmax_hi: the largest tmax
  * among the lanes. One float8 pass over all eight boxes, where packet_box takes one float16 pass per box. */
-INLINE int8 packet_children_entered(const Packet* p, GLOBAL const BvhNode* n, float tmax_hi) {
+INLINE int8 packet_children_entered(const Packet* p, const PacketBoxes* b, GLOBAL const BvhNode* n, float tmax_hi) {
   float8 t0x_lo, t0x_hi, t1x_lo, t1x_hi, t0y_lo, t0y_hi, t1y_lo, t1y_hi, t0z_lo, t0z_hi, t1z_lo, t1z_hi;
-  slab_interval(vload8(0, n->lo_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t0x_lo, &t0x_hi);
-  slab_interval(vload8(0, n->hi_x), p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t1x_lo, &t1x_hi);
-  slab_interval(vload8(0, n->lo_y), p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t0y_lo, &t0y_hi);
-  slab_interval(vload8(0, n->hi_y), p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t1y_lo, &t1y_hi);
-  slab_interval(vload8(0, n->lo_z), p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t0z_lo, &t0z_hi);
-  slab_interval(vload8(0, n->hi_z), p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t1z_lo, &t1z_hi);
+  slab_interval(b->lo_x, p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t0x_lo, &t0x_hi);
+  slab_interval(b->hi_x, p->o_lo.x, p->o_hi.x, p->i_lo.x, p->i_hi.x, &t1x_lo, &t1x_hi);
+  slab_interval(b->lo_y, p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t0y_lo, &t0y_hi);
+  slab_interval(b->hi_y, p->o_lo.y, p->o_hi.y, p->i_lo.y, p->i_hi.y, &t1y_lo, &t1y_hi);
+  slab_interval(b->lo_z, p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t0z_lo, &t0z_hi);
+  slab_interval(b->hi_z, p->o_lo.z, p->o_hi.z, p->i_lo.z, p->i_hi.z, &t1z_lo, &t1z_hi);
   float8 tnear_lo =
       fmax(fmax(fmin(t0x_lo, t1x_lo), fmin(t0y_lo, t1y_lo)), fmax(fmin(t0z_lo, t1z_lo), (float8)(p->tmin_lo)));
   float8 tfar_hi =
@@ -313,11 +322,16 @@ INLINE int packet_push_children(const Packet* p, int16 lanes, GLOBAL const BvhNo
   uint b[BVH_WIDTH];
   int order[BVH_WIDTH], hits = 0;
   int entered[BVH_WIDTH];
-  vstore8(packet_children_entered(p, n, tmax_hi), 0, entered);
+  PacketBoxes boxes = packet_boxes(n);
+  float lo[3][BVH_WIDTH], hi[3][BVH_WIDTH];
+  vstore8(boxes.lo_x, 0, lo[0]), vstore8(boxes.lo_y, 0, lo[1]), vstore8(boxes.lo_z, 0, lo[2]);
+  vstore8(boxes.hi_x, 0, hi[0]), vstore8(boxes.hi_y, 0, hi[1]), vstore8(boxes.hi_z, 0, hi[2]);
+  vstore8(packet_children_entered(p, &boxes, n, tmax_hi), 0, entered);
   for (int c = 0; c < BVH_WIDTH; ++c) {
     if (!entered[c]) continue;
     float16 entry;
-    int16 m = packet_box(p, bvh_lo(n, c), bvh_hi(n, c), &entry) & lanes;
+    float3 box_lo = (float3)(lo[0][c], lo[1][c], lo[2][c]), box_hi = (float3)(hi[0][c], hi[1][c], hi[2][c]);
+    int16 m = packet_box(p, box_lo, box_hi, &entry) & lanes;
     if (!any(m)) continue;
     t[c] = hmin16(select((float16)(INFINITY), entry, m));
     b[c] = mask_bits(m);

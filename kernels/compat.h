@@ -145,11 +145,6 @@ inline float4 fmax(float4 a, float4 b) {
 struct float8 {
   float s[8];
 };
-inline float8 vload8_host(const float* p) {
-  float8 r;
-  for (int i = 0; i < 8; ++i) r.s[i] = p[i];
-  return r;
-}
 inline float8 splat8(float x) {
   float8 r;
   for (int i = 0; i < 8; ++i) r.s[i] = x;

@@ -1,9 +1,9 @@
 /* types.h: every type shared by the host (C++) and the kernels (OpenCL C). There is no second copy.
  *
- * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes), so the
- * layout is the same under both compilers; the host checks sizes and offsets with static_asserts below and
- * tests/kernels/layout_test.cpp checks the device's view. Elements refer to each other by uint index; PRIM_NONE /
- * NO_INDEX mean "none". */
+ * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes, and
+ * BvhNode's arrays of 8 ushorts, 16 bytes each), so the layout is the same under both compilers; the host checks sizes
+ * and offsets with static_asserts below and tests/kernels/layout_test.cpp checks the device's view. Elements refer to
+ * each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
 #ifndef RAYTREE_TYPES_H
 #define RAYTREE_TYPES_H
 
@@ -156,16 +156,25 @@ typedef struct ShadowRay {
   float4 radiance; /* rgb, already multiplied by the path weight; w unused */
 } ShadowRay;
 
-/* A node of the 8-wide BVH (layout "Bvh"): the boxes of its BVH_WIDTH children side by
- * side (element c of each array is child c, so one float8 operation tests a ray against all of them), and their
- * references. Children fill the slots from 0; a reference is NO_INDEX (no child: its box is all zeros and is never
- * tested), an inner node's index, or a leaf: BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming
- * leaf_prims[first .. first + count) (LeafPrim). Eight lanes, not four: on the dragon the tree has 10 levels instead
- * of 15, and one ray's traversal on PoCL is 5-29% faster (bench/TRAVERSAL.md, round three). */
+/* A node of the 8-wide BVH (layout "Bvh"): the boxes of its BVH_WIDTH children side by side (element c of each
+ * array is child c, so one float8 operation tests a ray against all of them), and their references. Children fill the
+ * slots from 0; a reference is NO_INDEX (no child: its box is never tested), an inner node's index, or a leaf:
+ * BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming leaf_prims[first .. first + count) (LeafPrim). Eight
+ * lanes, not four: on the dragon the tree has 10 levels instead of 15, and one ray's traversal on PoCL is 5-29% faster
+ * (bench/TRAVERSAL.md, round three).
+ * The boxes are quantized, as in Ylitie et al. 2017 ("Efficient incoherent ray traversal on GPUs through compressed
+ * wide BVHs") but to 16 bits: on axis a, a plane q (lo_x[c] ...) lies at origin[a] + q * 2^(exponent a - 127), the
+ * exponent being byte a of `exponents` (bvh.h: bvh_plane). The step is a power of two, so the product is exact and
+ * every device, fused or not, gets the same float. The host rounds each plane outward and checks it with the same
+ * float operations (bvh_build.cpp), so a child's quantized box holds its exact one. 144 bytes instead of 224; 8-bit
+ * planes (96 bytes) made Sponza's shadow rays 2.5 times slower on PoCL, their boxes up to 1/255 of the parent's
+ * extent too large (bench/TRAVERSAL.md, round five). */
 #define BVH_WIDTH 8
 typedef struct BvhNode {
-  float lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];
-  float hi_x[BVH_WIDTH], hi_y[BVH_WIDTH], hi_z[BVH_WIDTH];
+  float origin[3];
+  uint exponents; /* biased exponents of the steps: byte 0 x, 1 y, 2 z */
+  ushort lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];
+  ushort hi_x[BVH_WIDTH], hi_y[BVH_WIDTH], hi_z[BVH_WIDTH];
   uint child[BVH_WIDTH];
 } BvhNode;
 
@@ -461,7 +470,7 @@ typedef struct SceneConstants {
   OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(PathState, sample)  \
   OFFSET(MediumStack, count) OFFSET(MediumStack, passes)                                                    \
   OFFSET(ShadowRay, radiance)                                                                               \
-  OFFSET(BvhNode, hi_x) OFFSET(BvhNode, child)                                                            \
+  OFFSET(BvhNode, lo_x) OFFSET(BvhNode, hi_x) OFFSET(BvhNode, child)                                        \
   OFFSET(Triangle, material) OFFSET(Triangle, attributes)                                                   \
   OFFSET(TriangleAttributes, uv2)                                                                           \
   OFFSET(Sphere, material)                                                                                  \
@@ -522,8 +531,9 @@ RT_CHECK_LAYOUT(Hit, 16);
 RT_CHECK_LAYOUT(PathState, 32);
 RT_CHECK_LAYOUT(MediumStack, 24);
 RT_CHECK_LAYOUT(ShadowRay, 48);
-RT_CHECK_LAYOUT(BvhNode, 24 * BVH_WIDTH + 4 * BVH_WIDTH);
-static_assert(offsetof(BvhNode, hi_x) == 12 * BVH_WIDTH && offsetof(BvhNode, child) == 24 * BVH_WIDTH,
+RT_CHECK_LAYOUT(BvhNode, 16 + 12 * BVH_WIDTH + 4 * BVH_WIDTH);
+static_assert(offsetof(BvhNode, lo_x) == 16 && offsetof(BvhNode, hi_x) == 16 + 6 * BVH_WIDTH &&
+                  offsetof(BvhNode, child) == 16 + 12 * BVH_WIDTH,
               "BvhNode fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);

@@ -5,6 +5,7 @@
 #include "bvh/bvh_build.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -83,9 +84,62 @@ std::vector<RTCBuildPrimitive> scene_primitives(const Scene& scene) {
   return prims;
 }
 
-void set_child_bounds(BvhNode& dst, int c, const RTCBounds& b) {
-  dst.lo_x[c] = b.lower_x, dst.lo_y[c] = b.lower_y, dst.lo_z[c] = b.lower_z;
-  dst.hi_x[c] = b.upper_x, dst.hi_y[c] = b.upper_y, dst.hi_z[c] = b.upper_z;
+// Quantizes one axis of the child boxes lo[c], hi[c] (c < count) into dst (kernels/types.h: BvhNode): the smallest
+// step that reaches them all, each plane rounded outward and checked with the device's float operations (bvh.h:
+// bvh_plane), also as a device that flushes subnormal results to zero would compute it, so the quantized box holds
+// the exact one on every device. Returns false where 65535 of the largest step cannot reach the farthest plane.
+bool quantize_axis(BvhNode& dst, int axis, const float* lo, const float* hi, unsigned count, ushort* qlo, ushort* qhi) {
+  float lo_min = INFINITY, hi_max = -INFINITY;
+  for (unsigned c = 0; c < count; ++c) lo_min = std::min(lo_min, lo[c]), hi_max = std::max(hi_max, hi[c]);
+  // A subnormal origin would be read as zero where a device flushes: the nearest normal float below instead.
+  float origin = std::fabs(lo_min) < FLT_MIN ? (lo_min < 0 ? -FLT_MIN : 0.0f) : lo_min;
+  double extent = double(hi_max) - double(origin);
+  // The smallest step with 65535 steps >= extent, from 2^-126 (the smallest normal float) to 2^127 (a product past
+  // FLT_MAX is infinity on every device alike, and the checks below see it). frexp: extent / 65535 = mantissa
+  // 2^exponent, mantissa in [0.5, 1).
+  int exponent = 0;
+  double mantissa = std::frexp(extent / 65535.0, &exponent);
+  for (int biased = std::max(1, exponent - (mantissa == 0.5 ? 1 : 0) + 127); biased <= 254; ++biased) {
+    float step = std::ldexp(1.0f, biased - 127);
+    double per_step = std::ldexp(1.0, 127 - biased);  // exact
+    auto below = [&](unsigned q, float b) {
+      float x = origin + float(q) * step;
+      return x <= b && (std::fabs(x) >= FLT_MIN || 0.0f <= b);
+    };
+    auto above = [&](unsigned q, float b) {
+      float x = origin + float(q) * step;
+      return x >= b && (std::fabs(x) >= FLT_MIN || 0.0f >= b);
+    };
+    bool reached = true;
+    for (unsigned c = 0; c < count && reached; ++c) {
+      double l = std::floor((double(lo[c]) - origin) * per_step), h = std::ceil((double(hi[c]) - origin) * per_step);
+      unsigned ql = unsigned(std::clamp(l, 0.0, 65535.0)), qh = unsigned(std::clamp(h, 0.0, 65535.0));
+      while (ql > 0 && !below(ql, lo[c])) --ql;
+      while (qh < 65535 && !above(qh, hi[c])) ++qh;
+      reached = below(ql, lo[c]) && above(qh, hi[c]);
+      qlo[c] = ushort(ql), qhi[c] = ushort(qh);
+    }
+    if (!reached) continue;
+    dst.origin[axis] = origin;
+    dst.exponents |= uint(biased) << (8 * axis);
+    return true;
+  }
+  return false;
+}
+
+// Sets the boxes of dst's first count children.
+void set_child_bounds(BvhNode& dst, const RTCBounds* b, unsigned count) {
+  float lo[3][BVH_WIDTH], hi[3][BVH_WIDTH];
+  for (unsigned c = 0; c < count; ++c) {
+    lo[0][c] = b[c].lower_x, lo[1][c] = b[c].lower_y, lo[2][c] = b[c].lower_z;
+    hi[0][c] = b[c].upper_x, hi[1][c] = b[c].upper_y, hi[2][c] = b[c].upper_z;
+  }
+  ushort* qlo[3] = {dst.lo_x, dst.lo_y, dst.lo_z};
+  ushort* qhi[3] = {dst.hi_x, dst.hi_y, dst.hi_z};
+  dst.exponents = 0;
+  for (int a = 0; a < 3; ++a)
+    if (!quantize_axis(dst, a, lo[a], hi[a], count, qlo[a], qhi[a]))
+      throw RuntimeError("a BVH node's extent does not fit its quantized boxes");  // build_bvh checked it
 }
 
 // A node with no children yet: every reference NO_INDEX, every box zero (never tested).
@@ -116,8 +170,8 @@ struct Flattener {
     for (unsigned c = 0; c < n->count; ++c) {
       uint child = reference(n->children[c], depth + 1);  // may grow out.nodes: index, not a reference
       out.nodes[index].child[c] = child;
-      set_child_bounds(out.nodes[index], int(c), n->bounds[c]);
     }
+    set_child_bounds(out.nodes[index], n->bounds, n->count);
     return index;
   }
   // The root is always an inner node (node 0), even when the whole tree is one leaf.
@@ -129,7 +183,7 @@ struct Flattener {
     out.nodes.push_back(empty_node());
     uint leaf = reference(n, 1);
     out.nodes[0].child[0] = leaf;
-    set_child_bounds(out.nodes[0], 0, bounds);
+    set_child_bounds(out.nodes[0], &bounds, 1);
   }
 };
 
@@ -172,6 +226,13 @@ Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quali
   std::vector<RTCBuildPrimitive> prims = scene_primitives(scene);
   if (prims.empty()) return out;
   RTCBounds bounds = root_bounds(prims);
+  // Embree's binning and the quantized boxes (BvhNode) both take a node's extent in float.
+  const float lo[3] = {bounds.lower_x, bounds.lower_y, bounds.lower_z},
+              hi[3] = {bounds.upper_x, bounds.upper_y, bounds.upper_z};
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(hi[a] - lo[a]))
+      throw InputError(scene.path + ": the scene spans more than float's range on the " + "xyz"[a] +
+                       std::string(" axis (from ") + std::to_string(lo[a]) + " to " + std::to_string(hi[a]) + ")");
   size_t count = prims.size();
   // Spatial splits need spare capacity in the primitive array (Embree's bvh_builder tutorial).
   if (quality == BuildQuality::high) prims.resize(2 * count);

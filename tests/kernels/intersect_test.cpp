@@ -6,6 +6,7 @@
 #include "kernels/bvh.h"
 #include "render/host_shading.h"
 #include "test_util.h"
+#include "util/errors.h"
 
 namespace raytree {
 namespace {
@@ -129,6 +130,87 @@ TEST(Bvh, TraversalMatchesBruteForce) {
       Hit any = intersect_bvh(g, ray, 1);
       EXPECT_EQ(any.prim == PRIM_NONE, best_ref == PRIM_NONE);
     }
+  }
+}
+
+// The exact bounds of the primitives under reference `ref` of bvh (a leaf or an inner node).
+PrimBounds subtree_bounds(const Scene& s, const Bvh& bvh, uint ref) {
+  PrimBounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+  auto add = [&](PrimBounds p) { b.lo = glm::min(b.lo, p.lo), b.hi = glm::max(b.hi, p.hi); };
+  if (bvh_is_leaf(ref)) {
+    for (uint i = 0; i < bvh_leaf_count(ref); ++i) add(prim_bounds_of(s, bvh.prim_refs[bvh_leaf_first(ref) + i]));
+  } else {
+    for (int c = 0; c < BVH_WIDTH; ++c)
+      if (bvh.nodes[ref].child[c] != NO_INDEX) add(subtree_bounds(s, bvh, bvh.nodes[ref].child[c]));
+  }
+  return b;
+}
+
+// The quantized child boxes (types.h: BvhNode) hold the primitives beneath them exactly, also as a device that
+// flushes subnormal results would read them, and are no looser than a step or two per side; on scenes whose
+// coordinates are tiny, subnormal, negative, far from zero, flat or huge.
+TEST(Bvh, QuantizedBoxesHoldTheirPrimitives) {
+  struct Case {
+    const char* what;
+    glm::vec3 centre;
+    float spread, size;
+  };
+  for (Case k : {Case{"unit", {0, 0, 0}, 10, 1}, Case{"tiny", {0, 0, 0}, 1e-30f, 1e-31f},
+                 Case{"subnormal", {0, 0, 0}, 1e-39f, 1e-40f}, Case{"far", {-3e7f, 1e6f, 5e4f}, 100, 1},
+                 Case{"huge", {0, 0, 0}, 5e37f, 1e37f}, Case{"flat", {1, 2, 3}, 10, 0}}) {
+    Scene s;
+    uint m = test::add_material(s, default_material(), "m");
+    unsigned seed = 7;
+    auto rnd = [&] { return float((seed = seed * 1664525u + 1013904223u) >> 8) / float(1 << 24) - 0.5f; };
+    for (int i = 0; i < 400; ++i) {
+      glm::vec3 c = k.centre + k.spread * glm::vec3(rnd(), rnd(), k.size == 0 ? 0 : rnd());
+      glm::vec3 e1 = k.size * glm::vec3(rnd(), rnd(), rnd()), e2 = k.size * glm::vec3(rnd(), rnd(), rnd());
+      if (k.size == 0) e1 = glm::vec3(1, 0, 0), e2 = glm::vec3(0, 1, 0);  // all in the plane z = 3
+      s.triangles.push_back(make_triangle(to_float4(c), to_float4(c + e1), to_float4(c + e2), m, 0));
+    }
+    EmbreeDevice dev;
+    Bvh bvh = build_bvh(dev, s);
+    ASSERT_FALSE(bvh.nodes.empty()) << k.what;
+    size_t children = 0;
+    for (const BvhNode& n : bvh.nodes) {
+      const ushort* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
+      const ushort* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
+      for (int c = 0; c < BVH_WIDTH; ++c) {
+        if (n.child[c] == NO_INDEX) continue;
+        ++children;
+        PrimBounds exact = subtree_bounds(s, bvh, n.child[c]);
+        for (int a = 0; a < 3; ++a) {
+          float l = bvh_plane(&n, lo[a], a, c), h = bvh_plane(&n, hi[a], a, c);
+          auto flush = [](float x) { return std::fabs(x) < FLT_MIN ? 0.0f : x; };
+          ASSERT_LE(l, exact.lo[a]) << k.what << " axis " << a;
+          ASSERT_LE(flush(l), exact.lo[a]) << k.what << " axis " << a;
+          ASSERT_GE(h, exact.hi[a]) << k.what << " axis " << a;
+          ASSERT_GE(flush(h), exact.hi[a]) << k.what << " axis " << a;
+          float step = bvh_step(&n, a);
+          EXPECT_LE(exact.lo[a] - l, 2 * step + 2 * FLT_MIN) << k.what << " axis " << a;
+          EXPECT_LE(h - exact.hi[a], 2 * step + 2 * FLT_MIN) << k.what << " axis " << a;
+        }
+      }
+    }
+    EXPECT_GE(children, 400u / BVH_MAX_LEAF) << k.what;
+  }
+}
+
+// A scene wider than float's range (whose extent neither Embree's builder nor the quantized boxes can hold) is
+// refused with an error that names the axis.
+TEST(Bvh, SceneWiderThanFloatIsRefused) {
+  Scene s;
+  uint m = test::add_material(s, default_material(), "m");
+  s.triangles.push_back(
+      make_triangle(make_float4(-3e38f, 0, 0, 0), make_float4(-3e38f, 1, 0, 0), make_float4(-3e38f, 0, 1, 0), m, 0));
+  s.triangles.push_back(
+      make_triangle(make_float4(3e38f, 0, 0, 0), make_float4(3e38f, 1, 0, 0), make_float4(3e38f, 0, 1, 0), m, 0));
+  EmbreeDevice dev;
+  try {
+    build_bvh(dev, s);
+    FAIL() << "built a BVH 6e38 wide";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("spans more than float's range on the x axis"), std::string::npos) << e.what();
   }
 }
 
