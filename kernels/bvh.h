@@ -37,6 +37,7 @@
   VALUE(uint, num_nodes)                                                                                   \
   BUFFER(const LeafPrim, leaf_prims)                                                                       \
   BUFFER(const uint, triangle_slots) /* triangle i's copy is leaf_prims[triangle_slots[i]]; null: triangles[i] */ \
+  BUFFER(const TriangleOwner, triangle_owners) /* what the copies' v0.w name (types.h: LeafTriangle) */     \
   BUFFER(const uint, sphere_slots)   /* the same for the spheres */                                           \
   RT_PRIM_KINDS(KIND)                                                                                      \
   VALUE(uint, num_planes)                                                                                  \
@@ -81,10 +82,16 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
  * report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the largest). */
 INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tmax || ref < prim; }
 
-/* Triangle `index` of the scene: its copy in leaf order where the geometry has the BVH's (the device's only
- * copy), else the scene's own. */
-INLINE GLOBAL const Triangle* triangle_at(SceneGeometry g, uint index) {
-  return g.triangle_slots ? &g.leaf_prims[g.triangle_slots[index]].triangle : &g.triangles[index];
+/* Triangle `index` of the scene: from its copy in leaf order where the geometry has the BVH's (the device's only
+ * copy, LeafTriangle), else the scene's own. */
+INLINE Triangle triangle_at(SceneGeometry g, uint index) {
+  if (!g.triangle_slots) return g.triangles[index];
+  GLOBAL const LeafTriangle* c = &g.leaf_prims[g.triangle_slots[index]].triangle;
+  TriangleOwner o = g.triangle_owners[as_uint(c->v0.w)];
+  Triangle t;
+  t.v0 = c->v0, t.v1 = c->v1, t.v2 = c->v2;
+  t.material = o.material, t.object = o.object, t.shading = o.shading, t.attributes = as_uint(c->v1.w);
+  return t;
 }
 INLINE GLOBAL const Sphere* sphere_at(SceneGeometry g, uint index) {
   return g.sphere_slots ? &g.leaf_prims[g.sphere_slots[index]].sphere : &g.spheres[index];
@@ -111,9 +118,8 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && kind == PRIM_TRIANGLE) {
-    GLOBAL const Triangle* tri = triangle_at(g, index);
-    found =
-        ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
+    Triangle tri = triangle_at(g, index);
+    found = ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri.v0), to_real3(tri.v1), to_real3(tri.v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && kind == PRIM_SPHERE) {
     float4 s = sphere_at(g, index)->center_radius;
     found = ray_sphere(o, d, tmin, *tmax, to_real3(s), (real)s.w, &t);
@@ -134,7 +140,7 @@ INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) {
-    GLOBAL const Triangle* tri = &lp->triangle;
+    GLOBAL const LeafTriangle* tri = &lp->triangle;
     found =
         ray_triangle_with(o, d, s, tmin, *tmax, to_real3(tri->v0), to_real3(tri->v1), to_real3(tri->v2), &t, &u, &v);
   } else if (FEATURE(FEATURE_SPHERES) && prim_kind(ref) == PRIM_SPHERE) {

@@ -220,7 +220,7 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   return mask & (*t >= p->tmin) & (*t <= p->tmax);
 }
 
-INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const Triangle* tri) {
+INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const LeafTriangle* tri) {
   float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
   int16 found = (int16)(0);
   for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {

@@ -12,7 +12,7 @@
 INLINE uint prim_material(SceneGeometry g, uint ref) {
   uint kind = prim_kind(ref), index = prim_index(ref);
   /* the device holds only the leaf-order copies of these */
-  if (kind == PRIM_TRIANGLE) return triangle_at(g, index)->material;
+  if (kind == PRIM_TRIANGLE) return triangle_at(g, index).material;
   if (kind == PRIM_SPHERE) return sphere_at(g, index)->material;
   RT_PRIM_KINDS(PRIM_MATERIAL_OF_KIND)
   return NO_INDEX;

@@ -162,9 +162,9 @@ INLINE void kill_shadow_ray(GLOBAL ShadowRay* s) {
 /* Light L's term at a triangle's vertices, interpolated at the hit (Gouraud); eye is the ray's origin. */
 INLINE float3 gouraud_light(SceneGeometry g, ShadingData sd, GLOBAL const Light* L, float3 q, GLOBAL const Material* m,
                             Microfacet mf, float3 od, SurfacePoint sp, float3 eye) {
-  GLOBAL const Triangle* tri = triangle_at(g, sp.triangle);
-  GLOBAL const TriangleAttributes* a = &sd.attributes[tri->attributes];
-  float3 ps[3] = {to_float3(tri->v0), to_float3(tri->v1), to_float3(tri->v2)};
+  Triangle tri = triangle_at(g, sp.triangle);
+  GLOBAL const TriangleAttributes* a = &sd.attributes[tri.attributes];
+  float3 ps[3] = {to_float3(tri.v0), to_float3(tri.v1), to_float3(tri.v2)};
   float3 ns[3] = {to_float3(a->n0), to_float3(a->n1), to_float3(a->n2)};
   float w[3] = {sp.bary.x, sp.bary.y, sp.bary.z};
   float3 c = make_float3(0.0f, 0.0f, 0.0f);

@@ -78,31 +78,31 @@ INLINE float3 normal_mapped(ShadingData sd, uint texture, float scale, float3 n,
 }
 
 INLINE void triangle_surface(SceneGeometry g, ShadingData sd, uint index, Hit hit, SurfacePoint* sp) {
-  GLOBAL const Triangle* tri = triangle_at(g, index);
-  float3 p0 = to_float3(tri->v0), p1 = to_float3(tri->v1), p2 = to_float3(tri->v2);
+  Triangle tri = triangle_at(g, index);
+  float3 p0 = to_float3(tri.v0), p1 = to_float3(tri.v1), p2 = to_float3(tri.v2);
   sp->bary = make_float3(1.0f - hit.u - hit.v, hit.u, hit.v);
   sp->p = sp->bary.x * p0 + sp->bary.y * p1 + sp->bary.z * p2;
   sp->ng = normalize(cross(p1 - p0, p2 - p0));
   sp->n = sp->ng;
-  sp->material = tri->material;
-  sp->object = tri->object;
+  sp->material = tri.material;
+  sp->object = tri.object;
   sp->triangle = index;
-  if (!FEATURE(FEATURE_SURFACE_DETAIL) || tri->attributes == NO_INDEX) return;
-  GLOBAL const TriangleAttributes* a = &sd.attributes[tri->attributes];
+  if (!FEATURE(FEATURE_SURFACE_DETAIL) || tri.attributes == NO_INDEX) return;
+  GLOBAL const TriangleAttributes* a = &sd.attributes[tri.attributes];
   sp->u = sp->bary.x * a->uv01.x + sp->bary.y * a->uv01.z + sp->bary.z * a->uv2.x;
   sp->v = sp->bary.x * a->uv01.y + sp->bary.y * a->uv01.w + sp->bary.z * a->uv2.y;
   float uv_area =
       fabs((a->uv01.z - a->uv01.x) * (a->uv2.y - a->uv01.y) - (a->uv2.x - a->uv01.x) * (a->uv01.w - a->uv01.y));
   float area = length(cross(p1 - p0, p2 - p0));
   sp->uv_density = area > 0.0f ? sqrt(uv_area / area) : 0.0f;
-  if (tri->shading != SHADING_FLAT) {
+  if (tri.shading != SHADING_FLAT) {
     float3 n = sp->bary.x * to_float3(a->n0) + sp->bary.y * to_float3(a->n1) + sp->bary.z * to_float3(a->n2);
     if (dot(n, n) > 0.0f && isfinite3(n)) {
       sp->n = normalize(n);
-      sp->shading = tri->shading;
+      sp->shading = tri.shading;
     }
   }
-  GLOBAL const Material* m = &sd.materials[tri->material];
+  GLOBAL const Material* m = &sd.materials[tri.material];
   if (m->normal_texture != NO_INDEX) {
     sp->n = normal_mapped(sd, m->normal_texture, m->normal_scale, sp->n, p0, p1, p2, a->uv01, a->uv2, sp->u, sp->v);
     sp->shading = SHADING_PHONG;

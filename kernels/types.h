@@ -188,7 +188,7 @@ typedef struct BvhNode {
 #define SHADING_PHONG 2u   /* vertex normals interpolated, the local model at the hit */
 
 typedef struct Triangle {
-  float4 v0, v1, v2; /* w unused (in a LeafPrim, v2.w is the reference) */
+  float4 v0, v1, v2; /* w unused */
   uint material;
   uint object;
   uint shading;    /* SHADING_*; flat unless the triangle has attributes */
@@ -209,14 +209,31 @@ typedef struct Sphere {
   uint pad0, pad1;
 } Sphere;
 
+/* What a triangle's shading reads besides its vertices and attributes; triangles that share all three share one
+ * (SceneGeometry.triangle_owners), so a leaf's copy names it in one word (LeafTriangle). */
+typedef struct TriangleOwner {
+  uint material;
+  uint object;
+  uint shading; /* SHADING_* */
+  uint pad0;
+} TriangleOwner;
+
+/* A triangle as a leaf holds it (LeafPrim): its vertices, and in their w lanes the bits of v0.w its owner
+ * (an index into triangle_owners), v1.w its attributes (Triangle.attributes) and v2.w its reference. 48 bytes
+ * where the scene's Triangle has 64: the traversal reads vertices and reference, shading the rest (bvh.h:
+ * triangle_at gives the whole Triangle back). */
+typedef struct LeafTriangle {
+  float4 v0, v1, v2;
+} LeafTriangle;
+
 /* A leaf's primitive as traversal reads it, in leaf order (a Bvh leaf names a range of them): a triangle or a sphere
- * copied out of the scene, so that a leaf's primitives lie side by side in memory, a cache line each, instead of
- * wherever the scene put them (the dragon's traversal waited on those scattered loads), and in triangle.v2.w (beyond a
- * sphere's 32 bytes) the bits of the primitive's reference (prim_ref, any kind; the rest is unused for other kinds).
+ * copied out of the scene, so that a leaf's primitives lie side by side in memory instead of wherever the scene put
+ * them (the dragon's traversal waited on those scattered loads), and in triangle.v2.w (beyond a sphere's 32 bytes)
+ * the bits of the primitive's reference (prim_ref, any kind; the rest is unused for other kinds).
  * On the device these copies are the only triangles and spheres: shading finds them through SceneGeometry's
  * triangle_slots and sphere_slots (bvh.h: triangle_at, sphere_at). */
 typedef union LeafPrim {
-  Triangle triangle;
+  LeafTriangle triangle;
   Sphere sphere;
 } LeafPrim;
 
@@ -463,7 +480,7 @@ typedef struct SceneConstants {
 #define RT_LAYOUT_LIST(SIZE, OFFSET)                                                                        \
   SIZE(Ray) SIZE(Hit) SIZE(PathState) SIZE(MediumStack) SIZE(ShadowRay) SIZE(BvhNode) SIZE(Triangle)       \
   SIZE(TriangleAttributes) SIZE(Sphere) SIZE(LeafPrim) SIZE(Plane) SIZE(Material) SIZE(Light) SIZE(Camera) SIZE(Filter)    \
-  SIZE(FrameWindow)                                                                                         \
+  SIZE(FrameWindow) SIZE(LeafTriangle) SIZE(TriangleOwner)                                                 \
   SIZE(SceneConstants) SIZE(SdfNode) SIZE(SdfObject) SIZE(GBufferSample)                                    \
   OFFSET(Ray, dir)                                                                                          \
   OFFSET(Hit, prim)                                                                                         \
@@ -537,7 +554,9 @@ static_assert(offsetof(BvhNode, lo_x) == 16 && offsetof(BvhNode, hi_x) == 16 + 6
               "BvhNode fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);
-RT_CHECK_LAYOUT(LeafPrim, 64);
+RT_CHECK_LAYOUT(LeafTriangle, 48);
+RT_CHECK_LAYOUT(TriangleOwner, 16);
+RT_CHECK_LAYOUT(LeafPrim, 48);
 RT_CHECK_LAYOUT(Plane, 32);
 RT_CHECK_LAYOUT(Material, 208);
 RT_CHECK_LAYOUT(TriangleAttributes, 80);

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <tuple>
 
 #include "kernels/bvh.h"
 #include "util/errors.h"
@@ -193,12 +195,24 @@ void leaf_prims(const Scene& scene, Bvh& out) {
   out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
   out.triangle_slots.assign(scene.triangles.size(), NO_INDEX);
   out.sphere_slots.assign(scene.spheres.size(), NO_INDEX);
+  out.triangle_owners.clear();
+  std::map<std::tuple<uint, uint, uint>, uint> owners;  // (material, object, shading) -> its index
+  std::tuple<uint, uint, uint> last_key;
+  uint last_owner = NO_INDEX;
   for (size_t i = 0; i < out.prim_refs.size(); ++i) {
     uint ref = out.prim_refs[i], index = prim_index(ref);
     LeafPrim& p = out.leaf_prims[i];
     if (prim_kind(ref) == PRIM_TRIANGLE) {
-      p.triangle = scene.triangles[index];
-      p.triangle.v0.w = p.triangle.v1.w = 0.0f;
+      const Triangle& t = scene.triangles[index];
+      std::tuple<uint, uint, uint> key{t.material, t.object, t.shading};
+      if (key != last_key || last_owner == NO_INDEX) {  // neighbours in leaf order mostly share their owner
+        auto owner = owners.try_emplace(key, uint(out.triangle_owners.size()));
+        if (owner.second) out.triangle_owners.push_back(TriangleOwner{t.material, t.object, t.shading, 0});
+        last_key = key, last_owner = owner.first->second;
+      }
+      p.triangle = LeafTriangle{t.v0, t.v1, t.v2};
+      std::memcpy(&p.triangle.v0.w, &last_owner, sizeof(uint));
+      std::memcpy(&p.triangle.v1.w, &t.attributes, sizeof(uint));
       if (out.triangle_slots[index] == NO_INDEX) out.triangle_slots[index] = uint(i);
     } else if (prim_kind(ref) == PRIM_SPHERE) {
       p.sphere = scene.spheres[index];

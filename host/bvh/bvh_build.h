@@ -36,7 +36,8 @@ struct Bvh {
   // triangle_slots[t]: where triangle t's copy is in leaf_prims (NO_INDEX: in no leaf, a degenerate one); the same
   // for the spheres
   std::vector<uint> triangle_slots, sphere_slots;
-  int depth = 0;  // the longest root-to-leaf path, in edges
+  std::vector<TriangleOwner> triangle_owners;  // what the leaf triangles' v0.w name (kernels/types.h: LeafTriangle)
+  int depth = 0;                               // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;
 };
 

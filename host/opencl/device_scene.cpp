@@ -40,14 +40,17 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
   if (bytes <= cl.device.global_mem / 2) return;
   const double mib = 1048576.0;
   char msg[512];
-  std::snprintf(msg, sizeof msg,
-                "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives (the "
-                "triangles and spheres) %.3g, their slots %.3g MiB), more than half of the device's %.3g MiB of "
-                "global memory",
-                cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(BvhNode)) / mib,
-                double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
-                double((bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint)) / mib,
-                double(cl.device.global_mem) / mib);
+  std::snprintf(
+      msg, sizeof msg,
+      "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives (the "
+      "triangles and spheres) %.3g, their slots and owners %.3g MiB), more than half of the device's %.3g MiB of "
+      "global memory",
+      cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(BvhNode)) / mib,
+      double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
+      double((bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
+             bvh.triangle_owners.size() * sizeof(TriangleOwner)) /
+          mib,
+      double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }
 
@@ -125,7 +128,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.num_planes = uint(scene.planes.size());
   g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
             (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
-            scene.sdf_nodes.size() * sizeof(SdfNode);
+            bvh.triangle_owners.size() * sizeof(TriangleOwner) + scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
     if (!leaf_holds_kind(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
   });
@@ -134,6 +137,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
   g.leaf_prims = upload_buffer(cl, bvh.leaf_prims, "BVH leaf primitives");
   g.triangle_slots = upload_buffer(cl, bvh.triangle_slots, "triangle slots");
+  g.triangle_owners = upload_buffer(cl, bvh.triangle_owners, "triangle owners");
   g.sphere_slots = upload_buffer(cl, bvh.sphere_slots, "sphere slots");
   // Every kind's buffer but those the leaves hold (leaf_holds_kind): the kernels read their leaf copies
   // (kernels/bvh.h: triangle_at, sphere_at).

@@ -2,6 +2,9 @@
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <tuple>
+
 #include "bvh/bvh_build.h"
 #include "kernels/bvh.h"
 #include "render/host_shading.h"
@@ -212,6 +215,39 @@ TEST(Bvh, SceneWiderThanFloatIsRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("spans more than float's range on the x axis"), std::string::npos) << e.what();
   }
+}
+
+// The leaf copies (types.h: LeafTriangle) give shading back every field of the scene's triangles, through one owner
+// per (material, object, shading) triple.
+TEST(Bvh, LeafTrianglesGiveBackTheSceneTriangles) {
+  Scene s;
+  uint m0 = test::add_material(s, default_material(), "m0"), m1 = test::add_material(s, default_material(), "m1");
+  TriangleAttributes a{};
+  s.triangle_attributes.push_back(a);
+  for (int i = 0; i < 60; ++i) {
+    glm::vec3 c(float(i % 7), float(i % 5), float(i));
+    Triangle t = make_triangle(to_float4(c), to_float4(c + glm::vec3(1, 0, 0)), to_float4(c + glm::vec3(0, 1, 0)),
+                               i % 2 ? m1 : m0, uint(i % 3));
+    if (i % 4 == 0) t.attributes = 0, t.shading = i % 8 ? SHADING_PHONG : SHADING_GOURAUD;
+    s.triangles.push_back(t);
+  }
+  EmbreeDevice dev;
+  Bvh bvh = build_bvh(dev, s);
+  SceneGeometry g = host_geometry(s, &bvh);
+  std::set<std::tuple<uint, uint, uint>> triples;
+  for (uint i = 0; i < s.triangles.size(); ++i) {
+    const Triangle& want = s.triangles[i];
+    Triangle got = triangle_at(g, i);
+    triples.insert({want.material, want.object, want.shading});
+    EXPECT_EQ(got.v0.x, want.v0.x) << i;
+    EXPECT_EQ(got.v1.y, want.v1.y) << i;
+    EXPECT_EQ(got.v2.z, want.v2.z) << i;
+    EXPECT_EQ(got.material, want.material) << i;
+    EXPECT_EQ(got.object, want.object) << i;
+    EXPECT_EQ(got.shading, want.shading) << i;
+    EXPECT_EQ(got.attributes, want.attributes) << i;
+  }
+  EXPECT_EQ(bvh.triangle_owners.size(), triples.size());
 }
 
 TEST(Bvh, RaysWithNanOrInfinityAreMisses) {
