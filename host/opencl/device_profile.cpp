@@ -46,7 +46,11 @@ constexpr size_t kBatchRays = size_t(1) << 20;
 // hit) from 1411-1421 to 1081-1131 ms against whole 1M-ray chunks, and left the other scenes within their noise
 // (bench/TRAVERSAL.md, round four).
 constexpr size_t kCpuStepBytes = size_t(16) << 20;
-constexpr const char* kProfileVersion = "raytree device profile 2";
+// 3: the two traversals timed in turn, the fastest of kCalibrationRuns each (2 took the median of three of one, then
+// of the other: on a VM whose speed drifted between them it chose single rays once in seven builds, and every whole
+// render tried was then 23-50% slower than with packets; bench/TRAVERSAL.md, round five).
+constexpr const char* kProfileVersion = "raytree device profile 3";
+constexpr int kCalibrationRuns = 7;
 // Single rays replace packets only when clearly faster: near a tie (PoCL, within the noise of a busy machine) the
 // choice stays where it was, so it does not flip between runs of the calibration and images stay as they were.
 constexpr double kSingleMargin = 1.2;
@@ -102,6 +106,17 @@ double median_cast_ms(OpenClSession& cl, Kernels& k, const DeviceGeometry& g, co
   return t[t.size() / 2];
 }
 
+// The fastest of `runs` casts of rays[0, n) by each traversal, the two run in turn so that a machine whose speed
+// drifts (a shared VM) slows both alike; noise only ever adds time, so the fastest run is each one's own speed.
+void fastest_cast_ms(OpenClSession& cl, Kernels& k, const DeviceGeometry& g, const cl::Buffer& rays,
+                     const cl::Buffer& hits, size_t n, int runs, double* single_ms, double* packet_ms) {
+  *single_ms = *packet_ms = INFINITY;
+  for (int r = 0; r < runs; ++r) {
+    *single_ms = std::min(*single_ms, cast_ms(cl, k, g, rays, hits, n, false));
+    *packet_ms = std::min(*packet_ms, cast_ms(cl, k, g, rays, hits, n, true));
+  }
+}
+
 double mrays(size_t n, double ms) { return ms > 0.0 ? double(n) / (ms * 1e3) : 0.0; }
 
 // Measures single rays against packets on the calibration mesh. A probe of 1/16 of the rays decides alone when
@@ -121,12 +136,11 @@ Measured measure_traversal(OpenClSession& cl, bool no_auto_vectorize) {
   cl.doing = "measuring the traversal";
   cast_ms(cl, k, g, ray_buf, hit_buf, probe, false);  // warm-up: some drivers compile at the first launch
   cast_ms(cl, k, g, ray_buf, hit_buf, probe, true);
-  double s = median_cast_ms(cl, k, g, ray_buf, hit_buf, probe, false, 3);
-  double p = median_cast_ms(cl, k, g, ray_buf, hit_buf, probe, true, 3);
+  double s, p;
+  fastest_cast_ms(cl, k, g, ray_buf, hit_buf, probe, 3, &s, &p);
   size_t n = probe;
   if (p < 2.0 * s && s < 2.0 * p) {  // no clear answer from the probe
-    s = median_cast_ms(cl, k, g, ray_buf, hit_buf, rays.size(), false, 3);
-    p = median_cast_ms(cl, k, g, ray_buf, hit_buf, rays.size(), true, 3);
+    fastest_cast_ms(cl, k, g, ray_buf, hit_buf, rays.size(), kCalibrationRuns, &s, &p);
     n = rays.size();
   }
   Measured m;
