@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "kernels/bvh.h"
+#include "scene/floating_origin.h"
 #include "util/errors.h"
 
 namespace raytree {
@@ -240,13 +241,7 @@ Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quali
   std::vector<RTCBuildPrimitive> prims = scene_primitives(scene);
   if (prims.empty()) return out;
   RTCBounds bounds = root_bounds(prims);
-  // Embree's binning and the quantized boxes (BvhNode) both take a node's extent in float.
-  const float lo[3] = {bounds.lower_x, bounds.lower_y, bounds.lower_z},
-              hi[3] = {bounds.upper_x, bounds.upper_y, bounds.upper_z};
-  for (int a = 0; a < 3; ++a)
-    if (!std::isfinite(hi[a] - lo[a]))
-      throw InputError(scene.path + ": the scene spans more than float's range on the " + "xyz"[a] +
-                       std::string(" axis (from ") + std::to_string(lo[a]) + " to " + std::to_string(hi[a]) + ")");
+  check_float_extent(scene);  // Embree's binning and the quantized boxes take the extent in float
   size_t count = prims.size();
   // Spatial splits need spare capacity in the primitive array (Embree's bvh_builder tutorial).
   if (quality == BuildQuality::high) prims.resize(2 * count);

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "render/host_shading.h"
+#include "scene/floating_origin.h"
 
 namespace raytree {
 namespace {
@@ -80,6 +81,7 @@ void user_bounds(const RTCBoundsFunctionArguments* args) {
 
 EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, bool watertight_triangles)
     : s_(scene), g_(host_geometry(scene)) {
+  check_float_extent(scene);  // the scenes the OpenCL path takes (its rtcBuildBVH asserts on a wider one)
   scene_ = rtcNewScene(device.get());
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);

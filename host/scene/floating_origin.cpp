@@ -146,6 +146,18 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
+void check_float_extent(const Scene& scene) {
+  Bounds b = primitive_bounds(scene);
+  if (b.empty()) return;
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(float(b.hi[a]) - float(b.lo[a]))) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, ": the scene spans more than float's range on the %c axis (from %g to %g)",
+                    "xyz"[a], b.lo[a], b.hi[a]);
+      throw InputError(scene.path + msg);
+    }
+}
+
 FramePrecision frame_precision(const Scene& s) {
   FramePrecision f;
   f.origin = s.origin;

@@ -39,6 +39,11 @@ glm::dvec3 choose_working_origin(const Scene& world_scene);
 // origin in cells of its pattern, modulo 2 (0 at origin 0).
 void set_checker_phases(Scene& scene);
 
+// Refuses (InputError) a scene whose bounded primitives span more than float's range on an axis in their working
+// frame: rtcBuildBVH's binning (it asserted on one) and the quantized BVH boxes (kernels/types.h: BvhNode) take that
+// extent in float. Both backends check it, so they take the same scenes.
+void check_float_extent(const Scene& scene);
+
 // What one float frame keeps of a scene (raytree info, render --stats).
 struct FramePrecision {
   glm::dvec3 origin{0.0};

@@ -146,6 +146,20 @@ TEST_F(Cli, StatsGiveTheSceneItsLoadTimeAndDeviceMemory) {
   EXPECT_NE(r.out.find("WxH"), std::string::npos) << r.out;
 }
 
+// A scene wider than float's range on an axis is bad input on both backends (the OpenCL path's rtcBuildBVH asserted
+// on one), and no image is written.
+TEST_F(Cli, SceneWiderThanFloatIsAnError) {
+  fs::path obj = dir_ / "wide.obj", png = dir_ / "wide.png";
+  std::ofstream(obj) << "v -3e38 0 0\nv -3e38 1 0\nv -3e38 0 1\nv 3e38 0 0\nv 3e38 1 0\nv 3e38 0 1\nf 1 2 3\nf 4 5 6\n";
+  for (const char* backend : {"opencl", "embree"}) {
+    Result r = run("render " + obj.string() + " -o " + png.string() + " --width 8 --height 8 --backend " + backend);
+    EXPECT_EQ(r.code, 2) << backend << ": " << r.out;
+    EXPECT_NE(r.out.find("wide.obj: the scene spans more than float's range on the x axis"), std::string::npos)
+        << backend << ": " << r.out;
+    EXPECT_FALSE(fs::exists(png)) << backend;
+  }
+}
+
 TEST_F(Cli, RunsFromAnyWorkingDirectory) {
   fs::path png = dir_ / "c.png";
   Result r = run("render " + scenes("whitted.json") + " -o " + png.string() +
