@@ -167,7 +167,7 @@ typedef struct ShadowRay {
  * exponent being byte a of `exponents` (bvh.h: bvh_plane). The step is a power of two, so the product is exact and
  * every device, fused or not, gets the same float. The host rounds each plane outward and checks it with the same
  * float operations (bvh_build.cpp), so a child's quantized box holds its exact one. 144 bytes instead of 224; 8-bit
- * planes (96 bytes) made Sponza's shadow rays 2.5 times slower on PoCL, their boxes up to 1/255 of the parent's
+ * planes (96 bytes) made Sponza's shadow rays 2.6-3.5 times slower on PoCL, their boxes up to 1/255 of the parent's
  * extent too large (bench/TRAVERSAL.md, round five). */
 #define BVH_WIDTH 8
 typedef struct BvhNode {
