@@ -218,9 +218,9 @@ typedef struct TriangleOwner {
   uint pad0;
 } TriangleOwner;
 
-/* A triangle as a leaf holds it (LeafPrim): its vertices, and in their w lanes the bits of v0.w its owner
- * (an index into triangle_owners), v1.w its attributes (Triangle.attributes) and v2.w its reference. 48 bytes
- * where the scene's Triangle has 64: the traversal reads vertices and reference, shading the rest (bvh.h:
+/* A triangle as a leaf holds it (LeafPrim): its vertices, with the bits of three words in their w lanes: v0.w its
+ * owner (an index into triangle_owners), v1.w its attributes (Triangle.attributes), v2.w its reference. 48 bytes
+ * where the scene's Triangle has 64: the traversal reads the vertices and the reference, shading the rest (bvh.h:
  * triangle_at gives the whole Triangle back). */
 typedef struct LeafTriangle {
   float4 v0, v1, v2;
