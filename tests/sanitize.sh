@@ -33,7 +33,11 @@ icd=$(mktemp -d)
 trap 'rm -rf "$icd"' EXIT
 cp /etc/OpenCL/vendors/pocl.icd "$icd/"
 export OCL_ICD_VENDORS=$icd
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:halt_on_error=1:suppressions=$sup/asan.supp"
+# use_sigaltstack=0: PoCL's LLVM installs an alternate signal stack of its own (malloc'd, LLVM's CreateSigAltStack)
+# on the thread that first compiles a kernel, and gcc 12's ASan munmaps whatever stack is installed when a thread ends:
+# "AddressSanitizer failed to deallocate ... unable to unmap", an abort, where that thread is one that exits (the
+# viewer's render thread). google/sanitizers#1152, fixed in compiler-rt by llvm/llvm-project#179000.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:halt_on_error=1:use_sigaltstack=0:suppressions=$sup/asan.supp"
 export LSAN_OPTIONS="suppressions=$sup/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$sup/ubsan.supp"
 ctest --test-dir build-asan --output-on-failure -j2 "${subset[@]}" "$@"
