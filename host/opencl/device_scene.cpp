@@ -35,6 +35,12 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   throw RuntimeError(msg);
 }
 
+// The bytes of the tables beside the leaves: where each triangle's and sphere's copy is, and the triangle owners.
+static size_t slot_and_owner_bytes(const Bvh& bvh) {
+  return (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
+         bvh.triangle_owners.size() * sizeof(TriangleOwner);
+}
+
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
 static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
   if (bytes <= cl.device.global_mem / 2) return;
@@ -46,10 +52,7 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
       "triangles and spheres) %.3g, their slots and owners %.3g MiB), more than half of the device's %.3g MiB of "
       "global memory",
       cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(BvhNode)) / mib,
-      double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib,
-      double((bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
-             bvh.triangle_owners.size() * sizeof(TriangleOwner)) /
-          mib,
+      double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib, double(slot_and_owner_bytes(bvh)) / mib,
       double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }
@@ -126,9 +129,8 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
-  g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) +
-            (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
-            bvh.triangle_owners.size() * sizeof(TriangleOwner) + scene.sdf_nodes.size() * sizeof(SdfNode);
+  g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) + slot_and_owner_bytes(bvh) +
+            scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
     if (!leaf_holds_kind(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
   });
