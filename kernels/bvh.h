@@ -171,7 +171,12 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
   return found;
 }
 
-INLINE uint bvh_child(GLOBAL const BvhNode* n, int c) { return n->child[c]; }
+/* The reference of child c of n, a slot that holds one (types.h: BvhNode): an inner node's index, or a leaf. */
+INLINE uint bvh_child(GLOBAL const BvhNode* n, int c) {
+  uint b = n->child[c];
+  if ((b & BVH_CHILD_LEAF) == 0u) return n->first_node + (b & 7u);
+  return BVH_LEAF | ((b >> 5) & 3u) << BVH_COUNT_SHIFT | (n->first_prim + (b & 31u));
+}
 INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }
 INLINE uint bvh_leaf_count(uint ref) { return ((ref >> BVH_COUNT_SHIFT) & 7u) + 1u; }
 INLINE int bvh_is_leaf(uint ref) { return (ref & BVH_LEAF) != 0u; }
@@ -202,9 +207,9 @@ typedef float8 realw;
 #define realw_mask_(m) (m)
 #endif
 #define splat_realw(x) ((realw)(x))
-INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
+INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uchar* child) {
   return select(splat_realw((real)RT_INFINITY), tnear,
-                (tnear <= tfar) & realw_mask_(vload8(0, child) != (uint8)(NO_INDEX)));
+                (tnear <= tfar) & realw_mask_(convert_int8(vload8(0, child)) != (int8)(BVH_CHILD_NONE)));
 }
 #define BVH_LANE_(e, c) ((e).s##c)
 #else
@@ -216,10 +221,10 @@ inline float8 bvh_planes(const BvhNode* n, const ushort* q, int axis) {
 }
 #define load_realw(n, q, axis) bvh_planes(n, q, axis)
 #define splat_realw(x) splat8(x)
-INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uint* child) {
+INLINE realw realw_entries(realw tnear, realw tfar, GLOBAL const uchar* child) {
   realw e;
   for (int c = 0; c < BVH_WIDTH; ++c)
-    e.s[c] = tnear.s[c] <= tfar.s[c] && child[c] != NO_INDEX ? tnear.s[c] : (real)RT_INFINITY;
+    e.s[c] = tnear.s[c] <= tfar.s[c] && child[c] != BVH_CHILD_NONE ? tnear.s[c] : (real)RT_INFINITY;
   return e;
 }
 #define BVH_LANE_(e, c) ((e).s[c])
@@ -249,9 +254,9 @@ INLINE realw bvh_child_entries(GLOBAL const BvhNode* n, real3 o, real3 inv_d, re
 INLINE int bvh_push_children(GLOBAL const BvhNode* n, realw e, uint* stack, real* dist, int top, int any_hit) {
   real inf = (real)RT_INFINITY;
   int base = top;
-#define BVH_PUSH_(c)                                                                     \
-  do {                                                                                   \
-    if (BVH_LANE_(e, c) != inf) stack[top] = n->child[c], dist[top++] = BVH_LANE_(e, c); \
+#define BVH_PUSH_(c)                                                                         \
+  do {                                                                                       \
+    if (BVH_LANE_(e, c) != inf) stack[top] = bvh_child(n, c), dist[top++] = BVH_LANE_(e, c); \
   } while (0)
   BVH_PUSH_(7);
   BVH_PUSH_(6);

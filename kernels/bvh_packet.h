@@ -311,7 +311,7 @@ INLINE int8 packet_children_entered(const Packet* p, const PacketBoxes* b, GLOBA
   float8 tfar_hi =
       fmin(fmin(fmax(t0x_hi, t1x_hi), fmax(t0y_hi, t1y_hi)), fmax(t0z_hi, t1z_hi)) * (float8)(1.0000003576f);
   tfar_hi = fmin(tfar_hi, (float8)(tmax_hi));
-  return (tnear_lo <= tfar_hi) & (vload8(0, n->child) != (uint8)(NO_INDEX));
+  return (tnear_lo <= tfar_hi) & (convert_int8(vload8(0, n->child)) != (int8)(BVH_CHILD_NONE));
 }
 
 /* Pushes the children that some of the lanes `lanes` enter, with those lanes, farthest (by the earliest

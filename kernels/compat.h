@@ -81,6 +81,7 @@ typedef float4 real4;
 
 typedef uint32_t uint;
 typedef uint16_t ushort;
+typedef uint8_t uchar;
 
 struct alignas(16) float4 {
   float x, y, z, w;

@@ -1,9 +1,9 @@
 /* types.h: every type shared by the host (C++) and the kernels (OpenCL C). There is no second copy.
  *
  * All fields are 4-byte scalars or float4/uint4 (but PathState's two ushorts, which pair up into 4 bytes, and
- * BvhNode's arrays of 8 ushorts, 16 bytes each), so the layout is the same under both compilers; the host checks sizes
- * and offsets with static_asserts below and tests/kernels/layout_test.cpp checks the device's view. Elements refer to
- * each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
+ * BvhNode's arrays of 8 ushorts, 16 bytes each, and of 8 uchars), so the layout is the same under both compilers; the
+ * host checks sizes and offsets with static_asserts below and tests/kernels/layout_test.cpp checks the device's view.
+ * Elements refer to each other by uint index; PRIM_NONE / NO_INDEX mean "none". */
 #ifndef RAYTREE_TYPES_H
 #define RAYTREE_TYPES_H
 
@@ -157,30 +157,38 @@ typedef struct ShadowRay {
 } ShadowRay;
 
 /* A node of the 8-wide BVH (layout "Bvh"): the boxes of its BVH_WIDTH children side by side (element c of each
- * array is child c, so one float8 operation tests a ray against all of them), and their references. Children fill the
- * slots from 0; a reference is NO_INDEX (no child: its box is never tested), an inner node's index, or a leaf:
- * BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming leaf_prims[first .. first + count) (LeafPrim). Eight
- * lanes, not four: on the dragon the tree has 10 levels instead of 15, and one ray's traversal on PoCL is 5-29% faster
- * (bench/TRAVERSAL.md, round three).
+ * array is child c, so one float8 operation tests a ray against all of them), and one byte per child naming it.
+ * Children fill the slots from 0. A node's inner children lie side by side in `nodes` from first_node, and the
+ * primitives of its leaf children side by side in `leaf_prims` from first_prim, so a child's byte holds only an
+ * offset (BVH_CHILD_*; bvh.h: bvh_child gives the child's reference: an inner node's index, or a leaf,
+ * BVH_LEAF | (count - 1) << BVH_COUNT_SHIFT | first, naming leaf_prims[first .. first + count) (LeafPrim)), as the
+ * compressed wide BVH of Ylitie et al. 2017 does. Eight lanes, not four: on the dragon the tree has 10 levels
+ * instead of 15, and one ray's traversal on PoCL is 5-29% faster (bench/TRAVERSAL.md, round three).
  * The boxes are quantized, as in Ylitie et al. 2017 ("Efficient incoherent ray traversal on GPUs through compressed
  * wide BVHs") but to 16 bits: on axis a, a plane q (lo_x[c] ...) lies at origin[a] + q * 2^(exponent a - 127), the
  * exponent being byte a of `exponents` (bvh.h: bvh_plane). The step is a power of two, so the product is exact and
  * every device, fused or not, gets the same float. The host rounds each plane outward and checks it with the same
- * float operations (bvh_build.cpp), so a child's quantized box holds its exact one. 144 bytes instead of 224; 8-bit
- * planes (96 bytes) made Sponza's shadow rays 2.6-3.5 times slower on PoCL, their boxes up to 1/255 of the parent's
- * extent too large (bench/TRAVERSAL.md, round five). */
+ * float operations (bvh_build.cpp), so a child's quantized box holds its exact one. 128 bytes, two 64-byte lines,
+ * instead of 224 with float planes and 32-bit references; 8-bit planes made Sponza's shadow rays 2.6-3.5 times
+ * slower on PoCL, their boxes up to 1/255 of the parent's extent too large (bench/TRAVERSAL.md, round five). */
 #define BVH_WIDTH 8
 typedef struct BvhNode {
   float origin[3];
   uint exponents; /* biased exponents of the steps: byte 0 x, 1 y, 2 z */
   ushort lo_x[BVH_WIDTH], lo_y[BVH_WIDTH], lo_z[BVH_WIDTH];
   ushort hi_x[BVH_WIDTH], hi_y[BVH_WIDTH], hi_z[BVH_WIDTH];
-  uint child[BVH_WIDTH];
+  uint first_node;        /* the inner children: nodes[first_node + k], k < BVH_WIDTH */
+  uint first_prim;        /* the leaf children's primitives: leaf_prims[first_prim + offset ...] */
+  uchar child[BVH_WIDTH]; /* BVH_CHILD_NONE, BVH_CHILD_NODE | k, or BVH_CHILD_LEAF | (count - 1) << 5 | offset */
 } BvhNode;
+
+#define BVH_CHILD_NONE 0x00u /* an empty slot: its box is never tested */
+#define BVH_CHILD_NODE 0x20u /* | k (3 bits): nodes[first_node + k] */
+#define BVH_CHILD_LEAF 0x80u /* | (count - 1) << 5 (2 bits) | offset (5 bits): leaf_prims[first_prim + offset ...] */
 
 #define BVH_LEAF 0x80000000u
 #define BVH_COUNT_SHIFT 28
-#define BVH_MAX_LEAF 8u /* prims per leaf: count - 1 fits 3 bits */
+#define BVH_MAX_LEAF 4u /* prims per leaf: count - 1 fits the child byte's 2 bits, and 8 leaves' offsets its 5 */
 #define BVH_FIRST_MASK 0x0fffffffu
 
 #define SHADING_FLAT 0u    /* the face normal */
@@ -487,7 +495,7 @@ typedef struct SceneConstants {
   OFFSET(PathState, pixel) OFFSET(PathState, kind) OFFSET(PathState, cone_width) OFFSET(PathState, sample)  \
   OFFSET(MediumStack, count) OFFSET(MediumStack, passes)                                                    \
   OFFSET(ShadowRay, radiance)                                                                               \
-  OFFSET(BvhNode, lo_x) OFFSET(BvhNode, hi_x) OFFSET(BvhNode, child)                                        \
+  OFFSET(BvhNode, lo_x) OFFSET(BvhNode, hi_x) OFFSET(BvhNode, first_node) OFFSET(BvhNode, child)           \
   OFFSET(Triangle, material) OFFSET(Triangle, attributes)                                                   \
   OFFSET(TriangleAttributes, uv2)                                                                           \
   OFFSET(Sphere, material)                                                                                  \
@@ -548,9 +556,10 @@ RT_CHECK_LAYOUT(Hit, 16);
 RT_CHECK_LAYOUT(PathState, 32);
 RT_CHECK_LAYOUT(MediumStack, 24);
 RT_CHECK_LAYOUT(ShadowRay, 48);
-RT_CHECK_LAYOUT(BvhNode, 16 + 12 * BVH_WIDTH + 4 * BVH_WIDTH);
+RT_CHECK_LAYOUT(BvhNode, 16 + 12 * BVH_WIDTH + 8 + BVH_WIDTH);
 static_assert(offsetof(BvhNode, lo_x) == 16 && offsetof(BvhNode, hi_x) == 16 + 6 * BVH_WIDTH &&
-                  offsetof(BvhNode, child) == 16 + 12 * BVH_WIDTH,
+                  offsetof(BvhNode, first_node) == 16 + 12 * BVH_WIDTH &&
+                  offsetof(BvhNode, child) == 24 + 12 * BVH_WIDTH,
               "BvhNode fields");
 RT_CHECK_LAYOUT(Triangle, 64);
 RT_CHECK_LAYOUT(Sphere, 32);

@@ -1,7 +1,8 @@
 // bvh_build.cpp: rtcBuildBVH used as Embree's bvh_builder tutorial does: default arguments, node and leaf
 // callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
-// Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a depth-first flatten into BvhNode /
-// prim_refs, each leaf folded into its parent's child reference.
+// Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a flatten into BvhNode / prim_refs: each
+// node's inner children allocated side by side and its leaves' primitives appended side by side, so that a child byte
+// names either by an offset (kernels/types.h: BvhNode).
 #include "bvh/bvh_build.h"
 
 #include <algorithm>
@@ -145,48 +146,50 @@ void set_child_bounds(BvhNode& dst, const RTCBounds* b, unsigned count) {
       throw RuntimeError("a BVH node's extent does not fit its quantized boxes");  // build_bvh checked it
 }
 
-// A node with no children yet: every reference NO_INDEX, every box zero (never tested).
-BvhNode empty_node() {
-  BvhNode n{};
-  for (unsigned c = 0; c < BVH_WIDTH; ++c) n.child[c] = NO_INDEX;
-  return n;
-}
-
 struct Flattener {
   Bvh& out;
-  // A child reference to the subtree n (a leaf: its references appended to prim_refs).
-  uint reference(const BuildNode* n, int depth) {
-    out.depth = std::max(out.depth, depth);
-    if (!n->leaf) return node(static_cast<const InnerNode*>(n), depth);
-    auto* leaf = static_cast<const LeafNode*>(n);
-    if (leaf->count == 0 || leaf->count > BVH_MAX_LEAF)
-      throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
-    uint first = uint(out.prim_refs.size());
-    if (first + leaf->count > BVH_FIRST_MASK)
-      throw RuntimeError("too many BVH primitive references for the Bvh layout");
-    out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
-    return BVH_LEAF | ((leaf->count - 1) << BVH_COUNT_SHIFT) | first;
-  }
-  uint node(const InnerNode* n, int depth) {
-    uint index = uint(out.nodes.size());
-    out.nodes.push_back(empty_node());
+  // Fills node `index` (allocated) from n: the primitives of its leaf children appended to prim_refs side by side,
+  // its inner children allocated side by side at the end of nodes, then each of those filled in turn.
+  void node(const InnerNode* n, uint index, int depth) {
+    out.depth = std::max(out.depth, depth + 1);
+    BvhNode dst{};
+    dst.first_prim = uint(out.prim_refs.size());
+    dst.first_node = uint(out.nodes.size());
+    const InnerNode* inner[BVH_WIDTH];
+    unsigned inner_count = 0;
     for (unsigned c = 0; c < n->count; ++c) {
-      uint child = reference(n->children[c], depth + 1);  // may grow out.nodes: index, not a reference
-      out.nodes[index].child[c] = child;
+      if (!n->children[c]->leaf) {
+        inner[inner_count] = static_cast<const InnerNode*>(n->children[c]);
+        dst.child[c] = uchar(BVH_CHILD_NODE | inner_count++);
+        continue;
+      }
+      auto* leaf = static_cast<const LeafNode*>(n->children[c]);
+      if (leaf->count == 0 || leaf->count > BVH_MAX_LEAF)
+        throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
+      uint offset = uint(out.prim_refs.size()) - dst.first_prim;  // at most (BVH_WIDTH - 1) * BVH_MAX_LEAF
+      if (out.prim_refs.size() + leaf->count > BVH_FIRST_MASK)
+        throw RuntimeError("too many BVH primitive references for the Bvh layout");
+      out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
+      dst.child[c] = uchar(BVH_CHILD_LEAF | (leaf->count - 1) << 5 | offset);
     }
-    set_child_bounds(out.nodes[index], n->bounds, n->count);
-    return index;
+    set_child_bounds(dst, n->bounds, n->count);
+    out.nodes[index] = dst;
+    out.nodes.resize(out.nodes.size() + inner_count);
+    for (unsigned k = 0; k < inner_count; ++k) node(inner[k], dst.first_node + k, depth + 1);
   }
   // The root is always an inner node (node 0), even when the whole tree is one leaf.
   void root(const BuildNode* n, const RTCBounds& bounds) {
+    out.nodes.resize(1);
     if (!n->leaf) {
-      node(static_cast<const InnerNode*>(n), 0);
+      node(static_cast<const InnerNode*>(n), 0, 0);
       return;
     }
-    out.nodes.push_back(empty_node());
-    uint leaf = reference(n, 1);
-    out.nodes[0].child[0] = leaf;
-    set_child_bounds(out.nodes[0], &bounds, 1);
+    InnerNode parent;
+    parent.leaf = false;
+    parent.count = 1;
+    parent.bounds[0] = bounds;
+    parent.children[0] = const_cast<BuildNode*>(n);
+    node(&parent, 0, 0);
   }
 };
 

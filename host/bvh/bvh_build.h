@@ -1,7 +1,8 @@
 // bvh_build.h: the "Bvh" layout (kernels/types.h: BvhNode) built with Embree's rtcBuildBVH (SAH) over
 // every bounded primitive of a scene (triangles, spheres and SDF objects by their bounds; infinite planes are
-// tested beside the BVH), up to eight children per node (maxBranchingFactor BVH_WIDTH), then flattened depth-first into
-// plain arrays: inner nodes hold their children's boxes side by side, leaves are ranges of prim_refs, and leaf_prims
+// tested beside the BVH), up to eight children per node (maxBranchingFactor BVH_WIDTH), then flattened into plain
+// arrays: inner nodes hold their children's boxes side by side, a node's inner children lie side by side and so do
+// its leaves' ranges of prim_refs (each child named by an offset in one byte), and leaf_prims
 // copies each reference with its triangle or sphere in leaf order, the kernels' only copy of those on the device.
 #pragma once
 

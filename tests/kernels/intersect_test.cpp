@@ -2,6 +2,7 @@
 // on the host, against hand-computed answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <tuple>
 
@@ -144,7 +145,7 @@ PrimBounds subtree_bounds(const Scene& s, const Bvh& bvh, uint ref) {
     for (uint i = 0; i < bvh_leaf_count(ref); ++i) add(prim_bounds_of(s, bvh.prim_refs[bvh_leaf_first(ref) + i]));
   } else {
     for (int c = 0; c < BVH_WIDTH; ++c)
-      if (bvh.nodes[ref].child[c] != NO_INDEX) add(subtree_bounds(s, bvh, bvh.nodes[ref].child[c]));
+      if (bvh.nodes[ref].child[c] != BVH_CHILD_NONE) add(subtree_bounds(s, bvh, bvh_child(&bvh.nodes[ref], c)));
   }
   return b;
 }
@@ -179,9 +180,9 @@ TEST(Bvh, QuantizedBoxesHoldTheirPrimitives) {
       const ushort* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
       const ushort* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
       for (int c = 0; c < BVH_WIDTH; ++c) {
-        if (n.child[c] == NO_INDEX) continue;
+        if (n.child[c] == BVH_CHILD_NONE) continue;
         ++children;
-        PrimBounds exact = subtree_bounds(s, bvh, n.child[c]);
+        PrimBounds exact = subtree_bounds(s, bvh, bvh_child(&n, c));
         for (int a = 0; a < 3; ++a) {
           float l = bvh_plane(&n, lo[a], a, c), h = bvh_plane(&n, hi[a], a, c);
           auto flush = [](float x) { return std::fabs(x) < FLT_MIN ? 0.0f : x; };
@@ -196,6 +197,62 @@ TEST(Bvh, QuantizedBoxesHoldTheirPrimitives) {
       }
     }
     EXPECT_GE(children, 400u / BVH_MAX_LEAF) << k.what;
+  }
+}
+
+// The child bytes (types.h: BvhNode) name every node once and every primitive reference once, in a tree of mixed
+// kinds and in one that is a single leaf under the root (one sphere).
+TEST(Bvh, ChildBytesNameEveryNodeAndReferenceOnce) {
+  for (int spheres : {1, 500}) {
+    Scene s;
+    uint m = test::add_material(s, default_material(), "m");
+    unsigned seed = 11;
+    auto rnd = [&] { return float((seed = seed * 1664525u + 1013904223u) >> 8) / float(1 << 24) - 0.5f; };
+    for (int i = 0; spheres > 1 && i < 3000; ++i) {
+      glm::vec3 c = 40.0f * glm::vec3(rnd(), rnd(), rnd());
+      s.triangles.push_back(make_triangle(to_float4(c), to_float4(c + glm::vec3(rnd(), rnd(), 0)),
+                                          to_float4(c + glm::vec3(0, rnd(), rnd())), m, 0));
+    }
+    for (int i = 0; i < spheres; ++i) test::add_sphere(s, 40.0f * glm::vec3(rnd(), rnd(), rnd()), 0.3f, m);
+    EmbreeDevice dev;
+    Bvh bvh = build_bvh(dev, s);
+    std::vector<int> node_seen(bvh.nodes.size()), ref_seen(bvh.prim_refs.size());
+    std::vector<std::pair<uint, int>> todo{{0u, 0}};
+    node_seen[0] = 1;
+    int depth = 0;
+    while (!todo.empty()) {
+      auto [index, d] = todo.back();
+      todo.pop_back();
+      const BvhNode& n = bvh.nodes[index];
+      bool empty_seen = false;
+      for (int c = 0; c < BVH_WIDTH; ++c) {
+        if (n.child[c] == BVH_CHILD_NONE) {
+          empty_seen = true;
+          continue;
+        }
+        ASSERT_FALSE(empty_seen) << "children fill the slots from 0, node " << index;
+        uint ref = bvh_child(&n, c);
+        depth = std::max(depth, d + 1);
+        if (!bvh_is_leaf(ref)) {
+          ASSERT_LT(ref, bvh.nodes.size());
+          ASSERT_EQ(node_seen[ref]++, 0) << "node " << ref;
+          todo.push_back({ref, d + 1});
+          continue;
+        }
+        ASSERT_LE(bvh_leaf_count(ref), BVH_MAX_LEAF);
+        for (uint i = 0; i < bvh_leaf_count(ref); ++i) {
+          ASSERT_LT(bvh_leaf_first(ref) + i, bvh.prim_refs.size());
+          ASSERT_EQ(ref_seen[bvh_leaf_first(ref) + i]++, 0) << "reference " << bvh_leaf_first(ref) + i;
+        }
+      }
+    }
+    EXPECT_EQ(std::count(node_seen.begin(), node_seen.end(), 1), std::ptrdiff_t(bvh.nodes.size())) << spheres;
+    EXPECT_EQ(std::count(ref_seen.begin(), ref_seen.end(), 1), std::ptrdiff_t(bvh.prim_refs.size())) << spheres;
+    EXPECT_EQ(bvh.prim_refs.size(), s.triangles.size() + s.spheres.size()) << spheres;
+    EXPECT_EQ(depth, bvh.depth) << spheres;
+    if (spheres == 1) {
+      EXPECT_EQ(bvh.nodes.size(), 1u);  // one leaf under the root
+    }
   }
 }
 
