@@ -36,9 +36,7 @@
   BUFFER(const BvhNode, nodes)                                                                            \
   VALUE(uint, num_nodes)                                                                                   \
   BUFFER(const LeafPrim, leaf_prims)                                                                       \
-  BUFFER(const uint, triangle_slots) /* triangle i's copy is leaf_prims[triangle_slots[i]]; null: triangles[i] */ \
   BUFFER(const TriangleOwner, triangle_owners) /* what the copies' v0.w name (types.h: LeafTriangle) */     \
-  BUFFER(const uint, sphere_slots)   /* the same for the spheres */                                           \
   RT_PRIM_KINDS(KIND)                                                                                      \
   VALUE(uint, num_planes)                                                                                  \
   BUFFER(const SdfNode, sdf_nodes)                                                                         \
@@ -78,15 +76,28 @@ INLINE int ray_is_valid(float3 o, float3 d, float tmin, float tmax) {
   return isfinite3(o) && isfinite3(d) && dot(d, d) > 0.0f && tmin <= tmax && tmin == tmin;
 }
 
-/* Whether a hit at t on primitive ref replaces the closest so far, at *tmax on hit->prim (t <= *tmax: the tests
- * report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the largest). */
-INLINE int hit_is_closer(real t, uint ref, real tmax, uint prim) { return t < tmax || ref < prim; }
+/* A hit's primitive (Hit.prim) as the geometry names it. Where the geometry has the BVH's leaf copies (the device's
+ * only copies of its triangles and spheres: LeafPrim), a triangle or a sphere is named by its copy, prim_ref(kind,
+ * i) for leaf_prims[i], so that shading reads it without a table from the scene's index to the copy; every other
+ * primitive, and every primitive of a geometry without them (the Embree path), by its reference. hit_ref gives the
+ * reference, what hits report (the G-buffer, ray queries) and what ties are broken by. */
+INLINE int hit_names_leaf(SceneGeometry g, uint prim) { return g.leaf_prims != 0 && leaf_holds_kind(prim_kind(prim)); }
+INLINE uint hit_ref(SceneGeometry g, uint prim) {
+  return hit_names_leaf(g, prim) ? leaf_prim_ref(&g.leaf_prims[prim_index(prim)]) : prim;
+}
 
-/* Triangle `index` of the scene: from its copy in leaf order where the geometry has the BVH's (the device's only
- * copy, LeafTriangle), else the scene's own. */
+/* Whether a hit at t on primitive ref replaces the closest so far, at tmax on primitive `prim` (Hit.prim; t <= tmax:
+ * the tests report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the
+ * largest). The closest's reference is read only for a tie. */
+INLINE int hit_is_closer(SceneGeometry g, real t, uint ref, real tmax, uint prim) {
+  return t < tmax || ref < hit_ref(g, prim);
+}
+
+/* The triangle of a hit, prim_index(Hit.prim): its copy in leaf order where the geometry has the BVH's (the device's
+ * only copy, LeafTriangle), else the scene's own triangle of that index. */
 INLINE Triangle triangle_at(SceneGeometry g, uint index) {
-  if (!g.triangle_slots) return g.triangles[index];
-  GLOBAL const LeafTriangle* c = &g.leaf_prims[g.triangle_slots[index]].triangle;
+  if (!g.leaf_prims) return g.triangles[index];
+  GLOBAL const LeafTriangle* c = &g.leaf_prims[index].triangle;
   TriangleOwner o = g.triangle_owners[as_uint(c->v0.w)];
   Triangle t;
   t.v0 = c->v0, t.v1 = c->v1, t.v2 = c->v2;
@@ -94,25 +105,26 @@ INLINE Triangle triangle_at(SceneGeometry g, uint index) {
   return t;
 }
 INLINE GLOBAL const Sphere* sphere_at(SceneGeometry g, uint index) {
-  return g.sphere_slots ? &g.leaf_prims[g.sphere_slots[index]].sphere : &g.spheres[index];
+  return g.leaf_prims ? &g.leaf_prims[index].sphere : &g.spheres[index];
 }
 
-/* Where `found` (a hit at t, barycentrics u, v on primitive ref) is closer than *hit (hit_is_closer), makes it *hit
- * and *tmax; returns whether it did. */
-INLINE int record_hit(int found, uint ref, real t, real u, real v, real* tmax, Hit* hit) {
-  found = found && hit_is_closer(t, ref, *tmax, hit->prim);
+/* Where `found` (a hit at t, barycentrics u, v on primitive ref, which the hit names `prim`: hit_ref) is closer than
+ * *hit (hit_is_closer), makes it *hit and *tmax; returns whether it did. */
+INLINE int record_hit(SceneGeometry g, int found, uint ref, uint prim, real t, real u, real v, real* tmax, Hit* hit) {
+  found = found && hit_is_closer(g, t, ref, *tmax, hit->prim);
   if (found) {
     *tmax = t;
     hit->t = (float)t;
-    hit->prim = ref;
+    hit->prim = prim;
     hit->u = (float)u;
     hit->v = (float)v;
   }
   return found;
 }
 
-/* Tests one primitive; on a hit inside [tmin, *tmax] that is closer (hit_is_closer) updates *tmax and *hit. s: the
- * ray's triangle_ray(d). */
+/* Tests one primitive, by its reference; on a hit inside [tmin, *tmax] that is closer (hit_is_closer) updates *tmax
+ * and *hit. s: the ray's triangle_ray(d). A geometry with leaf copies reaches it only for the kinds a leaf does not
+ * copy (intersect_leaf_prim): its triangle_at and sphere_at take a copy's index. */
 INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleRay s, real tmin, real* tmax, Hit* hit) {
   uint kind = prim_kind(ref), index = prim_index(ref);
   real t = 0, u = 0, v = 0;
@@ -130,13 +142,15 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
     found = m.hit;
     t = (real)m.t;
   }
-  return record_hit(found, ref, t, u, v, tmax, hit);
+  return record_hit(g, found, ref, ref, t, u, v, tmax, hit);
 }
 
-/* intersect_prim for the primitive of a leaf: a triangle or a sphere from the leaf's own copy. */
+/* intersect_prim for the primitive of a leaf: a triangle or a sphere from the leaf's own copy, which the hit names
+ * (hit_ref). */
 INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3 o, real3 d, TriangleRay s, real tmin,
                                real* tmax, Hit* hit) {
   uint ref = leaf_prim_ref(lp);
+  uint copy = prim_ref(prim_kind(ref), (uint)(lp - g.leaf_prims));
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) {
@@ -149,7 +163,7 @@ INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3
   } else {
     return intersect_prim(g, ref, o, d, s, tmin, tmax, hit);
   }
-  return record_hit(found, ref, t, u, v, tmax, hit);
+  return record_hit(g, found, ref, copy, t, u, v, tmax, hit);
 }
 
 /* Tests the planes; on a closer hit inside [tmin, *tmax] (hit_is_closer) updates *tmax and *hit. Returns whether any
@@ -159,7 +173,7 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
   for (uint i = 0; FEATURE(FEATURE_PLANES) && i < g.num_planes; ++i) {
     real t;
     uint ref = prim_ref(PRIM_PLANE, i);
-    if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t) && hit_is_closer(t, ref, *tmax, hit->prim)) {
+    if (ray_plane(o, d, tmin, *tmax, g.planes[i].normal_d, &t) && hit_is_closer(g, t, ref, *tmax, hit->prim)) {
       *tmax = t;
       hit->t = (float)t;
       hit->prim = ref;
@@ -304,7 +318,8 @@ INLINE int bvh_traverse(SceneGeometry g, uint root, real3 o, real3 d, real3 inv_
   return 0;
 }
 
-/* Traverses the BVH and the planes. any_hit: stop at the first hit (shadow rays). */
+/* Traverses the BVH and the planes. any_hit: stop at the first hit (shadow rays). The hit names a triangle or a
+ * sphere by its leaf copy (hit_ref). */
 INLINE Hit intersect_bvh(SceneGeometry g, Ray ray, int any_hit) {
   Hit hit;
   hit.t = ray.dir.w;

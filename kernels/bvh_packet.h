@@ -92,7 +92,7 @@ INLINE void packet_planes(SceneGeometry g, Packet* p, int any_hit) {
     float16 t = ((float16)(nd.w) - (nx * p->ox + ny * p->oy + nz * p->oz)) / denom;
     uint16 ref = (uint16)(prim_ref(PRIM_PLANE, i));
     int16 hit = p->live & (denom != (float16)(0.0f)) & (t >= p->tmin) & (t <= p->tmax) &
-                ((t < p->tmax) | (ref < p->prim)); /* hit_is_closer */
+                ((t < p->tmax) | (ref < p->prim)); /* hit_is_closer: before any leaf, prim is a reference */
     p->tmax = select(p->tmax, t, hit);
     p->t = select(p->t, t, hit);
     p->u = select(p->u, (float16)(0.0f), hit);
@@ -220,20 +220,31 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   return mask & (*t >= p->tmin) & (*t <= p->tmax);
 }
 
-INLINE int16 packet_triangle(Packet* p, int16 lanes, uint ref, GLOBAL const LeafTriangle* tri) {
+/* hit_ref (bvh.h) of each lane's primitive so far. */
+INLINE uint16 packet_hit_refs(SceneGeometry g, uint16 prim) {
+  uint r[PACKET_SIZE];
+  vstore16(prim, 0, r);
+  for (int k = 0; k < PACKET_SIZE; ++k) r[k] = hit_ref(g, r[k]);
+  return vload16(0, r);
+}
+
+/* ray_triangle_with for the lanes `lanes`, against the leaf copy `copy` (Hit.prim: bvh.h hit_ref) of triangle ref. */
+INLINE int16 packet_triangle(SceneGeometry g, Packet* p, int16 lanes, uint ref, uint copy,
+                             GLOBAL const LeafTriangle* tri) {
   float3 p0 = tri->v0.xyz, p1 = tri->v1.xyz, p2 = tri->v2.xyz;
   int16 found = (int16)(0);
   for (uint keys = p->keys; keys != 0u; keys &= keys - 1u) {
     int key = (int)(31 - clz(keys & (0u - keys))); /* the lowest set bit */
     float16 u, v, t;
     int16 m = packet_triangle_axes(p, lanes & (p->key == (int16)(key)), key, p0, p1, p2, &u, &v, &t);
-    m &= (t < p->tmax) | ((uint16)(ref) < p->prim); /* bvh.h: hit_is_closer */
+    int16 tie = m & (t == p->tmax); /* bvh.h: hit_is_closer, the closest's reference read only for a tie */
+    if (any(tie)) m &= (t < p->tmax) | ((uint16)(ref) < packet_hit_refs(g, p->prim));
     if (!any(m)) continue;
     p->tmax = select(p->tmax, t, m);
     p->t = select(p->t, t, m);
     p->u = select(p->u, u, m);
     p->v = select(p->v, v, m);
-    p->prim = select(p->prim, (uint16)(ref), m);
+    p->prim = select(p->prim, (uint16)(copy), m);
     found |= m;
   }
   return found;
@@ -269,7 +280,7 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, GLOBAL
 INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOBAL const LeafPrim* lp) {
   uint ref = leaf_prim_ref(lp);
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
-    return packet_triangle(p, lanes, ref, &lp->triangle);
+    return packet_triangle(g, p, lanes, ref, prim_ref(PRIM_TRIANGLE, (uint)(lp - g.leaf_prims)), &lp->triangle);
   return packet_prim_by_lane(g, p, lanes, lp);
 }
 
@@ -412,16 +423,20 @@ INLINE void intersect_bvh_packet(SceneGeometry g, const Ray* rays, uint n, int a
 }
 
 /* A packet kernel's work-item: the rays rays[base, base + PACKET_SIZE) that lie below count, traced as one packet,
- * their hits into hits[base, ...). (The caller offsets rays to its queue's range.) */
+ * their hits into hits[base, ...), naming their primitives by reference where `refs` (bvh.h: hit_ref; ray queries).
+ * (The caller offsets rays to its queue's range.) */
 INLINE void intersect_packet_item(SceneGeometry g, GLOBAL const Ray* rays, GLOBAL Hit* hits, uint base, uint count,
-                                  int any_hit) {
+                                  int any_hit, int refs) {
   if (base >= count) return;
   uint n = min((uint)PACKET_SIZE, count - base);
   Ray r[PACKET_SIZE];
   Hit h[PACKET_SIZE];
   for (uint k = 0; k < n; ++k) r[k] = rays[base + k];
   intersect_bvh_packet(g, r, n, any_hit, h);
-  for (uint k = 0; k < n; ++k) hits[base + k] = h[k];
+  for (uint k = 0; k < n; ++k) {
+    if (refs) h[k].prim = hit_ref(g, h[k].prim);
+    hits[base + k] = h[k];
+  }
 }
 
 #endif /* RT_PACKETS */

@@ -29,7 +29,7 @@ INLINE GBufferSample gbuffer_sample(SceneGeometry g, ShadingData sd, Ray ray, Hi
   s.albedo = make_float4(od.x, od.y, od.z, 0.0f);
   s.object = sp.object;
   s.material = sp.material;
-  s.prim = hit.prim;
+  s.prim = hit_ref(g, hit.prim);
   s.pad = 0u;
   return s;
 }

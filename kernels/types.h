@@ -77,7 +77,8 @@ typedef struct Ray {
 /* A ray with tmax < 0 is dead: a queue slot (child, shadow ray) that holds no ray to trace (ray_tree.h kill_ray). */
 INLINE int ray_is_dead(Ray r) { return r.dir.w < 0.0f; }
 
-/* The closest hit of a ray: prim == PRIM_NONE for a miss. (u, v) are the primitive's own parameters. */
+/* The closest hit of a ray: prim == PRIM_NONE for a miss, else the primitive as the geometry names it (on the device a
+ * triangle's or sphere's leaf copy; bvh.h: hit_ref gives its reference). (u, v) are the primitive's own parameters. */
 typedef struct Hit {
   float t;
   uint prim;
@@ -238,8 +239,8 @@ typedef struct LeafTriangle {
  * copied out of the scene, so that a leaf's primitives lie side by side in memory instead of wherever the scene put
  * them (the dragon's traversal waited on those scattered loads), and in triangle.v2.w (beyond a sphere's 32 bytes)
  * the bits of the primitive's reference (prim_ref, any kind; the rest is unused for other kinds).
- * On the device these copies are the only triangles and spheres: shading finds them through SceneGeometry's
- * triangle_slots and sphere_slots (bvh.h: triangle_at, sphere_at). */
+ * On the device these copies are the only triangles and spheres: a hit names the copy it hit, and shading reads it
+ * there (bvh.h: hit_ref, triangle_at, sphere_at), so no table leads from a scene index to its copy. */
 typedef union LeafPrim {
   LeafTriangle triangle;
   Sphere sphere;

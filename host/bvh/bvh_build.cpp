@@ -193,12 +193,10 @@ struct Flattener {
   }
 };
 
-// prim_refs in leaf order with each triangle and sphere copied beside its reference (kernels/types.h: LeafPrim), and
-// where each one's copy is (with spatial splits a primitive is in several leaves: its first).
+// prim_refs in leaf order with each triangle and sphere copied beside its reference (kernels/types.h: LeafPrim); with
+// spatial splits a primitive is in several leaves, and has a copy in each.
 void leaf_prims(const Scene& scene, Bvh& out) {
   out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
-  out.triangle_slots.assign(scene.triangles.size(), NO_INDEX);
-  out.sphere_slots.assign(scene.spheres.size(), NO_INDEX);
   out.triangle_owners.clear();
   std::map<std::tuple<uint, uint, uint>, uint> owners;  // (material, object, shading) -> its index
   std::tuple<uint, uint, uint> last_key;
@@ -217,10 +215,8 @@ void leaf_prims(const Scene& scene, Bvh& out) {
       p.triangle = LeafTriangle{t.v0, t.v1, t.v2};
       std::memcpy(&p.triangle.v0.w, &last_owner, sizeof(uint));
       std::memcpy(&p.triangle.v1.w, &t.attributes, sizeof(uint));
-      if (out.triangle_slots[index] == NO_INDEX) out.triangle_slots[index] = uint(i);
     } else if (prim_kind(ref) == PRIM_SPHERE) {
       p.sphere = scene.spheres[index];
-      if (out.sphere_slots[index] == NO_INDEX) out.sphere_slots[index] = uint(i);
     }
     std::memcpy(&p.triangle.v2.w, &ref, sizeof ref);
   }

@@ -30,13 +30,10 @@ inline BuildQuality parse_build_quality(const std::string& name) {
 }
 
 struct Bvh {
-  std::vector<BvhNode> nodes;   // nodes[0] is the root; empty for a scene without bounded primitives
-  std::vector<uint> prim_refs;  // prim_ref(kind, index), referenced by leaves
-  std::vector<LeafPrim>
-      leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's or sphere's copy
-  // triangle_slots[t]: where triangle t's copy is in leaf_prims (NO_INDEX: in no leaf, a degenerate one); the same
-  // for the spheres
-  std::vector<uint> triangle_slots, sphere_slots;
+  std::vector<BvhNode> nodes;        // nodes[0] is the root; empty for a scene without bounded primitives
+  std::vector<uint> prim_refs;       // prim_ref(kind, index), referenced by leaves
+  std::vector<LeafPrim> leaf_prims;  // what the kernels read for prim_refs[i]: its reference, a triangle's or sphere's
+                                     // copy; a hit names the copy (kernels/bvh.h: hit_ref)
   std::vector<TriangleOwner> triangle_owners;  // what the leaf triangles' v0.w name (kernels/types.h: LeafTriangle)
   int depth = 0;                               // the longest root-to-leaf path, in edges
   double build_ms = 0.0, flatten_ms = 0.0;

@@ -35,11 +35,8 @@ void check_allocation(const OpenClSession& cl, size_t bytes, const char* what) {
   throw RuntimeError(msg);
 }
 
-// The bytes of the tables beside the leaves: where each triangle's and sphere's copy is, and the triangle owners.
-static size_t slot_and_owner_bytes(const Bvh& bvh) {
-  return (bvh.triangle_slots.size() + bvh.sphere_slots.size()) * sizeof(uint) +
-         bvh.triangle_owners.size() * sizeof(TriangleOwner);
-}
+// The bytes of the table beside the leaves: the triangle owners.
+static size_t owner_bytes(const Bvh& bvh) { return bvh.triangle_owners.size() * sizeof(TriangleOwner); }
 
 // The geometry must fit in the device's memory beside the wavefront's buffers: at most half of it.
 static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
@@ -49,10 +46,10 @@ static void check_fits(const OpenClSession& cl, size_t bytes, const Bvh& bvh) {
   std::snprintf(
       msg, sizeof msg,
       "the scene does not fit '%s': its geometry needs %.3g MiB (BVH nodes %.3g, leaf primitives (the "
-      "triangles and spheres) %.3g, their slots and owners %.3g MiB), more than half of the device's %.3g MiB of "
+      "triangles and spheres) %.3g, the triangles' owners %.3g MiB), more than half of the device's %.3g MiB of "
       "global memory",
       cl.device.name.c_str(), double(bytes) / mib, double(bvh.nodes.size() * sizeof(BvhNode)) / mib,
-      double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib, double(slot_and_owner_bytes(bvh)) / mib,
+      double(bvh.leaf_prims.size() * sizeof(LeafPrim)) / mib, double(owner_bytes(bvh)) / mib,
       double(cl.device.global_mem) / mib);
   throw RuntimeError(msg);
 }
@@ -129,7 +126,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   g.bvh_depth = bvh.depth;
   g.num_nodes = uint(bvh.nodes.size());
   g.num_planes = uint(scene.planes.size());
-  g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) + slot_and_owner_bytes(bvh) +
+  g.bytes = bvh.nodes.size() * sizeof(BvhNode) + bvh.leaf_prims.size() * sizeof(LeafPrim) + owner_bytes(bvh) +
             scene.sdf_nodes.size() * sizeof(SdfNode);
   for_each_prim_kind(scene, [&](const PrimKind& k, const auto& prims) {
     if (!leaf_holds_kind(k.kind)) g.bytes += prims.size() * sizeof(prims[0]);
@@ -138,9 +135,7 @@ DeviceGeometry upload_geometry(OpenClSession& cl, const Scene& scene, BuildQuali
   auto t0 = std::chrono::steady_clock::now();
   g.nodes = upload_buffer(cl, bvh.nodes, "BVH nodes");
   g.leaf_prims = upload_buffer(cl, bvh.leaf_prims, "BVH leaf primitives");
-  g.triangle_slots = upload_buffer(cl, bvh.triangle_slots, "triangle slots");
   g.triangle_owners = upload_buffer(cl, bvh.triangle_owners, "triangle owners");
-  g.sphere_slots = upload_buffer(cl, bvh.sphere_slots, "sphere slots");
   // Every kind's buffer but those the leaves hold (leaf_holds_kind): the kernels read their leaf copies
   // (kernels/bvh.h: triangle_at, sphere_at).
 #define UPLOAD_KIND(KIND, name, Type, field, feature, bounded, what) \

@@ -22,9 +22,7 @@ inline SceneGeometry host_geometry(const Scene& s, const Bvh* bvh = nullptr) {
     g.nodes = bvh->nodes.data();
     g.num_nodes = uint(bvh->nodes.size());
     g.leaf_prims = bvh->leaf_prims.data();
-    g.triangle_slots = bvh->triangle_slots.data();
     g.triangle_owners = bvh->triangle_owners.data();
-    g.sphere_slots = bvh->sphere_slots.data();
   }
   return g;
 }

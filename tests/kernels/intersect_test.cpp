@@ -97,7 +97,8 @@ TEST(Intersect, OffsetRayLeavesTheSurfaceAtAnyScale) {
   }
 }
 
-// The flattened Bvh finds the same closest hit as testing every primitive.
+// The flattened Bvh finds the same closest hit as testing every primitive (the scene's own, by reference), naming
+// its leaf copy of that primitive (bvh.h: hit_ref).
 TEST(Bvh, TraversalMatchesBruteForce) {
   Scene s;
   uint m = test::add_material(s, default_material(), "m");
@@ -112,7 +113,7 @@ TEST(Bvh, TraversalMatchesBruteForce) {
   EmbreeDevice dev;
   for (BuildQuality q : {BuildQuality::low, BuildQuality::medium, BuildQuality::high}) {
     Bvh bvh = build_bvh(dev, s, q);
-    SceneGeometry g = host_geometry(s, &bvh);
+    SceneGeometry g = host_geometry(s, &bvh), flat = host_geometry(s);
     for (int r = 0; r < 500; ++r) {
       Ray ray{make_float4(rnd() * 16 - 8, rnd() * 16 - 8, -12, 0),
               make_float4(rnd() * 0.6f - 0.3f, rnd() * 0.6f - 0.3f, 1, INFINITY)};
@@ -123,11 +124,15 @@ TEST(Bvh, TraversalMatchesBruteForce) {
         uint ref = i < s.triangles.size() ? i : prim_ref(PRIM_SPHERE, uint(i - s.triangles.size()));
         float tmax = best;
         Hit h{};
-        if (intersect_prim(g, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f,
+        if (intersect_prim(flat, ref, to_float3(ray.org), to_float3(ray.dir), triangle_ray(to_float3(ray.dir)), 0.0f,
                            &tmax, &h))
           best = h.t, best_ref = ref;
       }
-      ASSERT_EQ(hit.prim, best_ref) << "ray " << r;
+      ASSERT_EQ(hit_ref(g, hit.prim), best_ref) << "ray " << r;
+      if (best_ref != PRIM_NONE) {
+        ASSERT_LT(prim_index(hit.prim), bvh.leaf_prims.size()) << "ray " << r;
+        EXPECT_EQ(bvh.prim_refs[prim_index(hit.prim)], best_ref) << "ray " << r;
+      }
       if (best_ref != PRIM_NONE) {
         EXPECT_EQ(hit.t, best);
       }
@@ -275,7 +280,7 @@ TEST(Bvh, SceneWiderThanFloatIsRefused) {
 }
 
 // The leaf copies (types.h: LeafTriangle) give shading back every field of the scene's triangles, through one owner
-// per (material, object, shading) triple.
+// per (material, object, shading) triple, and every triangle has one.
 TEST(Bvh, LeafTrianglesGiveBackTheSceneTriangles) {
   Scene s;
   uint m0 = test::add_material(s, default_material(), "m0"), m1 = test::add_material(s, default_material(), "m1");
@@ -292,9 +297,15 @@ TEST(Bvh, LeafTrianglesGiveBackTheSceneTriangles) {
   Bvh bvh = build_bvh(dev, s);
   SceneGeometry g = host_geometry(s, &bvh);
   std::set<std::tuple<uint, uint, uint>> triples;
-  for (uint i = 0; i < s.triangles.size(); ++i) {
+  std::vector<int> copies(s.triangles.size());
+  ASSERT_EQ(bvh.leaf_prims.size(), s.triangles.size());
+  for (uint c = 0; c < bvh.leaf_prims.size(); ++c) {
+    uint ref = hit_ref(g, prim_ref(PRIM_TRIANGLE, c)), i = prim_index(ref);
+    ASSERT_EQ(prim_kind(ref), PRIM_TRIANGLE);
+    ASSERT_LT(i, s.triangles.size());
+    ++copies[i];
     const Triangle& want = s.triangles[i];
-    Triangle got = triangle_at(g, i);
+    Triangle got = triangle_at(g, c);
     triples.insert({want.material, want.object, want.shading});
     EXPECT_EQ(got.v0.x, want.v0.x) << i;
     EXPECT_EQ(got.v1.y, want.v1.y) << i;
@@ -305,6 +316,7 @@ TEST(Bvh, LeafTrianglesGiveBackTheSceneTriangles) {
     EXPECT_EQ(got.attributes, want.attributes) << i;
   }
   EXPECT_EQ(bvh.triangle_owners.size(), triples.size());
+  EXPECT_EQ(std::count(copies.begin(), copies.end(), 1), std::ptrdiff_t(s.triangles.size()));
 }
 
 TEST(Bvh, RaysWithNanOrInfinityAreMisses) {
