@@ -85,6 +85,10 @@ INLINE int hit_names_leaf(SceneGeometry g, uint prim) { return g.leaf_prims != 0
 INLINE uint hit_ref(SceneGeometry g, uint prim) {
   return hit_names_leaf(g, prim) ? leaf_prim_ref(&g.leaf_prims[prim_index(prim)]) : prim;
 }
+/* How a hit names the triangle or sphere of leaf copy lp (the inverse of hit_ref). */
+INLINE uint leaf_prim_hit(SceneGeometry g, GLOBAL const LeafPrim* lp) {
+  return prim_ref(prim_kind(leaf_prim_ref(lp)), (uint)(lp - g.leaf_prims));
+}
 
 /* Whether a hit at t on primitive ref replaces the closest so far, at tmax on primitive `prim` (Hit.prim; t <= tmax:
  * the tests report hits within [tmin, tmax]): nearer, or as near with a smaller reference (a miss has PRIM_NONE, the
@@ -150,7 +154,6 @@ INLINE int intersect_prim(SceneGeometry g, uint ref, real3 o, real3 d, TriangleR
 INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3 o, real3 d, TriangleRay s, real tmin,
                                real* tmax, Hit* hit) {
   uint ref = leaf_prim_ref(lp);
-  uint copy = prim_ref(prim_kind(ref), (uint)(lp - g.leaf_prims));
   real t = 0, u = 0, v = 0;
   int found = 0;
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE) {
@@ -163,7 +166,7 @@ INLINE int intersect_leaf_prim(SceneGeometry g, GLOBAL const LeafPrim* lp, real3
   } else {
     return intersect_prim(g, ref, o, d, s, tmin, tmax, hit);
   }
-  return record_hit(g, found, ref, copy, t, u, v, tmax, hit);
+  return record_hit(g, found, ref, leaf_prim_hit(g, lp), t, u, v, tmax, hit);
 }
 
 /* Tests the planes; on a closer hit inside [tmin, *tmax] (hit_is_closer) updates *tmax and *hit. Returns whether any
@@ -188,8 +191,9 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
 /* The reference of child c of n, a slot that holds one (types.h: BvhNode): an inner node's index, or a leaf. */
 INLINE uint bvh_child(GLOBAL const BvhNode* n, int c) {
   uint b = n->child[c];
-  if ((b & BVH_CHILD_LEAF) == 0u) return n->first_node + (b & 7u);
-  return BVH_LEAF | ((b >> 5) & 3u) << BVH_COUNT_SHIFT | (n->first_prim + (b & 31u));
+  if ((b & BVH_CHILD_LEAF) == 0u) return n->first_node + (b & BVH_CHILD_NODE_MASK);
+  return BVH_LEAF | ((b >> BVH_CHILD_COUNT_SHIFT) & 3u) << BVH_COUNT_SHIFT |
+         (n->first_prim + (b & BVH_CHILD_OFFSET_MASK));
 }
 INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }
 INLINE uint bvh_leaf_count(uint ref) { return ((ref >> BVH_COUNT_SHIFT) & 7u) + 1u; }

@@ -280,7 +280,7 @@ INLINE int16 packet_prim_by_lane(SceneGeometry g, Packet* p, int16 lanes, GLOBAL
 INLINE int16 intersect_prim_packet(SceneGeometry g, Packet* p, int16 lanes, GLOBAL const LeafPrim* lp) {
   uint ref = leaf_prim_ref(lp);
   if (FEATURE(FEATURE_TRIANGLES) && prim_kind(ref) == PRIM_TRIANGLE)
-    return packet_triangle(g, p, lanes, ref, prim_ref(PRIM_TRIANGLE, (uint)(lp - g.leaf_prims)), &lp->triangle);
+    return packet_triangle(g, p, lanes, ref, leaf_prim_hit(g, lp), &lp->triangle);
   return packet_prim_by_lane(g, p, lanes, lp);
 }
 

@@ -170,7 +170,7 @@ struct Flattener {
       if (out.prim_refs.size() + leaf->count > BVH_FIRST_MASK)
         throw RuntimeError("too many BVH primitive references for the Bvh layout");
       out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
-      dst.child[c] = uchar(BVH_CHILD_LEAF | (leaf->count - 1) << 5 | offset);
+      dst.child[c] = uchar(BVH_CHILD_LEAF | (leaf->count - 1) << BVH_CHILD_COUNT_SHIFT | offset);
     }
     set_child_bounds(dst, n->bounds, n->count);
     out.nodes[index] = dst;

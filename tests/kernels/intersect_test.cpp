@@ -132,8 +132,6 @@ TEST(Bvh, TraversalMatchesBruteForce) {
       if (best_ref != PRIM_NONE) {
         ASSERT_LT(prim_index(hit.prim), bvh.leaf_prims.size()) << "ray " << r;
         EXPECT_EQ(bvh.prim_refs[prim_index(hit.prim)], best_ref) << "ray " << r;
-      }
-      if (best_ref != PRIM_NONE) {
         EXPECT_EQ(hit.t, best);
       }
       Hit any = intersect_bvh(g, ray, 1);
