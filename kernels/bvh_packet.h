@@ -183,6 +183,30 @@ INLINE int16 packet_box(const Packet* p, float3 lo, float3 hi, float16* entry) {
   return (tnear <= tfar) & p->live;
 }
 
+/* plane_crossing (intersect.h) in lanes, operation for operation: the lanes whose crossing is certainly behind the
+ * origin, those where it is certainly in front, and its t there (*t). */
+INLINE void packet_plane_crossing(const Packet* p, float3 p0, float3 p1, float3 p2, int16* behind, int16* front,
+                                  float16* t) {
+  float16 ax = (float16)(p0.x) - p->ox, ay = (float16)(p0.y) - p->oy, az = (float16)(p0.z) - p->oz;
+  float16 bx = (float16)(p1.x) - p->ox, by = (float16)(p1.y) - p->oy, bz = (float16)(p1.z) - p->oz;
+  float16 cx = (float16)(p2.x) - p->ox, cy = (float16)(p2.y) - p->oy, cz = (float16)(p2.z) - p->oz;
+  float16 side = TRIPLE_PRODUCT(ax, ay, az, bx, by, bz, cx, cy, cz);
+  int16 certain = fabs(side) > TRIPLE_PRODUCT_BOUND(fabs(ax), fabs(ay), fabs(az), fabs(bx), fabs(by), fabs(bz),
+                                                    fabs(cx), fabs(cy), fabs(cz));
+  *behind = *front = (int16)(0);
+  *t = (float16)(0.0f);
+  if (!any(certain)) return;
+  float3 e1 = p1 - p0, e2 = p2 - p0, f1 = fabs(e1), f2 = fabs(e2);
+  float16 facing = TRIPLE_PRODUCT(p->dx, p->dy, p->dz, e1.x, e1.y, e1.z, e2.x, e2.y, e2.z);
+  certain &=
+      fabs(facing) > TRIPLE_PRODUCT_BOUND(fabs(p->dx), fabs(p->dy), fabs(p->dz), f1.x, f1.y, f1.z, f2.x, f2.y, f2.z);
+  float16 zero = (float16)(0.0f);
+  int16 opposite = (side < zero) ^ (facing < zero);
+  *behind = certain & opposite;
+  *front = certain & ~opposite;
+  *t = side / facing;
+}
+
 INLINE float16 pick_axis(int k, float16 x, float16 y, float16 z) { return k == 0 ? x : (k == 1 ? y : z); }
 
 /* ray_triangle_with in the lanes `mask`, all of permutation `key` (triangle_ray's kz, and whether it swapped kx
@@ -217,7 +241,21 @@ INLINE int16 packet_triangle_axes(Packet* p, int16 mask, int key, float3 p0, flo
   *t = tz * inv;
   *u = e1 * inv;
   *v = e2 * inv;
-  return mask & (*t >= p->tmin) & (*t <= p->tmax);
+  mask &= *t <= p->tmax;
+  if (!any(mask)) return mask;
+  /* As ray_triangle_with: plane_crossing decides about 0 where t is within TRIANGLE_T_ERROR of it. */
+  float16 max_x = fmax(fmax(fabs(ax), fabs(bx)), fabs(cx)), max_y = fmax(fmax(fabs(ay), fabs(by)), fabs(cy));
+  float16 max_z = fabs(p->sz) * fmax(fmax(fabs(akz), fabs(bkz)), fabs(ckz));
+  float16 max_e = fmax(fmax(fabs(e0), fabs(e1)), fabs(e2));
+  int16 before = *t < p->tmin, near_zero = mask & (fabs(*t) <= TRIANGLE_T_ERROR(max_x, max_y, max_z, max_e, inv));
+  if (!any(near_zero)) return mask & ~before;
+  int16 behind, front;
+  float16 tp;
+  packet_plane_crossing(p, p0, p1, p2, &behind, &front, &tp);
+  behind &= near_zero, front &= near_zero;
+  int16 rescued = mask & before & (p->tmin <= zero) & front & (tp <= p->tmax);
+  *t = select(*t, fmax(tp, p->tmin), rescued);
+  return (mask & ~before & ~((p->tmin >= zero) & behind)) | rescued;
 }
 
 /* hit_ref (bvh.h) of each lane's primitive so far. */

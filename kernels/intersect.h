@@ -80,11 +80,66 @@ INLINE TriangleRay triangle_ray(real3 d) {
   return s;
 }
 
+/* a . (b x c), and the static error bound of its evaluation from rounded differences a, b, c of exact inputs
+ * (Shewchuk 1997, "Adaptive precision floating-point arithmetic and fast robust geometric predicates": orient3d's
+ * errboundA, (7 + 56 eps) eps of the permanent, here 8 eps): its sign is exact when |a . (b x c)| > the bound. */
+#ifdef RT_DOUBLE
+#define TRIPLE_PRODUCT_EPS ((real)8.8817841970012523e-16) /* 8 * 2^-53 */
+#else
+#define TRIPLE_PRODUCT_EPS 4.76837158e-7f /* 8 * 2^-24 */
+#endif
+#define TRIPLE_PRODUCT(ax, ay, az, bx, by, bz, cx, cy, cz) \
+  ((ax) * ((by) * (cz) - (bz) * (cy)) + (ay) * ((bz) * (cx) - (bx) * (cz)) + (az) * ((bx) * (cy) - (by) * (cx)))
+/* The bound from |a|, |b|, |c|: TRIPLE_PRODUCT_EPS times the permanent. */
+#define TRIPLE_PRODUCT_BOUND(ax, ay, az, bx, by, bz, cx, cy, cz) \
+  (TRIPLE_PRODUCT_EPS *                                          \
+   ((ax) * ((by) * (cz) + (bz) * (cy)) + (ay) * ((bz) * (cx) + (bx) * (cz)) + (az) * ((bx) * (cy) + (by) * (cx))))
+/* Whether a . (b x c)'s sign is certain, and its value in *value. */
+INLINE int triple_product_certain(real3 a, real3 b, real3 c, real* value) {
+  real3 p = fabs(a), q = fabs(b), r = fabs(c);
+  *value = TRIPLE_PRODUCT(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z);
+  return fabs(*value) > TRIPLE_PRODUCT_BOUND(p.x, p.y, p.z, q.x, q.y, q.z, r.x, r.y, r.z);
+}
+
+/* Where the ray's line crosses the triangle's plane, as the sign of the exact t there, n . (p0 - o) / n . d with n =
+ * (p1 - p0) x (p2 - p0): -1 when it is certainly negative, 1 when certainly positive (*t: that t, rounded), 0 when a
+ * sign is not certain (the origin on the plane, or a line along it). The watertight test's rounded t can have the
+ * wrong sign near 0 on slivers: a shadow ray of the gallery's Sponza leaves an 11-by-0.013 triangle 6.5e-5 above it at
+ * 47 degrees, and float32 puts the triangle at t = +2.1e-6 where the exact t is -9.6e-5. */
+INLINE int plane_crossing(real3 o, real3 d, real3 p0, real3 p1, real3 p2, real* t) {
+  real side, facing; /* n . (p0 - o) = (p0 - o) . ((p1 - o) x (p2 - o)), and n . d */
+  if (!triple_product_certain(p0 - o, p1 - o, p2 - o, &side) || !triple_product_certain(d, p1 - p0, p2 - p0, &facing))
+    return 0;
+  *t = side / facing;
+  return (side < (real)0) != (facing < (real)0) ? -1 : 1;
+}
+
+/* Twice pbrt-v4's bound on the error of the watertight test's t (Pharr, Jakob & Humphreys, "Physically Based
+ * Rendering", 4th ed., 6.8.7), from the largest |x| and |y| of the sheared vertices, the largest |z| (scaled by sz),
+ * the largest |e| and 1 / det; T_GAMMA(n) is n u, and the factor 2 covers gamma's 1 / (1 - n u) and tz's products
+ * taken in another order than pbrt's. A t farther from 0 than this has the sign of the exact t, so plane_crossing,
+ * which costs more than the bound, is asked only nearer. */
+#ifdef RT_DOUBLE
+#define T_GAMMA(n) ((real)(n) * (real)1.1102230246251565e-16) /* 2^-53 */
+#else
+#define T_GAMMA(n) ((real)(n)*5.96046448e-8f) /* 2^-24 */
+#endif
+#define TRIANGLE_T_ERROR(max_x, max_y, max_z, max_e, inv_det)                          \
+  ((real)6 *                                                                           \
+   (T_GAMMA(3) * (max_e) * (max_z) +                                                   \
+    (real)2 *                                                                          \
+        (T_GAMMA(2) * (max_x) * (max_y) + T_GAMMA(5) * ((max_y) + (max_z)) * (max_x) + \
+         T_GAMMA(5) * ((max_x) + (max_z)) * (max_y)) *                                 \
+        (max_z) +                                                                      \
+    T_GAMMA(3) * (max_z) * (max_e)) *                                                  \
+   fabs(inv_det))
+
 /* Returns 1 and sets *t, *u, *v (barycentrics of v1 and v2) when the ray (o, d), whose constants s are, hits the
- * triangle. */
+ * triangle. Where t is within TRIANGLE_T_ERROR of 0 and the exact sign of plane_crossing disagrees with it, the exact
+ * sign decides: with tmin >= 0, a crossing certainly behind the origin is a miss; with tmin <= 0, one certainly in
+ * front is a hit at its plane_crossing t (at least tmin). */
 INLINE int ray_triangle_with(real3 o, real3 d, TriangleRay s, real tmin, real tmax, real3 p0, real3 p1, real3 p2,
                              real* t, real* u, real* v) {
-  (void)d;
   int kx = s.kx, ky = s.ky, kz = s.kz;
   real sx = s.sx, sy = s.sy, sz = s.sz;
   real3 a = p0 - o, b = p1 - o, c = p2 - o;
@@ -99,8 +154,18 @@ INLINE int ray_triangle_with(real3 o, real3 d, TriangleRay s, real tmin, real tm
   if (det == (real)0 || !(det == det)) return 0;
   real tz = e0 * sz * comp3(a, kz) + e1 * sz * comp3(b, kz) + e2 * sz * comp3(c, kz);
   real inv = (real)1 / det;
-  real tt = tz * inv;
-  if (!(tt >= tmin && tt <= tmax)) return 0;
+  real tt = tz * inv, tp;
+  if (!(tt <= tmax)) return 0;
+  real max_x = fmax(fmax(fabs(ax), fabs(bx)), fabs(cx)), max_y = fmax(fmax(fabs(ay), fabs(by)), fabs(cy));
+  real max_z = fabs(sz) * fmax(fmax(fabs(comp3(a, kz)), fabs(comp3(b, kz))), fabs(comp3(c, kz)));
+  real max_e = fmax(fmax(fabs(e0), fabs(e1)), fabs(e2));
+  int near_zero = fabs(tt) <= TRIANGLE_T_ERROR(max_x, max_y, max_z, max_e, inv);
+  if (tt >= tmin) {
+    if (near_zero && tmin >= (real)0 && plane_crossing(o, d, p0, p1, p2, &tp) < 0) return 0;
+  } else {
+    if (!(near_zero && tmin <= (real)0 && plane_crossing(o, d, p0, p1, p2, &tp) > 0 && tp <= tmax)) return 0;
+    tt = fmax(tp, tmin);
+  }
   *t = tt;
   *u = e1 * inv;
   *v = e2 * inv;

@@ -211,6 +211,77 @@ Case self_intersection(float offset) {
   return c;
 }
 
+namespace {
+
+// The t where the line o + t d crosses the plane of (p0, p1, p2), in double from the float inputs, and whether its sign
+// is certain there (Shewchuk's orient3d bound in double, doubled).
+double plane_t(glm::vec3 o, glm::vec3 d, glm::vec3 p0, glm::vec3 p1, glm::vec3 p2, bool& certain) {
+  auto triple = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, double& bound) {
+    glm::dvec3 p = glm::abs(a), q = glm::abs(b), r = glm::abs(c);
+    bound =
+        16.0 * 0x1p-53 * glm::dot(p, glm::dvec3(q.y * r.z + q.z * r.y, q.z * r.x + q.x * r.z, q.x * r.y + q.y * r.x));
+    return glm::dot(a, glm::cross(b, c));
+  };
+  glm::dvec3 O(o), D(d), P0(p0), P1(p1), P2(p2);
+  double side_bound, facing_bound;
+  double side = triple(P0 - O, P1 - O, P2 - O, side_bound), facing = triple(D, P1 - P0, P2 - P0, facing_bound);
+  certain = std::fabs(side) > side_bound && std::fabs(facing) > facing_bound;
+  return side / facing;
+}
+
+}  // namespace
+
+Case sliver_crossings() {
+  Case c;
+  c.name = "rays leaving and reaching a sliver triangle";
+  c.scene = empty_scene(c.name);
+  // Triangle 9888 of Sponza (../shared/scenes/sponza_dabrovic), 10.9 long and 0.013 wide.
+  const glm::vec3 p0(-10.88875961303711f, 5.745312213897705f, 2.497488021850586f),
+      p1(-10.885309219360352f, 5.758312225341797f, 2.494036912918091f),
+      p2(0.007240000180900097f, 5.758312225341797f, 2.4940381050109863f);
+  c.scene.triangles.push_back(make_triangle(to_float4(p0), to_float4(p1), to_float4(p2), 0, 0));
+  glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(p1) - glm::dvec3(p0), glm::dvec3(p2) - glm::dvec3(p0)));
+  std::vector<float> expected;
+  auto add = [&](glm::vec3 o, glm::vec3 d) {
+    bool certain = false;
+    double t = plane_t(o, d, p0, p1, p2, certain);
+    if (!certain) return;
+    if (t < 0.0) {  // behind the origin: a miss
+      c.rays.push_back(ray(o, d));
+      expected.push_back(kMiss);
+      return;
+    }
+    // In front: a hit where the crossing is inside the triangle by a margin, a miss where it is outside by one.
+    glm::dvec3 x = glm::dvec3(o) + t * glm::dvec3(d), e1 = glm::dvec3(p1) - glm::dvec3(p0),
+               e2 = glm::dvec3(p2) - glm::dvec3(p0), w = x - glm::dvec3(p0);
+    double d11 = glm::dot(e1, e1), d12 = glm::dot(e1, e2), d22 = glm::dot(e2, e2), det = d11 * d22 - d12 * d12;
+    double b1 = (d22 * glm::dot(w, e1) - d12 * glm::dot(w, e2)) / det,
+           b2 = (d11 * glm::dot(w, e2) - d12 * glm::dot(w, e1)) / det, b0 = 1.0 - b1 - b2;
+    double inside = std::fmin(b0, std::fmin(b1, b2));
+    if (std::fabs(inside) < 1e-3) return;
+    c.rays.push_back(ray(o, d));
+    expected.push_back(inside > 0.0 ? kAnyHit : kMiss);
+  };
+  // The recorded shadow ray that float32's watertight t put on the triangle (t +2.1e-6; exactly, -9.6e-5), and back.
+  const glm::vec3 o(-5.0914526f, 5.75698233f, 2.49432349f), d(-0.689999044f, -0.416818887f, -0.591746032f);
+  add(o, d);
+  add(o, -d);
+  unsigned seed = 17;
+  for (int k = 0; k < 3000; ++k) {
+    double u = 0.02 + 0.96 * uniform(seed), v = (0.02 + 0.96 * uniform(seed)) * (1.0 - u);
+    glm::dvec3 q = (1.0 - u - v) * glm::dvec3(p0) + u * glm::dvec3(p1) + v * glm::dvec3(p2);
+    double h = std::pow(10.0, -6.0 + 3.0 * uniform(seed));  // 1e-6 to 1e-3 off the plane
+    glm::dvec3 dir(uniform(seed) - 0.5, uniform(seed) - 0.5, uniform(seed) - 0.5);
+    if (glm::length(dir) < 0.05) continue;
+    dir = glm::normalize(dir);
+    glm::vec3 from(q + (glm::dot(dir, n) > 0.0 ? h : -h) * n), away(dir);
+    add(from, away);   // leaving: the plane is behind
+    add(from, -away);  // reaching it 1e-6 to 1e-3 away (further at grazing angles)
+  }
+  c.failures = expect_distances(expected, 0.0f);
+  return c;
+}
+
 // The exact (double) nearest positive root of |o + t d - center| = r, or NaN.
 double exact_sphere_t(glm::dvec3 o, glm::dvec3 d, glm::dvec3 center, double r) {
   glm::dvec3 f = o - center;
@@ -299,6 +370,7 @@ std::vector<Case> all_cases() {
   cases.push_back(watertight_sphere({148376.0f, 1234.0f, -223423.0f}, 10.0f, 56));
   cases.push_back(slab_axis_parallel());
   for (float offset : {0.0f, 1e2f, 1e4f, 1e5f, 1e6f}) cases.push_back(self_intersection(offset));
+  cases.push_back(sliver_crossings());
   cases.push_back(small_far_sphere());
   cases.push_back(huge_near_sphere());
   cases.push_back(invalid_geometry_and_rays());

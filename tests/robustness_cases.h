@@ -38,6 +38,11 @@ Case slab_axis_parallel();
 //    representable.
 Case self_intersection(float offset);
 
+// 3b. Rays from points 1e-6 to 1e-3 off a sliver triangle (10.9 by 0.013, from Sponza), leaving it and coming back:
+//    the sign of t at the plane, not the watertight test's rounded t, decides (a leaving ray misses; a returning ray
+//    hits where its crossing is inside the triangle by a margin, and misses where it is outside by one).
+Case sliver_crossings();
+
 // 4. A unit sphere 1e4 away: rays across its disc must hit or miss as the exact (double) answer says, away
 //    from the silhouette; hits must lie on the sphere. And a 1e4-radius sphere seen from 1 unit above.
 Case small_far_sphere();

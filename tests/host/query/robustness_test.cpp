@@ -90,6 +90,7 @@ TEST(Robustness, SlabTestWithAxisParallelRaysOnNodeFaces) { expect_no_failures(r
 TEST(Robustness, NoShadowAcneAndContactShadowsAtEveryScale) {
   for (float offset : {0.0f, 1e2f, 1e4f, 1e5f, 1e6f}) expect_no_failures(robustness::self_intersection(offset));
 }
+TEST(Robustness, RaysLeavingASliverMissItAndRaysReturningHitIt) { expect_no_failures(robustness::sliver_crossings()); }
 TEST(Robustness, SmallFarSphere) { expect_no_failures(robustness::small_far_sphere()); }
 TEST(Robustness, HugeNearSphere) { expect_no_failures(robustness::huge_near_sphere()); }
 TEST(Robustness, InvalidGeometryIsDroppedAndInvalidRaysMiss) {
