@@ -27,6 +27,7 @@
 #include "render/ray_query.h"
 #include "render/render.h"
 #include "scene/floating_origin.h"
+#include "scene/ray_file.h"
 #include "scene/scene.h"
 #include "util/errors.h"
 #include "util/memory_files.h"
@@ -257,7 +258,9 @@ std::vector<Ray> frame_rays(const raytree::Scene& scene, const T* o, const T* d,
   std::vector<Ray> rays(n);
   const glm::dvec3 origin = scene.origin;
   const bool moved = origin != glm::dvec3(0.0);
+  if (!tmin) check_ray_tmin(cs.tmin, "CastSettings");
   for (size_t i = 0; i < n; ++i) {
+    if (tmin) check_ray_tmin(double(tmin[i]), "tmin of ray " + std::to_string(i));
     float t0 = float(tmin ? double(tmin[i]) : cs.tmin), t1 = float(tmax ? double(tmax[i]) : cs.tmax);
     const T* p = o + 3 * i;
     glm::vec3 q = moved ? glm::vec3(glm::dvec3(double(p[0]), double(p[1]), double(p[2])) - origin)

@@ -54,6 +54,7 @@ std::vector<Ray> read_text_rays(const std::string& path, const glm::dvec3& origi
       throw InputError(path + ":" + std::to_string(line_no) +
                        ": expected 'ox oy oz dx dy dz [tmin tmax]' (6 or 8 numbers)");
     if (n == 6) v[6] = 0.0, v[7] = INFINITY;
+    check_ray_tmin(v[6], path + ":" + std::to_string(line_no));
     rays.push_back(frame_ray(v, origin));
   }
   return rays;
@@ -78,12 +79,18 @@ std::vector<Ray> read_binary_rays(const std::string& path, const glm::dvec3& ori
       std::memcpy(&f, &u, 4);
       v[k] = double(f);
     }
+    check_ray_tmin(v[6], path + ": ray " + std::to_string(i));
     rays[i] = frame_ray(v, origin);
   }
   return rays;
 }
 
 }  // namespace
+
+void check_ray_tmin(double tmin, const std::string& where) {
+  if (tmin < 0.0)
+    throw InputError(where + ": tmin " + std::to_string(tmin) + " is negative (a ray's interval starts at tmin >= 0)");
+}
 
 std::vector<Ray> read_rays(const std::string& path, const glm::dvec3& origin) {
   std::string ext = std::filesystem::path(path).extension().string();

@@ -158,7 +158,7 @@ struct CastSettings {
 // Where a cast writes, n entries each (any pointer may be null). A miss: t = inf, primitive = object = -1,
 // u = v = 0. primitive is the user-facing id of `raytree cast` (triangles, then spheres, planes, SDF objects, each in
 // scene order); with any_hit, which of the hits within [tmin, tmax] a hit reports is unspecified. Rays with NaN or inf
-// components, a zero direction or tmin > tmax are misses.
+// components, a zero direction or tmin > tmax are misses; a negative tmin is an InputError.
 struct HitArrays {
   float* t = nullptr;
   int32_t* primitive = nullptr;

@@ -68,6 +68,21 @@ TEST(Api, CastFromArraysGivesTheAnalyticHitsOnBothBackendsInFloatAndDouble) {
     rt::Hits ha = scene.cast(of, df, cs);
     EXPECT_GE(ha.primitive[0], 0) << backend;
     EXPECT_EQ(ha.primitive[2], -1) << backend;
+    // A negative tmin, for every ray or for one: an InputError naming it, on both backends.
+    cs.any_hit = false;
+    cs.tmin = -1.0;
+    EXPECT_THROW(scene.cast(of, df, cs), raytree::InputError) << backend;
+    cs.tmin = 0.0;
+    std::vector<float> tmin(6, 0.0f), tmax(6, INFINITY), t(6);
+    tmin[3] = -0.25f;
+    rt::HitArrays out{};
+    out.t = t.data();
+    try {
+      scene.cast(of.data(), df.data(), 6, out, cs, tmin.data(), tmax.data());
+      ADD_FAILURE() << backend << ": a negative tmin was accepted";
+    } catch (const raytree::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("tmin of ray 3: tmin -0.250000 is negative"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -288,6 +288,21 @@ TEST_F(Cli, CastReadsBinaryRaysAndRejectsBadRayFiles) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("bad.txt:2: expected"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "h2.txt"));
+  // A negative tmin (which Embree's traversal asserts against) is bad input on every backend, before any cast.
+  std::ofstream(dir_ / "behind.txt") << "0 1 5 0 0 -1\n0 1 5 0 0 -1 -0.001 4\n";
+  float behind[8] = {0, 1, 5, 0, 0, -1, -0.5f, INFINITY};
+  std::ofstream(dir_ / "behind.bin", std::ios::binary).write(reinterpret_cast<const char*>(behind), sizeof behind);
+  for (std::string flags : {"", " --backend embree"}) {
+    r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "behind.txt").string() + " -o " +
+            (dir_ / "h4.txt").string() + flags);
+    EXPECT_EQ(r.code, 2) << flags << r.out;
+    EXPECT_NE(r.out.find("behind.txt:2: tmin -0.001000 is negative"), std::string::npos) << flags << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "h4.txt")) << flags;
+    r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "behind.bin").string() + " -o " +
+            (dir_ / "h4.txt").string() + flags);
+    EXPECT_EQ(r.code, 2) << flags << r.out;
+    EXPECT_NE(r.out.find("behind.bin: ray 0: tmin -0.500000 is negative"), std::string::npos) << flags << r.out;
+  }
   std::ofstream(dir_ / "seven.txt") << "0 0 0 0 0 1 0\n";
   EXPECT_EQ(run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "seven.txt").string() + " -o " +
                 (dir_ / "h3.txt").string())
