@@ -30,6 +30,8 @@ void check_output_path(const std::string& path) {
 // place; on failure nothing is left behind.
 static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
                              const void* data) {
+  if (is_special_file(path))  // a rename would replace the device or pipe with the image
+    throw InputError(path + ": not a regular file (images are written whole, through a temporary file beside it)");
   fs::path target(path);
   fs::path tmp =
       target.parent_path() / ("." + target.stem().string() + unique_temp_suffix() + target.extension().string());

@@ -12,7 +12,12 @@ namespace raytree {
 // render farm's kernel cache, never write into one temporary file).
 std::string unique_temp_suffix();
 
-// Throws RuntimeError "PATH: cannot write WHAT[: reason]"; nothing is left behind.
+// Whether path names something other than a regular file or a folder: a device, a pipe or a socket (/dev/null,
+// /dev/stdout, a FIFO), which a rename would replace.
+bool is_special_file(const std::string& path);
+
+// Throws RuntimeError "PATH: cannot write WHAT[: reason]"; nothing is left behind. A special file (is_special_file) is
+// written in place, as a stream: there is no whole-or-nothing on a pipe.
 void write_file_atomically(const std::string& path, const std::string& contents, const std::string& what);
 
 }  // namespace raytree

@@ -1,6 +1,9 @@
 // cli_test.cpp: the raytree program as a user runs it: exit codes, messages, and outputs written whole or
 // not at all.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -308,6 +311,31 @@ TEST_F(Cli, CastReadsBinaryRaysAndRejectsBadRayFiles) {
                 (dir_ / "h3.txt").string())
                 .code,
             2);
+}
+
+// An output that is a pipe or a device (/dev/null, /dev/stdout) is written in place: renaming a temporary file over it
+// would replace it (as root, `-o /dev/null` turned /dev/null into a file). Images, written whole, refuse it.
+TEST_F(Cli, OutputsToAPipeAreWrittenInPlaceAndImagesRefuseThem) {
+  fs::path fifo = dir_ / "hits.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  int fd = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);  // the reading end, open before the cast: it never blocks
+  ASSERT_GE(fd, 0);
+  std::ofstream(dir_ / "one.txt") << "0 1 5 0 0 -1\n";
+  Result r = run("cast " + scenes("whitted.json") + " --rays " + (dir_ / "one.txt").string() + " -o " + fifo.string() +
+                 " --quiet");
+  char buf[256];
+  ssize_t n = ::read(fd, buf, sizeof buf);  // one line, well within the pipe's buffer
+  ::close(fd);
+  std::string got = n > 0 ? std::string(buf, size_t(n)) : "";
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(got.substr(0, 10), "2.78153419") << got;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  fs::path image = dir_ / "image.png";
+  ASSERT_EQ(::mkfifo(image.c_str(), 0600), 0);
+  r = run("render " + scenes("whitted.json") + " --width 8 --height 8 -o " + image.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("image.png: not a regular file"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_fifo(image));
 }
 
 TEST_F(Cli, PickPrintsWhatEachPixelSees) {
