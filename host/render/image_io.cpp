@@ -24,14 +24,14 @@ void check_output_path(const std::string& path) {
   std::string e = lower_ext(path);
   if (e != ".png" && e != ".exr" && e != ".hdr")
     throw InputError(path + ": unsupported output format '" + e + "' (expected .png, .exr or .hdr)");
+  if (is_special_file(path))  // write_atomically's rename would replace the device or pipe with the image
+    throw InputError(path + ": not a regular file (images are written whole, through a temporary file beside it)");
 }
 
 // Writes `data` (in `type`, spec's channels interleaved) to a temporary file beside path, then renames it into
-// place; on failure nothing is left behind.
+// place; on failure nothing is left behind. Its callers check path first (check_output_path).
 static void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
                              const void* data) {
-  if (is_special_file(path))  // a rename would replace the device or pipe with the image
-    throw InputError(path + ": not a regular file (images are written whole, through a temporary file beside it)");
   fs::path target(path);
   fs::path tmp =
       target.parent_path() / ("." + target.stem().string() + unique_temp_suffix() + target.extension().string());
@@ -74,6 +74,7 @@ void write_image(const std::string& path, const Image& img, const ImageAttribute
 
 void write_exr_channels(const std::string& path, const Image& frame, bool rgb, const Channels& extra,
                         const ImageAttributes& attributes) {
+  check_output_path(path);
   const Image* image = rgb ? &frame : nullptr;
   size_t pixels = size_t(frame.width) * size_t(frame.height), base = image ? 3 : 0, n = base + extra.names.size();
   OIIO::ImageSpec spec(frame.width, frame.height, int(n), OIIO::TypeDesc::FLOAT);
