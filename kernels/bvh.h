@@ -192,7 +192,7 @@ INLINE int intersect_planes(SceneGeometry g, real3 o, real3 d, real tmin, real* 
 INLINE uint bvh_child(GLOBAL const BvhNode* n, int c) {
   uint b = n->child[c];
   if ((b & BVH_CHILD_LEAF) == 0u) return n->first_node + (b & BVH_CHILD_NODE_MASK);
-  return BVH_LEAF | ((b >> BVH_CHILD_COUNT_SHIFT) & 3u) << BVH_COUNT_SHIFT |
+  return BVH_LEAF | ((b >> BVH_CHILD_COUNT_SHIFT) & BVH_CHILD_COUNT_MASK) << BVH_COUNT_SHIFT |
          (n->first_prim + (b & BVH_CHILD_OFFSET_MASK));
 }
 INLINE uint bvh_leaf_first(uint ref) { return ref & BVH_FIRST_MASK; }

@@ -183,13 +183,12 @@ typedef struct BvhNode {
   uchar child[BVH_WIDTH]; /* BVH_CHILD_NONE, BVH_CHILD_NODE | k, or BVH_CHILD_LEAF | count - 1, offset */
 } BvhNode;
 
-#define BVH_CHILD_NONE 0x00u /* an empty slot: its box is never tested */
-#define BVH_CHILD_NODE 0x20u /* | k (BVH_CHILD_NODE_MASK): nodes[first_node + k] */
-#define BVH_CHILD_LEAF                                                                                                 \
-  0x80u                        /* | (count - 1) << BVH_CHILD_COUNT_SHIFT | offset: leaf_prims[first_prim + offset ...] \
-                                */
-#define BVH_CHILD_NODE_MASK 7u /* k: 3 bits */
-#define BVH_CHILD_COUNT_SHIFT 5u  /* count - 1: 2 bits */
+#define BVH_CHILD_NONE 0x00u     /* an empty slot: its box is never tested */
+#define BVH_CHILD_NODE 0x20u     /* | k: nodes[first_node + k] */
+#define BVH_CHILD_LEAF 0x80u     /* | (count - 1) << BVH_CHILD_COUNT_SHIFT | offset: leaf_prims[first_prim + offset] */
+#define BVH_CHILD_NODE_MASK 7u   /* k: 3 bits */
+#define BVH_CHILD_COUNT_SHIFT 5u /* count - 1 (2 bits): (b >> BVH_CHILD_COUNT_SHIFT) & BVH_CHILD_COUNT_MASK */
+#define BVH_CHILD_COUNT_MASK 3u
 #define BVH_CHILD_OFFSET_MASK 31u /* offset: 5 bits */
 
 #define BVH_LEAF 0x80000000u
@@ -567,7 +566,8 @@ static_assert(offsetof(BvhNode, lo_x) == 16 && offsetof(BvhNode, hi_x) == 16 + 6
                   offsetof(BvhNode, first_node) == 16 + 12 * BVH_WIDTH &&
                   offsetof(BvhNode, child) == 24 + 12 * BVH_WIDTH,
               "BvhNode fields");
-static_assert(BVH_WIDTH - 1 <= BVH_CHILD_NODE_MASK && (BVH_MAX_LEAF - 1) << BVH_CHILD_COUNT_SHIFT < BVH_CHILD_LEAF &&
+static_assert(BVH_WIDTH - 1 <= BVH_CHILD_NODE_MASK && BVH_MAX_LEAF - 1 <= BVH_CHILD_COUNT_MASK &&
+                  BVH_CHILD_COUNT_MASK << BVH_CHILD_COUNT_SHIFT < BVH_CHILD_LEAF &&
                   (BVH_WIDTH - 1) * BVH_MAX_LEAF <= BVH_CHILD_OFFSET_MASK,
               "a child byte holds an inner child's k, and a leaf's count and offset");
 RT_CHECK_LAYOUT(Triangle, 64);
