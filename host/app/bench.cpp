@@ -151,13 +151,14 @@ std::string describe_hit(const Hit& h) {
   return buf;
 }
 
-// Counts the rays on which a and b disagree; the first few go to `log`.
-size_t count_mismatches(const std::vector<Ray>& rays, const std::vector<Hit>& a, const std::vector<Hit>& b,
-                        bool any_hit, const std::string& what, std::ostream& log) {
-  size_t n = 0;
+// The rays on which a and b disagree; the first few go to `log`.
+std::vector<size_t> find_mismatches(const std::vector<Ray>& rays, const std::vector<Hit>& a, const std::vector<Hit>& b,
+                                    bool any_hit, const std::string& what, std::ostream& log) {
+  std::vector<size_t> at;
   for (size_t i = 0; i < rays.size(); ++i) {
     if (same_hit(a[i], b[i], any_hit)) continue;
-    if (++n <= 3) {
+    at.push_back(i);
+    if (at.size() <= 3) {
       const Ray& r = rays[i];
       char buf[200];
       std::snprintf(buf, sizeof buf, "(%.9g %.9g %.9g) dir (%.9g %.9g %.9g) t [%.9g, %.9g]", double(r.org.x),
@@ -167,8 +168,48 @@ size_t count_mismatches(const std::vector<Ray>& rays, const std::vector<Hit>& a,
           << describe_hit(b[i]) << "\n";
     }
   }
-  return n;
+  return at;
 }
+
+// The ray with one of its six components (origin x, y, z, direction x, y, z: c / 2) one ulp up (c even) or down.
+Ray moved_by_one_ulp(Ray r, int c) {
+  float* v = c / 2 < 3 ? &r.org.x : &r.dir.x;
+  float& x = v[(c / 2) % 3];
+  x = std::nextafter(x, c % 2 ? -INFINITY : INFINITY);
+  return r;
+}
+
+}  // namespace
+
+MismatchVerdict judge_mismatches(RayCaster& float64, const std::vector<Ray>& rays, const std::vector<Hit>& opencl,
+                                 const std::vector<Hit>& embree, bool any_hit) {
+  constexpr int kMoves = 12;
+  std::vector<Ray> cast;
+  for (const Ray& r : rays) {
+    cast.push_back(r);
+    for (int c = 0; c < kMoves; ++c) cast.push_back(moved_by_one_ulp(r, c));
+  }
+  std::vector<Hit> hits = float64.cast(cast, any_hit);
+  MismatchVerdict v;
+  v.rays = rays.size();
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const Hit* h = &hits[i * (kMoves + 1)];
+    if (same_hit(h[0], opencl[i], any_hit))
+      v.opencl++;
+    else if (same_hit(h[0], embree[i], any_hit))
+      v.embree++;
+    else
+      v.neither++;
+    for (int c = 1; c <= kMoves; ++c)
+      if (!same_hit(h[c], h[0], any_hit)) {
+        v.within_one_ulp++;
+        break;
+      }
+  }
+  return v;
+}
+
+namespace {
 
 // ---- Replaying one kind of ray ----
 
@@ -177,7 +218,38 @@ struct Replayers {
   const EmbreeScene& embree;
   int runs;
   std::ostream& log;
+  // The float64 kernels that judge mismatches (judge_mismatches): set up at the first mismatch of a scene, as
+  // they build the BVH again; or why there are none.
+  const Scene& scene;
+  CastOptions options;
+  std::optional<RayCaster> float64 = std::nullopt;
+  std::string no_float64 = "";
 };
+
+// The float64 kernels' verdict on the rays `at` of `rays` (none if there are none); "skipped: ..." in *skipped
+// where the device has no float64.
+std::optional<MismatchVerdict> referee(Replayers& r, const std::vector<Ray>& rays, const std::vector<Hit>& opencl,
+                                       const std::vector<Hit>& embree, bool any_hit, const std::vector<size_t>& at,
+                                       std::string* skipped) {
+  if (at.empty()) return std::nullopt;
+  if (!r.float64 && r.no_float64.empty()) {
+    if (!r.caster.device().fp64) {
+      r.no_float64 = "skipped: '" + r.caster.device().name + "' has no cl_khr_fp64";
+    } else {
+      CastOptions d = r.options;
+      d.double_precision = true;
+      r.float64.emplace(r.scene, d);
+    }
+  }
+  if (!r.float64) {
+    *skipped = r.no_float64;
+    return std::nullopt;
+  }
+  std::vector<Ray> sub;
+  std::vector<Hit> a, b;
+  for (size_t i : at) sub.push_back(rays[i]), a.push_back(opencl[i]), b.push_back(embree[i]);
+  return judge_mismatches(*r.float64, sub, a, b, any_hit);
+}
 
 // coherent: the rays come in packets (4x4 tiles), traced as the device profile traces a render's coherent rays
 // (cast_rays_packet, or one ray per work-item).
@@ -193,7 +265,9 @@ double opencl_ms(Replayers& r, const std::vector<Ray>& rays, bool any_hit, bool 
 struct KindResult {
   std::string name;
   bool any_hit = false;
-  size_t rays = 0, mismatches = 0;  // OpenCL against Embree 1-wide
+  size_t rays = 0, mismatches = 0;         // OpenCL against Embree 1-wide
+  std::optional<MismatchVerdict> verdict;  // the float64 kernels' on the mismatches (referee)
+  std::string referee_skipped;             // or why they did not judge
   double opencl_ms = 0.0, embree1_ms = 0.0;
   // Primary and shadow rays: the rays in packets (the valid lanes), OpenCL and Embree 16-wide on them.
   bool packets = false;
@@ -214,7 +288,9 @@ KindResult replay(Replayers& r, const std::string& name, const std::vector<Ray>&
   std::vector<Hit> cl_hits, em_hits(rays.size());
   k.opencl_ms = opencl_ms(r, rays, any_hit, coherent, cl_hits);
   k.embree1_ms = median_ms(r.runs, [&] { return wall_ms([&] { embree1(r.embree, rays, any_hit, flags, em_hits); }); });
-  k.mismatches = count_mismatches(rays, cl_hits, em_hits, any_hit, name + " OpenCL/Embree1", r.log);
+  std::vector<size_t> at = find_mismatches(rays, cl_hits, em_hits, any_hit, name + " OpenCL/Embree1", r.log);
+  k.mismatches = at.size();
+  k.verdict = referee(r, rays, cl_hits, em_hits, any_hit, at, &k.referee_skipped);
   if (opencl_hits) *opencl_hits = std::move(cl_hits);
   return k;
 }
@@ -234,7 +310,7 @@ void replay_packets(Replayers& r, const Packets& p, KindResult& k, const std::ve
   }
   k.embree16_ms = median_ms(r.runs, [&] { return wall_ms([&] { embree16(r.embree, p, k.any_hit, lane_hits); }); });
   k.packet_mismatches =
-      count_mismatches(rays, cl_hits, live(p, lane_hits), k.any_hit, k.name + " OpenCL/Embree16", r.log);
+      find_mismatches(rays, cl_hits, live(p, lane_hits), k.any_hit, k.name + " OpenCL/Embree16", r.log).size();
 }
 
 // ---- Builds and renders ----
@@ -323,7 +399,7 @@ void replay_all(const Scene& scene, const BenchOptions& o, const RayRecorder& re
   b.device_bytes = g.bytes, b.bvh_nodes = g.num_nodes, b.bvh_depth = g.bvh_depth;
   b.embree_commit_ms = embree.commit_ms();
 
-  Replayers r{caster, embree, o.runs, log};
+  Replayers r{caster, embree, o.runs, log, scene, co};
   Packets primary = tile_packets(rec.kind[RECORDED_PRIMARY], 1, res.width, res.height);
   Packets shadow = tile_packets(rec.camera_shadow, shadow_slots, res.width, res.height);
   std::vector<Hit> primary_hits;
@@ -394,11 +470,24 @@ json ratio_or_null(size_t rays, double cl_ms, double em_ms) {
   return rays && cl_ms > 0.0 ? json(em_ms / cl_ms) : json(nullptr);
 }
 
+// null without mismatches.
+json referee_json(const KindResult& k) {
+  if (k.mismatches == 0) return nullptr;
+  if (!k.verdict) return {{"skipped", k.referee_skipped}};
+  const MismatchVerdict& v = *k.verdict;
+  return {{"rays", v.rays},
+          {"float64_agrees_with_opencl", v.opencl},
+          {"float64_agrees_with_embree", v.embree},
+          {"float64_agrees_with_neither", v.neither},
+          {"changes_within_one_ulp", v.within_one_ulp}};
+}
+
 json kind_json(const KindResult& k) {
   json j = {{"opencl_mrays", rate_or_null(k.rays, k.opencl_ms)},
             {"embree1_mrays", rate_or_null(k.rays, k.embree1_ms)},
             {"ratio_vs_embree1", ratio_or_null(k.rays, k.opencl_ms, k.embree1_ms)},
             {"mismatches", k.rays ? double(k.mismatches) / double(k.rays) : 0.0},
+            {"mismatch_referee", referee_json(k)},
             {"rays", k.rays}};
   if (k.packets) {
     j["embree16_mrays"] = rate_or_null(k.packet_rays, k.embree16_ms);
@@ -487,6 +576,14 @@ void print_replay_table(std::ostream& out, const std::vector<SceneResult>& resul
                     rate_cell(k.rays, k.embree1_ms).c_str(), ratio_cell(k.rays, k.opencl_ms, k.embree1_ms).c_str(),
                     mm.c_str(), packet.c_str(), e16.c_str(), r16.c_str());
       out << line;
+      if (k.verdict) {
+        const MismatchVerdict& v = *k.verdict;
+        out << "    (float64 on the " << v.rays << " mismatch" << (v.rays == 1 ? "" : "es") << ": Embree's answer on "
+            << v.embree << ", OpenCL's on " << v.opencl << ", neither on " << v.neither << "; on " << v.within_one_ulp
+            << " it changes within one ulp of the ray)\n";
+      } else if (k.mismatches) {
+        out << "    (float64 referee " << k.referee_skipped << ")\n";
+      }
       if (k.packets && k.packet_mismatches)
         out << "    (" << k.packet_mismatches << " mismatches between OpenCL and Embree16 on the packet rays)\n";
     }

@@ -14,8 +14,11 @@
 #include <vector>
 
 #include "bvh/bvh_build.h"
+#include "scene/scene.h"
 
 namespace raytree {
+
+class RayCaster;
 
 struct BenchOptions {
   std::vector<std::string> scenes;  // empty: default_bench_scenes()
@@ -40,6 +43,21 @@ std::vector<std::string> default_bench_scenes(std::ostream& log);
 // {"device", "driver", "commit", "scenes": {FILE_NAME: {"primary", "shadow", "reflection", "refraction",
 // "build", "render"}}} (README.md, "Benchmarks", says what each figure is).
 nlohmann::json run_bench(const BenchOptions& options, std::ostream& out, std::ostream& log);
+
+// What the float64 kernels say of rays on which OpenCL (float32) and Embree disagree: whose answer they give on
+// each ray (bench.cpp same_hit), and on how many their own answer changes when the ray moves by one ulp in one of
+// its six components (origin or direction, either way): a decision finer than the ray itself, which no float32
+// test can be relied on to take the same way.
+struct MismatchVerdict {
+  size_t rays = 0;                             // the mismatching rays judged
+  size_t opencl = 0, embree = 0, neither = 0;  // rays whose float64 answer is OpenCL's, Embree's, neither's
+  size_t within_one_ulp = 0;                   // rays whose float64 answer changes within one ulp of the ray
+};
+
+// Judges rays[i], on which OpenCL found opencl[i] and Embree embree[i], with `float64` (a RayCaster with
+// CastOptions::double_precision) in one cast of 13 rays per ray.
+MismatchVerdict judge_mismatches(RayCaster& float64, const std::vector<Ray>& rays, const std::vector<Hit>& opencl,
+                                 const std::vector<Hit>& embree, bool any_hit);
 
 // Writes the document to `path`, whole or not at all.
 void write_bench_json(const std::string& path, const nlohmann::json& doc);

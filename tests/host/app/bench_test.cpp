@@ -14,7 +14,9 @@
 #include "app/bench.h"
 #include "embree/render_embree.h"
 #include "kernels/camera.h"
+#include "opencl/ray_caster.h"
 #include "render/render.h"
+#include "test_util.h"
 
 namespace {
 
@@ -50,9 +52,10 @@ TEST(Bench, WhittedAt32x32HasEveryFigure) {
   EXPECT_EQ(keys_of(s),
             (std::set<std::string>{"primary", "shadow", "reflection", "refraction", "build", "render", "variants"}));
 
-  const std::set<std::string> packet_kind = {
-      "opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches", "embree16_mrays", "ratio_vs_embree16", "rays"};
-  const std::set<std::string> single_kind = {"opencl_mrays", "embree1_mrays", "ratio_vs_embree1", "mismatches", "rays"};
+  const std::set<std::string> packet_kind = {"opencl_mrays",     "embree1_mrays",  "ratio_vs_embree1",  "mismatches",
+                                             "mismatch_referee", "embree16_mrays", "ratio_vs_embree16", "rays"};
+  const std::set<std::string> single_kind = {"opencl_mrays", "embree1_mrays",    "ratio_vs_embree1",
+                                             "mismatches",   "mismatch_referee", "rays"};
   for (const char* kind : {"primary", "shadow", "reflection", "refraction"}) {
     const json& k = s[kind];
     bool packets = std::string(kind) == "primary" || std::string(kind) == "shadow";
@@ -66,6 +69,7 @@ TEST(Bench, WhittedAt32x32HasEveryFigure) {
   }
   EXPECT_EQ(s["primary"]["rays"].get<size_t>(), 32u * 32u);
   EXPECT_EQ(s["primary"]["mismatches"].get<double>(), 0.0) << log.str();
+  EXPECT_TRUE(s["primary"]["mismatch_referee"].is_null());  // nothing to judge
   EXPECT_GT(s["build"]["embree_commit_ms"].get<double>(), 0.0);
   EXPECT_EQ(s["build"]["spheres"].get<size_t>(), 2u);
   EXPECT_GT(s["render"]["opencl_ms"].get<double>(), 0.0);
@@ -95,6 +99,45 @@ TEST(Bench, SkipsScenesThatDoNotLoad) {
   EXPECT_EQ(doc["scenes"].size(), 1u);
   EXPECT_NE(log.str().find("skipping a scene that does not load: no-such-scene.obj.gz"), std::string::npos)
       << log.str();
+}
+
+// The float64 referee of `raytree bench`: on four rays with made-up OpenCL and Embree answers, whose answer its own
+// is, and which ray's answer changes within one ulp (one along an edge of the triangle).
+TEST(Bench, Float64JudgesMismatchesAndFindsDecisionsFinerThanTheRay) {
+  Scene s;
+  s.materials.push_back(test::matte({0.8f, 0.8f, 0.8f}, 0.0f, 1.0f));
+  s.material_names.push_back("m");
+  s.triangles.push_back(
+      make_triangle(make_float4(0, 1, -1, 0), make_float4(1, 1, -1, 0), make_float4(0, 2, -1, 0), 0, 0));
+  s.object_names.push_back("triangle");
+  CastOptions o;
+  o.double_precision = true;
+  RayCaster probe(s, CastOptions{});
+  if (!probe.device().fp64) GTEST_SKIP() << "skipped: cl_khr_fp64 missing on " << probe.device().name;
+  RayCaster float64(s, o);
+  auto ray = [](float x, float y) {
+    Ray r;
+    r.org = make_float4(x, y, 0, 0);
+    r.dir = make_float4(0, 0, -1, INFINITY);
+    return r;
+  };
+  Hit miss{INFINITY, PRIM_NONE, 0, 0}, at1{1.0f, 0u, 0, 0}, at2{2.0f, 0u, 0, 0};
+  std::vector<Ray> rays = {ray(0.25f, 1.25f),  // inside: hit at t = 1
+                           ray(0.25f, 1.25f),  // the same
+                           ray(0.5f, 1.0f),    // on the edge y = 1: a hit, and a miss one ulp lower
+                           ray(5.0f, 5.0f)};   // a miss
+  std::vector<Hit> opencl = {at1, miss, at1, at1}, embree = {miss, at1, miss, at2};
+  MismatchVerdict v = judge_mismatches(float64, rays, opencl, embree, false);
+  EXPECT_EQ(v.rays, 4u);
+  EXPECT_EQ(v.opencl, 2u);
+  EXPECT_EQ(v.embree, 1u);
+  EXPECT_EQ(v.neither, 1u);
+  EXPECT_EQ(v.within_one_ulp, 1u);
+  MismatchVerdict any = judge_mismatches(float64, rays, opencl, embree, true);
+  EXPECT_EQ(any.opencl, 2u);  // any hit: only whether each side hit
+  EXPECT_EQ(any.embree, 1u);
+  EXPECT_EQ(any.neither, 1u);
+  EXPECT_EQ(any.within_one_ulp, 1u);
 }
 
 RayRecorder record(const Scene& scene, const RenderOptions& o, RenderStats* stats) {
