@@ -2,8 +2,13 @@
 // callbacks allocating from Embree's thread-local allocator, spare primitive capacity for spatial splits;
 // Embree builds the 8-wide tree itself (maxBranchingFactor BVH_WIDTH). Then a flatten into BvhNode / prim_refs: each
 // node's inner children allocated side by side and its leaves' primitives appended side by side, so that a child byte
-// names either by an offset (kernels/types.h: BvhNode).
+// names either by an offset (kernels/types.h: BvhNode). The flatten counts each subtree first, so that subtrees are
+// then written in parallel where a depth-first walk would put them.
 #include "bvh/bvh_build.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -27,6 +32,9 @@ struct InnerNode : BuildNode {
   unsigned count;
   RTCBounds bounds[BVH_WIDTH];
   BuildNode* children[BVH_WIDTH];
+  // Set by the flatten's count: the subtree's inner nodes below this one, its primitive references, and the longest
+  // path from this node to a leaf, in edges.
+  unsigned nodes_below, prims, height;
 };
 struct LeafNode : BuildNode {
   unsigned count;
@@ -146,17 +154,43 @@ void set_child_bounds(BvhNode& dst, const RTCBounds* b, unsigned count) {
       throw RuntimeError("a BVH node's extent does not fit its quantized boxes");  // build_bvh checked it
 }
 
+// Subtrees of fewer inner nodes than this are written by the task that reaches them.
+constexpr unsigned kParallelNodes = 512;
+
+// The layout of a depth-first walk that writes a node, then its leaves' primitives, then its inner children side by
+// side at the end of the nodes, then each of those children's subtrees in turn: child k of a node whose children
+// start at node F and whose leaves end at reference P has its own children after F + (inner children) + the nodes
+// below children 0 .. k-1, and its leaves' references after P + the references of those subtrees.
 struct Flattener {
   Bvh& out;
-  // Fills node `index` (allocated) from n: the primitives of its leaf children appended to prim_refs side by side,
-  // its inner children allocated side by side at the end of nodes, then each of those filled in turn.
-  void node(const InnerNode* n, uint index, int depth) {
-    out.depth = std::max(out.depth, depth + 1);
+  // Sets n's nodes_below, prims and height from its subtree; checks its leaves.
+  static void count(InnerNode* n) {
+    n->nodes_below = n->prims = 0;
+    n->height = 1;
+    for (unsigned c = 0; c < n->count; ++c) {
+      if (n->children[c]->leaf) {
+        auto* leaf = static_cast<const LeafNode*>(n->children[c]);
+        if (leaf->count == 0 || leaf->count > BVH_MAX_LEAF)
+          throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
+        n->prims += leaf->count;
+        continue;
+      }
+      auto* inner = static_cast<InnerNode*>(n->children[c]);
+      count(inner);
+      n->nodes_below += 1 + inner->nodes_below;
+      n->prims += inner->prims;
+      n->height = std::max(n->height, 1 + inner->height);
+    }
+  }
+  // Writes n as node `index`, its children from node `first_node` and its leaves' references from `first_prim`;
+  // then its inner children's subtrees, in parallel where they are large.
+  void node(const InnerNode* n, uint index, uint first_node, uint first_prim) {
     BvhNode dst{};
-    dst.first_prim = uint(out.prim_refs.size());
-    dst.first_node = uint(out.nodes.size());
+    dst.first_prim = first_prim;
+    dst.first_node = first_node;
     const InnerNode* inner[BVH_WIDTH];
     unsigned inner_count = 0;
+    uint prim = first_prim;  // at most (BVH_WIDTH - 1) * BVH_MAX_LEAF past first_prim
     for (unsigned c = 0; c < n->count; ++c) {
       if (!n->children[c]->leaf) {
         inner[inner_count] = static_cast<const InnerNode*>(n->children[c]);
@@ -164,61 +198,84 @@ struct Flattener {
         continue;
       }
       auto* leaf = static_cast<const LeafNode*>(n->children[c]);
-      if (leaf->count == 0 || leaf->count > BVH_MAX_LEAF)
-        throw RuntimeError("rtcBuildBVH made a leaf of " + std::to_string(leaf->count) + " primitives");
-      uint offset = uint(out.prim_refs.size()) - dst.first_prim;  // at most (BVH_WIDTH - 1) * BVH_MAX_LEAF
-      if (out.prim_refs.size() + leaf->count > BVH_FIRST_MASK)
-        throw RuntimeError("too many BVH primitive references for the Bvh layout");
-      out.prim_refs.insert(out.prim_refs.end(), leaf->refs, leaf->refs + leaf->count);
-      dst.child[c] = uchar(BVH_CHILD_LEAF | (leaf->count - 1) << BVH_CHILD_COUNT_SHIFT | offset);
+      std::copy(leaf->refs, leaf->refs + leaf->count, out.prim_refs.begin() + prim);
+      dst.child[c] = uchar(BVH_CHILD_LEAF | (leaf->count - 1) << BVH_CHILD_COUNT_SHIFT | (prim - first_prim));
+      prim += leaf->count;
     }
     set_child_bounds(dst, n->bounds, n->count);
     out.nodes[index] = dst;
-    out.nodes.resize(out.nodes.size() + inner_count);
-    for (unsigned k = 0; k < inner_count; ++k) node(inner[k], dst.first_node + k, depth + 1);
+    uint next_node = first_node + inner_count, next_prim = prim;
+    tbb::task_group tasks;
+    for (unsigned k = 0; k < inner_count; ++k) {
+      const InnerNode* child = inner[k];
+      uint at = first_node + k, nodes = next_node, prims = next_prim;
+      if (child->nodes_below >= kParallelNodes)
+        tasks.run([this, child, at, nodes, prims] { node(child, at, nodes, prims); });
+      else
+        node(child, at, nodes, prims);
+      next_node += child->nodes_below;
+      next_prim += child->prims;
+    }
+    tasks.wait();
   }
   // The root is always an inner node (node 0), even when the whole tree is one leaf.
   void root(const BuildNode* n, const RTCBounds& bounds) {
-    out.nodes.resize(1);
-    if (!n->leaf) {
-      node(static_cast<const InnerNode*>(n), 0, 0);
-      return;
-    }
     InnerNode parent;
-    parent.leaf = false;
-    parent.count = 1;
-    parent.bounds[0] = bounds;
-    parent.children[0] = const_cast<BuildNode*>(n);
-    node(&parent, 0, 0);
+    InnerNode* top = &parent;
+    if (n->leaf) {
+      parent.leaf = false;
+      parent.count = 1;
+      parent.bounds[0] = bounds;
+      parent.children[0] = const_cast<BuildNode*>(n);
+    } else {
+      top = static_cast<InnerNode*>(const_cast<BuildNode*>(n));
+    }
+    count(top);
+    if (top->prims > BVH_FIRST_MASK) throw RuntimeError("too many BVH primitive references for the Bvh layout");
+    out.depth = int(top->height);
+    out.nodes.resize(1 + size_t(top->nodes_below));
+    out.prim_refs.resize(top->prims);
+    node(top, 0, 1, 0);
   }
 };
 
 // prim_refs in leaf order with each triangle and sphere copied beside its reference (kernels/types.h: LeafPrim); with
-// spatial splits a primitive is in several leaves, and has a copy in each.
+// spatial splits a primitive is in several leaves, and has a copy in each. The copies are made in parallel; the
+// triangles' owners then in leaf order, each (material, object, shading) numbered where it is first seen.
 void leaf_prims(const Scene& scene, Bvh& out) {
-  out.leaf_prims.assign(out.prim_refs.size(), LeafPrim{});
-  out.triangle_owners.clear();
-  std::map<std::tuple<uint, uint, uint>, uint> owners;  // (material, object, shading) -> its index
-  std::tuple<uint, uint, uint> last_key;
-  uint last_owner = NO_INDEX;
-  for (size_t i = 0; i < out.prim_refs.size(); ++i) {
-    uint ref = out.prim_refs[i], index = prim_index(ref);
-    LeafPrim& p = out.leaf_prims[i];
-    if (prim_kind(ref) == PRIM_TRIANGLE) {
-      const Triangle& t = scene.triangles[index];
-      std::tuple<uint, uint, uint> key{t.material, t.object, t.shading};
-      if (key != last_key || last_owner == NO_INDEX) {  // neighbours in leaf order mostly share their owner
-        auto owner = owners.try_emplace(key, uint(out.triangle_owners.size()));
-        if (owner.second) out.triangle_owners.push_back(TriangleOwner{t.material, t.object, t.shading, 0});
-        last_key = key, last_owner = owner.first->second;
+  using Key = std::tuple<uint, uint, uint>;  // (material, object, shading)
+  size_t n = out.prim_refs.size();
+  out.leaf_prims.assign(n, LeafPrim{});
+  std::vector<Key> keys(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      uint ref = out.prim_refs[i], index = prim_index(ref);
+      LeafPrim& p = out.leaf_prims[i];
+      if (prim_kind(ref) == PRIM_TRIANGLE) {
+        const Triangle& t = scene.triangles[index];
+        keys[i] = Key{t.material, t.object, t.shading};
+        p.triangle = LeafTriangle{t.v0, t.v1, t.v2};
+        std::memcpy(&p.triangle.v1.w, &t.attributes, sizeof(uint));
+      } else if (prim_kind(ref) == PRIM_SPHERE) {
+        p.sphere = scene.spheres[index];
       }
-      p.triangle = LeafTriangle{t.v0, t.v1, t.v2};
-      std::memcpy(&p.triangle.v0.w, &last_owner, sizeof(uint));
-      std::memcpy(&p.triangle.v1.w, &t.attributes, sizeof(uint));
-    } else if (prim_kind(ref) == PRIM_SPHERE) {
-      p.sphere = scene.spheres[index];
+      std::memcpy(&p.triangle.v2.w, &ref, sizeof ref);
     }
-    std::memcpy(&p.triangle.v2.w, &ref, sizeof ref);
+  });
+  out.triangle_owners.clear();
+  std::map<Key, uint> owners;  // key -> its index in triangle_owners
+  Key last_key;
+  uint last_owner = NO_INDEX;
+  for (size_t i = 0; i < n; ++i) {
+    if (prim_kind(out.prim_refs[i]) != PRIM_TRIANGLE) continue;
+    if (keys[i] != last_key || last_owner == NO_INDEX) {  // neighbours in leaf order mostly share their owner
+      auto owner = owners.try_emplace(keys[i], uint(out.triangle_owners.size()));
+      if (owner.second)
+        out.triangle_owners.push_back(
+            TriangleOwner{std::get<0>(keys[i]), std::get<1>(keys[i]), std::get<2>(keys[i]), 0});
+      last_key = keys[i], last_owner = owner.first->second;
+    }
+    std::memcpy(&out.leaf_prims[i].triangle.v0.w, &last_owner, sizeof(uint));
   }
 }
 
@@ -282,7 +339,6 @@ Bvh build_bvh(const EmbreeDevice& device, const Scene& scene, BuildQuality quali
   }
   auto t1 = std::chrono::steady_clock::now();
 
-  out.nodes.reserve(count / 2 + 1);
   Flattener{out}.root(static_cast<const BuildNode*>(root), bounds);
   rtcReleaseBVH(bvh);  // frees every node allocated through the thread-local allocator
   if (out.depth > BVH_MAX_DEPTH) throw RuntimeError("BVH deeper than the kernels' traversal stack");
